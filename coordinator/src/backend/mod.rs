@@ -1,0 +1,37 @@
+//! Evaluation backends: where a batch of genomes gets scored. The search sees
+//! only [`Backend`]; the iceoryx2 process pool and the in-process rayon
+//! threads backend implement it, and must give identical results for the same
+//! batch (evaluation is a pure function of (task, genes)).
+
+use hoap_evaluator::Evaluation;
+
+/// Counters a backend keeps over its lifetime.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct BackendStats {
+    /// Jobs answered.
+    pub evaluations: u64,
+    /// Jobs that could not be answered even after retries (marked failed).
+    pub lost_evaluations: u64,
+    /// Jobs re-sent after an evaluator died, hung or answered garbage.
+    pub retried_evaluations: u64,
+    /// Evaluator processes started to replace dead or hung ones.
+    pub evaluator_restarts: u64,
+}
+
+/// Why a batch could not be evaluated.
+#[derive(Debug, thiserror::Error)]
+pub enum BackendError {
+    #[error("interrupted")]
+    Interrupted,
+    #[error("evaluation backend failed: {0}")]
+    Failed(String),
+}
+
+/// Scores batches of genomes for one task.
+pub trait Backend {
+    /// Evaluates every genome; the i-th result belongs to the i-th genome.
+    fn evaluate_batch(&mut self, genomes: &[Vec<f64>]) -> Result<Vec<Evaluation>, BackendError>;
+
+    /// Counters so far.
+    fn stats(&self) -> BackendStats;
+}

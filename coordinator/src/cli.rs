@@ -1,0 +1,142 @@
+//! The `hoap-evo` command line, defined in this one place.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Evolve whole-body motions of the Fujitsu HOAP-1 humanoid.
+#[derive(Debug, Parser)]
+#[command(name = "hoap-evo", version, about, propagate_version = true)]
+pub struct Cli {
+    /// More log output (-v info, -vv debug, -vvv trace); RUST_LOG overrides.
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    pub verbose: u8,
+
+    /// Print the result as JSON on stdout.
+    #[arg(long, global = true)]
+    pub json: bool,
+
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Summarise the robot model: joints, limits, masses, standing pose.
+    Model(ModelArgs),
+    /// Convert a motion file to joint, waist and ZMP trajectories (CSV).
+    Export(ExportArgs),
+    /// Simulate one motion and report its metrics.
+    Evaluate(EvaluateArgs),
+    /// Reproduce the paper's Table 3: how often random motions stand.
+    Stability(StabilityArgs),
+    /// Run an optimisation (defaults: kick, MOGA, process pool).
+    Run(RunArgs),
+    /// Continue a stopped run from its last checkpoint.
+    Resume(ResumeArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ModelArgs {
+    /// URDF file to load instead of the built-in HOAP-1 model.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// Motion file (TOML).
+    #[arg(value_name = "MOTION.toml")]
+    pub motion: PathBuf,
+    /// Directory to write joints.csv, waist.csv and zmp.csv into.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MotionTask {
+    Kick,
+    Sit,
+}
+
+#[derive(Debug, Args)]
+pub struct EvaluateArgs {
+    /// Motion file (TOML).
+    #[arg(value_name = "MOTION.toml")]
+    pub motion: PathBuf,
+    /// Scene and scoring to use.
+    #[arg(long, value_enum, default_value = "kick")]
+    pub task: MotionTask,
+    /// Write the simulated joints, ZMP and centre of mass as CSV into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub trace: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct StabilityArgs {
+    /// Random motions per method.
+    #[arg(long, default_value_t = 1000)]
+    pub trials: usize,
+    /// Seed of the random motions.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TaskName {
+    Kick,
+    Sit,
+    Zdt1,
+    Zdt2,
+    Zdt3,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum AlgorithmName {
+    Ga,
+    Moga,
+    Nsga2,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BackendName {
+    Processes,
+    Threads,
+}
+
+/// Every field overrides the config file, which overrides the defaults.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Run configuration (TOML); every field has a default.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    #[arg(long, value_enum)]
+    pub task: Option<TaskName>,
+    #[arg(long, value_enum)]
+    pub algorithm: Option<AlgorithmName>,
+    /// Number of islands.
+    #[arg(long)]
+    pub islands: Option<usize>,
+    /// Individuals per island.
+    #[arg(long)]
+    pub population: Option<usize>,
+    #[arg(long)]
+    pub generations: Option<usize>,
+    /// Evaluator processes (default: the available cores).
+    #[arg(long)]
+    pub evaluators: Option<usize>,
+    #[arg(long, value_enum)]
+    pub backend: Option<BackendName>,
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Run directory (default: runs/<task>-<algorithm>-<timestamp>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct ResumeArgs {
+    /// Run directory holding a checkpoint.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+}

@@ -1,0 +1,39 @@
+//! One module per subcommand of `hoap-evo`; `main` parses and calls [`dispatch`].
+
+pub mod evaluate;
+pub mod export;
+pub mod model;
+pub mod resume;
+pub mod run;
+pub mod stability;
+
+use crate::cli::{Cli, Command};
+use crate::error::Failure;
+
+/// What every command gets besides its own arguments.
+#[derive(Clone, Copy, Debug)]
+pub struct Context {
+    /// Print the result as JSON on stdout (human-readable text otherwise).
+    pub json: bool,
+}
+
+/// Runs the parsed command line.
+pub fn dispatch(cli: &Cli) -> Result<(), Failure> {
+    let ctx = Context { json: cli.json };
+    match &cli.command {
+        Command::Model(args) => model::run(args, ctx),
+        Command::Export(args) => export::run(args, ctx),
+        Command::Evaluate(args) => evaluate::run(args, ctx),
+        Command::Stability(args) => stability::run(args, ctx),
+        Command::Run(args) => run::run(args, ctx),
+        Command::Resume(args) => resume::run(args, ctx),
+    }
+}
+
+/// Prints a serialisable value as pretty JSON on stdout.
+pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
+    use crate::error::ResultExt;
+    let text = serde_json::to_string_pretty(value).internal()?;
+    println!("{text}");
+    Ok(())
+}

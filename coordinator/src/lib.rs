@@ -1,0 +1,13 @@
+//! The coordinator: the search (`search`: GA, MOGA, NSGA-II, operators,
+//! islands), the evaluation backends (`backend`: iceoryx2 process pool, rayon
+//! threads), runs (`run`: configuration, checkpoints, outputs, plots,
+//! progress) and the `hoap-evo` command line (`cli`, `commands`).
+
+pub mod backend;
+pub mod cli;
+pub mod commands;
+pub mod error;
+pub mod interrupt;
+pub mod logging;
+pub mod run;
+pub mod search;

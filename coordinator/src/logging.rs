@@ -1,0 +1,19 @@
+//! Log set-up: tracing to stderr, level from `-v` unless `RUST_LOG` is set.
+
+use tracing_subscriber::EnvFilter;
+
+/// Installs the global subscriber. `verbosity` counts `-v` flags.
+pub fn init(verbosity: u8) {
+    let default = match verbosity {
+        0 => "warn,hoap_coordinator=info,hoap_evaluator=info,hoap_evo=info",
+        1 => "info",
+        2 => "debug",
+        _ => "trace",
+    };
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new(default));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_target(false)
+        .try_init();
+}

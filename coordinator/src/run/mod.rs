@@ -1,0 +1,1 @@
+//! Runs: configuration, checkpoints, the run directory, plots and progress; observers of the search core.

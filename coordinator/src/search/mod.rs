@@ -1,0 +1,1 @@
+//! The search core: problems, operators, GA, MOGA, NSGA-II and the island model. No I/O.

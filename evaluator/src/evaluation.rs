@@ -1,0 +1,106 @@
+//! The outcome of evaluating one genome against one task: status, objectives,
+//! metrics and cost. Plain data: it crosses process boundaries (see
+//! `hoap-protocol`) and lands in run files.
+
+use serde::{Deserialize, Serialize};
+
+/// Why a genome was rejected before (or instead of) simulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[repr(u32)]
+pub enum LethalReason {
+    /// A leg target pose is out of reach of the inverse kinematics.
+    IkUnreachable = 1,
+    /// A joint angle leaves its URDF limit.
+    JointLimit = 2,
+    /// The feet (or legs) interpenetrate.
+    FeetInterpenetrate = 3,
+    /// After convergence the computed ZMP leaves the support polygon.
+    ZmpOutsideSupport = 4,
+    /// Keyframe times are not strictly increasing.
+    KeyframeTimes = 5,
+    /// The genome itself is malformed (wrong length, non-finite gene, out of [0, 1]).
+    BadGenome = 6,
+    /// The ZMP correction did not converge to its tolerance.
+    ZmpNotConverged = 7,
+}
+
+/// What went wrong inside an evaluation that is nobody's fault but the evaluator's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[repr(u32)]
+pub enum ErrorKind {
+    /// A non-finite number appeared in the simulation state.
+    NonFinite = 1,
+    /// The simulation state exploded (speeds or positions past sanity bounds).
+    Exploded = 2,
+    /// The evaluator could not run the job at all (lost, crashed repeatedly, refused).
+    Failed = 3,
+}
+
+/// The verdict of one evaluation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Status {
+    /// Simulated to the end without falling.
+    Ok,
+    /// Infeasible before simulation.
+    Lethal(LethalReason),
+    /// Fell during simulation at `at_s` seconds; a fall is final.
+    Fell { at_s: f64 },
+    /// The evaluation itself failed.
+    Error(ErrorKind),
+}
+
+impl Status {
+    /// Feasible means simulated without falling: only such individuals have
+    /// meaningful objectives.
+    pub fn is_feasible(&self) -> bool {
+        matches!(self, Status::Ok)
+    }
+}
+
+/// Named measurements of one evaluation. Fields that a task does not measure
+/// are 0.0. All values are finite.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// The paper's scalar fitness (eq. 3 for kick, eq. 2 for sit); 0 for a fall or a lethal genome.
+    pub fitness: f64,
+    /// Ball travel distance from its start to where it comes to rest [m].
+    pub ball_distance_m: f64,
+    /// Maximum speed of the chest link [m/s].
+    pub chest_vmax_mps: f64,
+    /// Maximum lean of the chest link from vertical [rad].
+    pub max_tilt_rad: f64,
+    /// Smallest signed margin of the measured ZMP inside the support polygon [m].
+    pub min_zmp_margin_m: f64,
+    /// Distance from the waist link to the box surface at the end (sit) [m].
+    pub waist_box_distance_m: f64,
+    /// Largest |desired - computed| ZMP of the pipeline after convergence [m].
+    pub max_zmp_error_m: f64,
+    /// Duration of the motion [s].
+    pub duration_s: f64,
+}
+
+/// Everything an evaluation returns. `status`, `objectives` and `metrics` are a
+/// pure function of (task, genes); `sim_steps` too; `cpu_s` is a measured cost
+/// and is never part of a run's results.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    pub status: Status,
+    /// Raw objective values in the task's order (see `TaskSpec::objectives`).
+    pub objectives: Vec<f64>,
+    pub metrics: Metrics,
+    pub sim_steps: u64,
+    pub cpu_s: f64,
+}
+
+impl Evaluation {
+    /// An evaluation that ended before simulating, with every objective at its worst-but-finite value 0.
+    pub fn rejected(status: Status, objective_count: usize) -> Self {
+        Evaluation {
+            status,
+            objectives: vec![0.0; objective_count],
+            metrics: Metrics::default(),
+            sim_steps: 0,
+            cpu_s: 0.0,
+        }
+    }
+}

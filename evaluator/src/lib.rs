@@ -1,0 +1,13 @@
+//! The evaluator: turns genes into a motion, a motion into a ZMP-consistent
+//! joint trajectory (`pipeline`), simulates it in rapier3d (`sim`), and scores
+//! it against a task (`task`). The `hoap-evaluator` binary serves these
+//! evaluations to a coordinator over iceoryx2 (`worker`).
+
+pub mod evaluation;
+pub mod pipeline;
+pub mod sim;
+pub mod task;
+pub mod worker;
+
+pub use evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};
+pub use task::TaskSpec;
