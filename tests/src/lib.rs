@@ -37,7 +37,10 @@ pub fn hoap_evo() -> Command {
 
 /// The repository root (for models/motions/*.toml).
 pub fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// A fresh, empty scratch directory unique to this process and call.
