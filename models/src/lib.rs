@@ -1,2 +1,33 @@
 //! The HOAP-1 humanoid: its URDF description, forward kinematics, whole-body
-//! centre of mass and Kajita's analytic 6-DOF leg inverse kinematics.
+//! centre of mass, sole geometry and Kajita's analytic 6-DOF leg inverse
+//! kinematics.
+//!
+//! The model is loaded from a URDF (the built-in `hoap1/hoap1.urdf`, or any
+//! file with the same 20 revolute joints in the same order) into plain data
+//! ([`Robot`], [`Link`], [`Joint`]). Link `0` is the root (the waist); link
+//! `j + 1` is the child of joint `j`, so joint and link indices line up.
+
+mod error;
+mod foot;
+mod kinematics;
+mod robot;
+mod side;
+mod urdf;
+
+pub use error::ModelError;
+pub use foot::{BodyPose, SoleRect};
+pub use kinematics::LinkPoses;
+pub use robot::{BoxShape, LegGeometry, Link, Robot};
+pub use side::{JOINT_NAMES, Side, arm_joints, leg_joints};
+
+/// Number of actuated joints of HOAP-1.
+pub const JOINT_COUNT: usize = 20;
+
+/// One angle per joint, in the order of [`JOINT_NAMES`] (radians).
+pub type JointVector = [f64; JOINT_COUNT];
+
+/// The built-in HOAP-1 URDF text (`models/hoap1/hoap1.urdf`).
+pub const HOAP1_URDF: &str = include_str!("../hoap1/hoap1.urdf");
+
+/// How [`Robot::hoap1`] names its source in errors and summaries.
+pub const HOAP1_SOURCE: &str = "built-in hoap1.urdf";
