@@ -1,5 +1,6 @@
-//! Errors of the model: loading and validating a URDF ([`ModelError`]).
-//! Every variant names the file (or the built-in model) it is about.
+//! Errors of the model: loading and validating a URDF ([`ModelError`]) and
+//! solving the leg IK ([`IkError`]). Every load error names the file (or the
+//! built-in model) it is about.
 
 use thiserror::Error;
 
@@ -88,4 +89,33 @@ impl ModelError {
             | ModelError::LegGeometry { file, .. } => file,
         }
     }
+}
+
+/// Why the leg IK has no acceptable solution.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum IkError {
+    /// The hip-to-ankle distance is outside what the leg can span: longer
+    /// than thigh + shank (`reach` is then that sum), or shorter than
+    /// |thigh - shank| (`reach` is then that difference).
+    #[error(
+        "{side} leg: target out of reach: hip-ankle distance {distance:.6} m, reach {reach:.6} m"
+    )]
+    Unreachable {
+        side: crate::Side,
+        distance: f64,
+        reach: f64,
+    },
+    /// The unique solution needs a joint beyond its limits.
+    #[error(
+        "joint `{joint}` would need {value:.6} rad, outside its limits [{lower:.6}, {upper:.6}]"
+    )]
+    JointLimit {
+        joint: String,
+        value: f64,
+        lower: f64,
+        upper: f64,
+    },
+    /// The waist or sole pose contains NaN or an infinity.
+    #[error("{side} leg: the target pose is not finite")]
+    NonFinite { side: crate::Side },
 }

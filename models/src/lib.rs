@@ -9,13 +9,15 @@
 
 mod error;
 mod foot;
+mod ik;
 mod kinematics;
 mod robot;
 mod side;
 mod urdf;
 
-pub use error::ModelError;
+pub use error::{IkError, ModelError};
 pub use foot::{BodyPose, SoleRect};
+pub use ik::{LIMIT_TOLERANCE, REACH_TOLERANCE, leg_angles, set_leg};
 pub use kinematics::LinkPoses;
 pub use robot::{BoxShape, LegGeometry, Link, Robot};
 pub use side::{JOINT_NAMES, Side, arm_joints, leg_joints};
