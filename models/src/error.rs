@@ -7,12 +7,8 @@ use thiserror::Error;
 /// Why a URDF could not be turned into a [`crate::Robot`].
 #[derive(Debug, Error)]
 pub enum ModelError {
-    #[error("{file}: cannot read the URDF: {source}")]
-    Read {
-        file: String,
-        #[source]
-        source: std::io::Error,
-    },
+    #[error("{file}: cannot read the URDF: {error}")]
+    Read { file: String, error: std::io::Error },
     #[error("{file}{}: not a valid URDF: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
     Parse {
         file: String,

@@ -97,9 +97,9 @@ impl Robot {
     /// Loads and validates a URDF file.
     pub fn from_urdf_file(path: &Path) -> Result<Robot, ModelError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Read {
+        let text = std::fs::read_to_string(path).map_err(|error| ModelError::Read {
             file: file.clone(),
-            source,
+            error,
         })?;
         Robot::from_urdf_str(&text, &file)
     }

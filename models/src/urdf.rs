@@ -15,7 +15,8 @@ use crate::{JOINT_COUNT, JOINT_NAMES, ModelError, Side, SoleRect};
 const SHAPE_TOL: f64 = 1e-9;
 
 pub(crate) fn load(text: &str, file: &str) -> Result<Robot, ModelError> {
-    let urdf = urdf_rs::read_from_string(text).map_err(|e| parse_error(file, &e.to_string()))?;
+    let urdf =
+        urdf_rs::read_from_string(text).map_err(|e| parse_error(file, text, &e.to_string()))?;
     check_joint_names(file, &urdf.joints)?;
 
     let link_by_name = index_links(file, &urdf.links)?;
@@ -48,11 +49,67 @@ pub(crate) fn load(text: &str, file: &str) -> Result<Robot, ModelError> {
     Ok(robot)
 }
 
-fn parse_error(file: &str, message: &str) -> ModelError {
+fn parse_error(file: &str, text: &str, message: &str) -> ModelError {
+    // urdf-rs's XML errors rarely say where; a second pass with quick-xml
+    // finds the line of a well-formedness error.
+    let (line, message) = match xml_problem(text) {
+        Some((line, problem)) => (Some(line), problem),
+        None => (line_of(message), message.trim().to_string()),
+    };
     ModelError::Parse {
         file: file.to_string(),
-        line: line_of(message),
-        message: message.trim().to_string(),
+        line,
+        message,
+    }
+}
+
+/// The first well-formedness problem of an XML text: its line and a message.
+fn xml_problem(text: &str) -> Option<(usize, String)> {
+    use quick_xml::events::Event;
+    let line_at = |pos: u64| {
+        let pos = (pos as usize).min(text.len());
+        1 + text.as_bytes()[..pos]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+    };
+    let mut reader = quick_xml::Reader::from_str(text);
+    let mut open: Vec<(String, u64)> = Vec::new();
+    let mut elements = 0usize;
+    loop {
+        let before = reader.buffer_position();
+        match reader.read_event() {
+            Err(e) => {
+                return Some((
+                    line_at(reader.error_position()),
+                    format!("malformed XML: {e}"),
+                ));
+            }
+            Ok(Event::Start(tag)) => {
+                elements += 1;
+                open.push((
+                    String::from_utf8_lossy(tag.name().as_ref()).into_owned(),
+                    before,
+                ));
+            }
+            Ok(Event::Empty(_)) => elements += 1,
+            Ok(Event::End(_)) => {
+                open.pop();
+            }
+            Ok(Event::Text(t)) if open.is_empty() && !t.iter().all(u8::is_ascii_whitespace) => {
+                return Some((line_at(before), "text outside the root element".into()));
+            }
+            Ok(Event::Eof) => {
+                return match open.last() {
+                    Some((name, at)) => {
+                        Some((line_at(*at), format!("element <{name}> is never closed")))
+                    }
+                    None if elements == 0 => Some((1, "no XML element found".into())),
+                    None => None,
+                };
+            }
+            Ok(_) => {}
+        }
     }
 }
 

@@ -391,3 +391,18 @@ fn a_leg_unfit_for_the_analytic_ik_is_refused() {
         e => panic!("{e:?}"),
     }
 }
+
+#[test]
+fn malformed_xml_reports_the_line() {
+    match expect_err("<robot name=\"x\">\n  <link name=\"waist\">\n</robot") {
+        ModelError::Parse { line, message, .. } => {
+            assert!(line.is_some(), "{message}");
+            assert!(line.unwrap() <= 3, "{line:?} {message}");
+        }
+        e => panic!("{e:?}"),
+    }
+    match expect_err("<robot name=\"x\">\n<link name=\"a\">\n</robot>\n") {
+        ModelError::Parse { line, .. } => assert!(line.is_some()),
+        e => panic!("{e:?}"),
+    }
+}
