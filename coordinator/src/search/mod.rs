@@ -1,1 +1,16 @@
 //! The search core: problems, operators, GA, MOGA, NSGA-II and the island model. No I/O.
+
+pub mod archive;
+pub mod dominance;
+pub mod engine;
+pub mod ga;
+pub mod hypervolume;
+pub mod island;
+pub mod moga;
+pub mod nsga2;
+pub mod operators;
+pub mod problem;
+pub mod selection;
+
+pub use engine::{AlgorithmKind, GenerationReport, Search, SearchConfig, SearchError, SearchState};
+pub use problem::{Individual, Problem};

@@ -1,0 +1,75 @@
+//! The in-process backend: a dedicated rayon thread pool evaluates each batch
+//! with `TaskSpec::evaluate`, results in input order. No evaluator processes;
+//! the same results as the process pool because evaluation is pure.
+
+use hoap_evaluator::{Evaluation, TaskSpec};
+use rayon::prelude::*;
+
+use super::{Backend, BackendError, BackendStats};
+
+pub struct ThreadsBackend {
+    task: TaskSpec,
+    pool: rayon::ThreadPool,
+    stats: BackendStats,
+}
+
+impl ThreadsBackend {
+    /// A backend of `threads` worker threads (0: one per available core).
+    pub fn new(task: TaskSpec, threads: usize) -> Result<Self, BackendError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("hoap-eval-{i}"))
+            .build()
+            .map_err(|e| {
+                BackendError::Failed(format!("could not start the evaluation threads: {e}"))
+            })?;
+        Ok(ThreadsBackend {
+            task,
+            pool,
+            stats: BackendStats::default(),
+        })
+    }
+
+    /// Number of worker threads.
+    pub fn threads(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+}
+
+impl Backend for ThreadsBackend {
+    fn evaluate_batch(&mut self, genomes: &[Vec<f64>]) -> Result<Vec<Evaluation>, BackendError> {
+        let task = &self.task;
+        let results: Vec<Evaluation> = self
+            .pool
+            .install(|| genomes.par_iter().map(|g| task.evaluate(g)).collect());
+        self.stats.evaluations += results.len() as u64;
+        Ok(results)
+    }
+
+    fn stats(&self) -> BackendStats {
+        self.stats
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+
+    #[test]
+    fn results_come_in_input_order() {
+        let task = TaskSpec::Zdt(ZdtTask {
+            problem: Zdt::Zdt1,
+            genes: 4,
+        });
+        let mut b = ThreadsBackend::new(task.clone(), 2).unwrap();
+        let genomes: Vec<Vec<f64>> = (0..100)
+            .map(|i| vec![i as f64 / 100.0, 0.1, 0.2, 0.3])
+            .collect();
+        let out = b.evaluate_batch(&genomes).unwrap();
+        for (g, e) in genomes.iter().zip(&out) {
+            assert_eq!(e, &task.evaluate(g));
+        }
+        assert_eq!(b.stats().evaluations, 100);
+    }
+}

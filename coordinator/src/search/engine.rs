@@ -1,0 +1,568 @@
+//! The generation loop of a search: K islands of one algorithm (GA, MOGA or
+//! NSGA-II), all their offspring evaluated as one batch by a [`Backend`],
+//! survival per island, migration, the archive. Deterministic: the result
+//! depends only on the config, the problem and the seed (one ChaCha8 stream,
+//! drawn in a fixed order). Does no I/O; observers report on
+//! [`GenerationReport`]s and checkpoint [`SearchState`]s.
+//!
+//! Generation 0 is the initial population; each later generation breeds,
+//! evaluates and survives once, so a run of `generations` G evaluates
+//! K x N x (G + 1) genomes (GA: fewer, elites are not re-evaluated).
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::archive::Archive;
+use super::dominance::crowded_order;
+use super::ga::{self, GaConfig};
+use super::hypervolume::hypervolume_of_costs;
+use super::island::{self, MigrationConfig, in_degree};
+use super::moga::{self, MogaConfig};
+use super::nsga2;
+use super::operators::{CrossoverConfig, MutationConfig, standard_normal};
+use super::problem::{Individual, Problem, ViolationClass};
+use crate::backend::{Backend, BackendError};
+
+/// Which algorithm every island runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AlgorithmKind {
+    Ga,
+    Moga,
+    Nsga2,
+}
+
+impl AlgorithmKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            AlgorithmKind::Ga => "ga",
+            AlgorithmKind::Moga => "moga",
+            AlgorithmKind::Nsga2 => "nsga2",
+        }
+    }
+}
+
+/// `[init]` in the run config: the initial population.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct InitConfig {
+    /// When the task has a seed genome (its base motion), each island's first
+    /// individual is the seed and the others are the seed plus N(0, sigma^2)
+    /// per gene (clamped). Without a seed genome genes are uniform in [0, 1].
+    pub seeded_sigma: f64,
+}
+
+impl Default for InitConfig {
+    fn default() -> Self {
+        InitConfig { seeded_sigma: 0.05 }
+    }
+}
+
+/// Everything the search core needs to know.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SearchConfig {
+    pub algorithm: AlgorithmKind,
+    pub islands: usize,
+    /// Individuals per island.
+    pub population: usize,
+    pub generations: usize,
+    pub seed: u64,
+    pub crossover: CrossoverConfig,
+    pub mutation: MutationConfig,
+    pub migration: MigrationConfig,
+    pub ga: GaConfig,
+    pub moga: MogaConfig,
+    pub init: InitConfig,
+    /// Most members the front archive keeps.
+    pub archive_capacity: usize,
+}
+
+/// Why a search cannot be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum SearchError {
+    #[error("{field}: {message}")]
+    Config {
+        field: &'static str,
+        message: String,
+    },
+}
+
+fn config_error(field: &'static str, message: impl Into<String>) -> SearchError {
+    SearchError::Config {
+        field,
+        message: message.into(),
+    }
+}
+
+impl SearchConfig {
+    /// Checks the values against each other and the problem; errors name the field.
+    pub fn validate(&self, problem: &Problem) -> Result<(), SearchError> {
+        if self.islands < 1 {
+            return Err(config_error("islands", "must be at least 1"));
+        }
+        if self.population < 2 {
+            return Err(config_error(
+                "population",
+                format!("must be at least 2 (got {})", self.population),
+            ));
+        }
+        if self.algorithm == AlgorithmKind::Ga && !problem.has_scalar_fitness {
+            return Err(config_error(
+                "algorithm",
+                format!(
+                    "ga needs a scalar fitness and task {} has none; use moga or nsga2",
+                    problem.task
+                ),
+            ));
+        }
+        if self.algorithm != AlgorithmKind::Ga && problem.objective_count() < 2 {
+            return Err(config_error(
+                "algorithm",
+                format!("{} needs at least two objectives", self.algorithm.name()),
+            ));
+        }
+        if self.algorithm == AlgorithmKind::Ga && self.ga.elites >= self.population {
+            return Err(config_error(
+                "ga.elites",
+                "must be smaller than the population",
+            ));
+        }
+        if self.ga.tournament < 1 {
+            return Err(config_error("ga.tournament", "must be at least 1"));
+        }
+        let p = self.crossover.probability;
+        if !(0.0..=1.0).contains(&p) {
+            return Err(config_error(
+                "crossover.probability",
+                format!("must lie in [0, 1] (got {p})"),
+            ));
+        }
+        if !(self.crossover.blx_alpha >= 0.0 && self.crossover.blx_alpha.is_finite()) {
+            return Err(config_error(
+                "crossover.blx_alpha",
+                "must be finite and non-negative",
+            ));
+        }
+        if !(self.crossover.sbx_eta >= 0.0 && self.crossover.sbx_eta.is_finite()) {
+            return Err(config_error(
+                "crossover.sbx_eta",
+                "must be finite and non-negative",
+            ));
+        }
+        if let Some(p) = self.mutation.probability
+            && !(0.0..=1.0).contains(&p)
+        {
+            return Err(config_error(
+                "mutation.probability",
+                format!("must lie in [0, 1] (got {p})"),
+            ));
+        }
+        if !(self.mutation.polynomial_eta >= 0.0 && self.mutation.polynomial_eta.is_finite()) {
+            return Err(config_error(
+                "mutation.polynomial_eta",
+                "must be finite and non-negative",
+            ));
+        }
+        if !(self.mutation.gaussian_sigma > 0.0 && self.mutation.gaussian_sigma.is_finite()) {
+            return Err(config_error("mutation.gaussian_sigma", "must be positive"));
+        }
+        if let Some(s) = self.moga.sigma_share
+            && !(s > 0.0 && s.is_finite())
+        {
+            return Err(config_error("moga.sigma_share", "must be positive"));
+        }
+        if !(self.init.seeded_sigma >= 0.0 && self.init.seeded_sigma.is_finite()) {
+            return Err(config_error(
+                "init.seeded_sigma",
+                "must be finite and non-negative",
+            ));
+        }
+        if self.archive_capacity < 2 {
+            return Err(config_error("archive_capacity", "must be at least 2"));
+        }
+        let incoming = self.migration.migrants * in_degree(self.migration.topology, self.islands);
+        if self.islands > 1 && self.migration.interval > 0 && incoming >= self.population {
+            return Err(config_error(
+                "migration.migrants",
+                format!(
+                    "{} immigrants per island per migration would replace the whole population of {}",
+                    incoming, self.population
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The state of a ChaCha8 stream, enough to continue it exactly.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RngState {
+    pub seed: [u8; 32],
+    pub stream: u64,
+    pub word_pos: u128,
+}
+
+impl RngState {
+    pub fn of(rng: &ChaCha8Rng) -> Self {
+        RngState {
+            seed: rng.get_seed(),
+            stream: rng.get_stream(),
+            word_pos: rng.get_word_pos(),
+        }
+    }
+
+    pub fn restore(&self) -> ChaCha8Rng {
+        let mut rng = ChaCha8Rng::from_seed(self.seed);
+        rng.set_stream(self.stream);
+        rng.set_word_pos(self.word_pos);
+        rng
+    }
+}
+
+/// Everything that evolves during a search: what a checkpoint holds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SearchState {
+    /// Generations completed (0: the initial population is evaluated). None: not started.
+    pub generation: Option<usize>,
+    /// Genomes evaluated so far.
+    pub evaluations: u64,
+    pub islands: Vec<Vec<Individual>>,
+    pub archive: Archive,
+    pub rng: RngState,
+}
+
+/// One island after a generation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IslandSummary {
+    pub island: usize,
+    /// Genomes of this island evaluated in this generation.
+    pub evaluations: usize,
+    /// Over the island's population after survival and migration:
+    pub best_fitness: Option<f64>,
+    pub best_ball_distance_m: Option<f64>,
+    pub least_chest_vmax_mps: Option<f64>,
+    pub hypervolume: Option<f64>,
+    pub feasible: usize,
+    /// Over this generation's evaluations:
+    pub lethal: usize,
+    pub fallen: usize,
+    pub errors: usize,
+}
+
+/// What one generation did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GenerationReport {
+    pub generation: usize,
+    /// Total genomes evaluated so far.
+    pub evaluations: u64,
+    /// Genomes evaluated in this generation (one batch).
+    pub batch: usize,
+    pub islands: Vec<IslandSummary>,
+    /// This generation's evaluated individuals, with their island.
+    pub evaluated: Vec<(usize, Individual)>,
+    pub archive_size: usize,
+    pub archive_hypervolume: Option<f64>,
+    pub migrated: bool,
+}
+
+/// A search in progress.
+pub struct Search {
+    pub config: SearchConfig,
+    pub problem: Problem,
+    seed_genome: Option<Vec<f64>>,
+    state: SearchState,
+    rng: ChaCha8Rng,
+}
+
+impl Search {
+    /// A fresh search. `seed_genome` (the task's base motion) seeds the initial population.
+    pub fn new(
+        config: SearchConfig,
+        problem: Problem,
+        seed_genome: Option<Vec<f64>>,
+    ) -> Result<Self, SearchError> {
+        config.validate(&problem)?;
+        if let Some(g) = &seed_genome
+            && g.len() != problem.gene_count
+        {
+            return Err(config_error(
+                "task",
+                format!(
+                    "seed genome has {} genes, task {}",
+                    g.len(),
+                    problem.gene_count
+                ),
+            ));
+        }
+        let rng = ChaCha8Rng::seed_from_u64(config.seed);
+        let state = SearchState {
+            generation: None,
+            evaluations: 0,
+            islands: Vec::new(),
+            archive: Archive::new(config.archive_capacity),
+            rng: RngState::of(&rng),
+        };
+        Ok(Search {
+            config,
+            problem,
+            seed_genome,
+            state,
+            rng,
+        })
+    }
+
+    /// A search continued from a saved state.
+    pub fn resume(
+        config: SearchConfig,
+        problem: Problem,
+        state: SearchState,
+    ) -> Result<Self, SearchError> {
+        config.validate(&problem)?;
+        let rng = state.rng.restore();
+        Ok(Search {
+            config,
+            problem,
+            seed_genome: None,
+            state,
+            rng,
+        })
+    }
+
+    /// The state to checkpoint (consistent between generations).
+    pub fn state(&self) -> SearchState {
+        let mut s = self.state.clone();
+        s.rng = RngState::of(&self.rng);
+        s
+    }
+
+    pub fn generation(&self) -> Option<usize> {
+        self.state.generation
+    }
+
+    pub fn is_finished(&self) -> bool {
+        self.state
+            .generation
+            .is_some_and(|g| g >= self.config.generations)
+    }
+
+    pub fn islands(&self) -> &[Vec<Individual>] {
+        &self.state.islands
+    }
+
+    pub fn archive(&self) -> &Archive {
+        &self.state.archive
+    }
+
+    /// Runs the next generation (the initial population first). On a backend
+    /// error nothing changes: the state stays that of the last generation.
+    pub fn step(&mut self, backend: &mut dyn Backend) -> Result<GenerationReport, BackendError> {
+        let mut rng = self.rng.clone();
+        let (genomes, owners) = match self.state.generation {
+            None => self.initial_genomes(&mut rng),
+            Some(_) => self.offspring_genomes(&mut rng),
+        };
+        let evaluations = backend.evaluate_batch(&genomes)?;
+        if evaluations.len() != genomes.len() {
+            return Err(BackendError::Failed(format!(
+                "backend answered {} of {} genomes",
+                evaluations.len(),
+                genomes.len()
+            )));
+        }
+        let k = self.config.islands;
+        let mut offspring: Vec<Vec<Individual>> = vec![Vec::new(); k];
+        let mut evaluated = Vec::with_capacity(genomes.len());
+        for ((genes, evaluation), &island) in genomes.into_iter().zip(evaluations).zip(&owners) {
+            let ind = self.problem.individual(genes, evaluation);
+            evaluated.push((island, ind.clone()));
+            offspring[island].push(ind);
+        }
+        let generation = match self.state.generation {
+            None => {
+                self.state.islands = offspring;
+                0
+            }
+            Some(g) => {
+                let parents = std::mem::take(&mut self.state.islands);
+                self.state.islands = parents
+                    .into_iter()
+                    .zip(offspring)
+                    .map(|(p, o)| self.survive(p, o))
+                    .collect();
+                g + 1
+            }
+        };
+        let m = &self.config.migration;
+        let migrated = generation > 0 && k > 1 && m.interval > 0 && generation % m.interval == 0;
+        if migrated {
+            let algorithm = self.config.algorithm;
+            island::migrate(
+                m,
+                &mut self.state.islands,
+                |pop| quality_order(algorithm, pop),
+                &mut rng,
+            );
+        }
+        self.state
+            .archive
+            .insert_all(evaluated.iter().map(|(_, i)| i));
+        self.state.evaluations += evaluated.len() as u64;
+        self.state.generation = Some(generation);
+        self.rng = rng;
+        Ok(self.report(generation, evaluated, migrated))
+    }
+
+    fn initial_genomes(&self, rng: &mut ChaCha8Rng) -> (Vec<Vec<f64>>, Vec<usize>) {
+        let (k, n, g) = (
+            self.config.islands,
+            self.config.population,
+            self.problem.gene_count,
+        );
+        let mut genomes = Vec::with_capacity(k * n);
+        let mut owners = Vec::with_capacity(k * n);
+        for island in 0..k {
+            for j in 0..n {
+                let genes = match &self.seed_genome {
+                    Some(seed) if j == 0 => seed.clone(),
+                    Some(seed) => seed
+                        .iter()
+                        .map(|&x| {
+                            (x + self.config.init.seeded_sigma * standard_normal(rng))
+                                .clamp(0.0, 1.0)
+                        })
+                        .collect(),
+                    None => (0..g).map(|_| rng.random::<f64>()).collect(),
+                };
+                genomes.push(genes);
+                owners.push(island);
+            }
+        }
+        (genomes, owners)
+    }
+
+    fn offspring_genomes(&self, rng: &mut ChaCha8Rng) -> (Vec<Vec<f64>>, Vec<usize>) {
+        let c = &self.config;
+        let mut genomes = Vec::new();
+        let mut owners = Vec::new();
+        for (island, pop) in self.state.islands.iter().enumerate() {
+            let children = match c.algorithm {
+                AlgorithmKind::Ga => ga::breed(&c.ga, &c.crossover, &c.mutation, pop, rng),
+                AlgorithmKind::Moga => moga::breed(&c.moga, &c.crossover, &c.mutation, pop, rng),
+                AlgorithmKind::Nsga2 => nsga2::breed(&c.crossover, &c.mutation, pop, rng),
+            };
+            owners.extend(std::iter::repeat_n(island, children.len()));
+            genomes.extend(children);
+        }
+        (genomes, owners)
+    }
+
+    fn survive(&self, parents: Vec<Individual>, offspring: Vec<Individual>) -> Vec<Individual> {
+        match self.config.algorithm {
+            AlgorithmKind::Ga => ga::survive(&self.config.ga, parents, offspring),
+            AlgorithmKind::Moga => moga::survive(parents, offspring),
+            AlgorithmKind::Nsga2 => nsga2::survive(parents, offspring),
+        }
+    }
+
+    fn report(
+        &self,
+        generation: usize,
+        evaluated: Vec<(usize, Individual)>,
+        migrated: bool,
+    ) -> GenerationReport {
+        let islands = self
+            .state
+            .islands
+            .iter()
+            .enumerate()
+            .map(|(i, pop)| {
+                summarise(
+                    &self.problem,
+                    i,
+                    pop,
+                    evaluated.iter().filter(|(o, _)| *o == i).map(|(_, x)| x),
+                )
+            })
+            .collect();
+        let archive = &self.state.archive;
+        GenerationReport {
+            generation,
+            evaluations: self.state.evaluations,
+            batch: evaluated.len(),
+            islands,
+            evaluated,
+            archive_size: archive.members.len(),
+            archive_hypervolume: self
+                .problem
+                .has_hypervolume
+                .then(|| front_hypervolume(&archive.members)),
+            migrated,
+        }
+    }
+}
+
+/// An island's individuals from best to worst, as the algorithm sees them.
+pub fn quality_order(algorithm: AlgorithmKind, pop: &[Individual]) -> Vec<usize> {
+    match algorithm {
+        AlgorithmKind::Ga => ga::order(pop),
+        AlgorithmKind::Moga | AlgorithmKind::Nsga2 => crowded_order(pop),
+    }
+}
+
+/// Hypervolume (cost frame, reference at the origin) of the feasible members of `pop`.
+pub fn front_hypervolume(pop: &[Individual]) -> f64 {
+    hypervolume_of_costs(
+        pop.iter()
+            .filter(|i| i.is_feasible())
+            .map(|i| i.costs.as_slice()),
+    )
+}
+
+fn summarise<'a>(
+    problem: &Problem,
+    island: usize,
+    pop: &[Individual],
+    new: impl Iterator<Item = &'a Individual>,
+) -> IslandSummary {
+    let feasible: Vec<&Individual> = pop.iter().filter(|i| i.is_feasible()).collect();
+    let max = |f: fn(&Individual) -> f64| feasible.iter().map(|i| f(i)).reduce(f64::max);
+    let min = |f: fn(&Individual) -> f64| feasible.iter().map(|i| f(i)).reduce(f64::min);
+    let (mut evaluations, mut lethal, mut fallen, mut errors) = (0, 0, 0, 0);
+    for i in new {
+        evaluations += 1;
+        match i.violation.class {
+            ViolationClass::None => {}
+            ViolationClass::Fell => fallen += 1,
+            ViolationClass::Lethal => lethal += 1,
+            ViolationClass::Error => errors += 1,
+        }
+    }
+    let motion = problem.has_motion_metrics;
+    IslandSummary {
+        island,
+        evaluations,
+        best_fitness: if problem.has_scalar_fitness {
+            pop.iter()
+                .map(|i| i.evaluation.metrics.fitness)
+                .reduce(f64::max)
+        } else {
+            None
+        },
+        best_ball_distance_m: if motion {
+            max(|i| i.evaluation.metrics.ball_distance_m)
+        } else {
+            None
+        },
+        least_chest_vmax_mps: if motion {
+            min(|i| i.evaluation.metrics.chest_vmax_mps)
+        } else {
+            None
+        },
+        hypervolume: problem.has_hypervolume.then(|| front_hypervolume(pop)),
+        feasible: feasible.len(),
+        lethal,
+        fallen,
+        errors,
+    }
+}

@@ -1,0 +1,99 @@
+//! The paper's real-valued GA on the scalar fitness (eq. 3 for the kick, eq. 2
+//! for sitting; a fall scores 0): tournament selection, the configured
+//! crossover and mutation, and elitism (the best parents survive unchanged).
+//! Infeasible individuals rank behind feasible ones by constraint violation
+//! before fitness is compared.
+
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::operators::{CrossoverConfig, MutationConfig, crossover, mutate};
+use super::problem::Individual;
+use super::selection::tournament;
+
+/// `[ga]` in the run config.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaConfig {
+    /// Best parents copied unchanged into the next generation.
+    pub elites: usize,
+    /// Tournament size of parent selection.
+    pub tournament: usize,
+}
+
+impl Default for GaConfig {
+    fn default() -> Self {
+        GaConfig {
+            elites: 1,
+            tournament: 2,
+        }
+    }
+}
+
+/// Whether `a` is better than `b` for the GA: smaller violation first, then higher fitness.
+pub fn better(a: &Individual, b: &Individual) -> bool {
+    match a.violation.compare(&b.violation) {
+        std::cmp::Ordering::Less => true,
+        std::cmp::Ordering::Greater => false,
+        std::cmp::Ordering::Equal => a.evaluation.metrics.fitness > b.evaluation.metrics.fitness,
+    }
+}
+
+/// Indices from best to worst (ties by index).
+pub fn order(pop: &[Individual]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..pop.len()).collect();
+    idx.sort_by(|&a, &b| {
+        pop[a]
+            .violation
+            .compare(&pop[b].violation)
+            .then(
+                pop[b]
+                    .evaluation
+                    .metrics
+                    .fitness
+                    .total_cmp(&pop[a].evaluation.metrics.fitness),
+            )
+            .then(a.cmp(&b))
+    });
+    idx
+}
+
+/// Offspring genomes for the next generation: `population - elites` of them.
+pub fn breed(
+    config: &GaConfig,
+    cx: &CrossoverConfig,
+    mutation: &MutationConfig,
+    pop: &[Individual],
+    rng: &mut ChaCha8Rng,
+) -> Vec<Vec<f64>> {
+    let wanted = pop.len().saturating_sub(config.elites.min(pop.len()));
+    let mut children = Vec::with_capacity(wanted + 1);
+    while children.len() < wanted {
+        let a = tournament(pop.len(), config.tournament, rng, |i, j| {
+            better(&pop[i], &pop[j])
+        });
+        let b = tournament(pop.len(), config.tournament, rng, |i, j| {
+            better(&pop[i], &pop[j])
+        });
+        let (mut c1, mut c2) = crossover(cx, &pop[a].genes, &pop[b].genes, rng);
+        mutate(mutation, &mut c1, rng);
+        mutate(mutation, &mut c2, rng);
+        children.push(c1);
+        children.push(c2);
+    }
+    children.truncate(wanted);
+    children
+}
+
+/// The next generation: the elites of `parents` followed by `offspring`.
+pub fn survive(
+    config: &GaConfig,
+    parents: Vec<Individual>,
+    offspring: Vec<Individual>,
+) -> Vec<Individual> {
+    let elites = config.elites.min(parents.len());
+    let ord = order(&parents);
+    let mut next: Vec<Individual> = ord[..elites].iter().map(|&i| parents[i].clone()).collect();
+    next.extend(offspring);
+    next
+}

@@ -1,0 +1,61 @@
+//! Deb's NSGA-II (2002): binary tournament on (front, crowding distance),
+//! the configured crossover and mutation, and elitist (mu + lambda) survival
+//! by fast non-dominated sorting and crowding distance, all under constraint
+//! domination (see `dominance.rs`).
+
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+
+use super::dominance::{crowded_order, rank_and_crowding};
+use super::operators::{CrossoverConfig, MutationConfig, crossover, mutate};
+use super::problem::Individual;
+
+/// Offspring genomes: as many as the population.
+pub fn breed(
+    cx: &CrossoverConfig,
+    mutation: &MutationConfig,
+    pop: &[Individual],
+    rng: &mut ChaCha8Rng,
+) -> Vec<Vec<f64>> {
+    let n = pop.len();
+    let (rank, crowd) = rank_and_crowding(pop);
+    let pick = |rng: &mut ChaCha8Rng| {
+        let a = rng.random_range(0..n);
+        let b = rng.random_range(0..n);
+        if rank[a] != rank[b] {
+            if rank[a] < rank[b] { a } else { b }
+        } else if crowd[a] != crowd[b] {
+            if crowd[a] > crowd[b] { a } else { b }
+        } else if rng.random::<bool>() {
+            a
+        } else {
+            b
+        }
+    };
+    let mut children = Vec::with_capacity(n + 1);
+    while children.len() < n {
+        let a = pick(rng);
+        let b = pick(rng);
+        let (mut c1, mut c2) = crossover(cx, &pop[a].genes, &pop[b].genes, rng);
+        mutate(mutation, &mut c1, rng);
+        mutate(mutation, &mut c2, rng);
+        children.push(c1);
+        children.push(c2);
+    }
+    children.truncate(n);
+    children
+}
+
+/// (mu + lambda) survival: the best `parents.len()` of parents and offspring together.
+pub fn survive(parents: Vec<Individual>, offspring: Vec<Individual>) -> Vec<Individual> {
+    let mu = parents.len();
+    let mut all = parents;
+    all.extend(offspring);
+    let order = crowded_order(&all);
+    let mut slots: Vec<Option<Individual>> = all.into_iter().map(Some).collect();
+    order
+        .into_iter()
+        .take(mu)
+        .map(|i| slots[i].take().expect("each index once"))
+        .collect()
+}

@@ -1,0 +1,261 @@
+//! The problem as the search sees it: a genome length (every gene in [0, 1]),
+//! objectives with senses and reference values, feasibility and the scalar
+//! fitness, built from a [`TaskSpec`]. Evaluated genomes become
+//! [`Individual`]s carrying their objectives in the *cost frame*.
+//!
+//! The cost frame: every objective is turned into a cost to minimise,
+//! `cost = raw - reference` for a minimised objective and
+//! `cost = reference - raw` for a maximised one. Pareto dominance is unchanged
+//! by this shift, the normalised objective space of MOGA's sharing too, and the
+//! hypervolume reference point is the origin. For the kick the reference of the
+//! chest speed is `V_limit`, so its cost is `-(V_limit - V_max)`: the paper's
+//! "maximise V_limit - V_max".
+//!
+//! Infeasible individuals (lethal, fallen, failed) get a [`Violation`]; see
+//! `dominance.rs` for how it orders them.
+
+use hoap_evaluator::task::{Sense, TaskSpec};
+use hoap_evaluator::{Evaluation, Status};
+use serde::{Deserialize, Serialize};
+
+/// The default chest-speed limit of the kick [m/s], used until the kick task
+/// provides its own (`KickTask::v_limit()`); overridable in the run config.
+pub const DEFAULT_KICK_V_LIMIT_MPS: f64 = 1.0;
+
+/// One objective of a problem.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObjectiveInfo {
+    pub name: String,
+    pub sense: Sense,
+    /// Raw value of the hypervolume reference point (worst value still counted).
+    pub reference: f64,
+}
+
+/// Why a [`Problem`] cannot be built from a task.
+#[derive(Debug, thiserror::Error)]
+pub enum ProblemError {
+    #[error("task {task}: {message}")]
+    Unsupported { task: String, message: String },
+}
+
+/// A search problem: bounds, objectives and how to read an evaluation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Problem {
+    pub task: String,
+    pub gene_count: usize,
+    pub objectives: Vec<ObjectiveInfo>,
+    /// Whether `Evaluation::metrics.fitness` is the task's scalar fitness
+    /// (kick eq. 3, sit eq. 2). ZDT problems have none.
+    pub has_scalar_fitness: bool,
+    /// Whether the kick/sit metrics (ball distance, chest speed) mean anything.
+    pub has_motion_metrics: bool,
+    /// Whether the reference values define a meaningful hypervolume.
+    pub has_hypervolume: bool,
+}
+
+impl Problem {
+    /// The problem of a task. `kick_v_limit` is the chest-speed limit of the
+    /// kick's second objective (ignored by other tasks).
+    pub fn from_task(task: &TaskSpec, kick_v_limit: f64) -> Result<Self, ProblemError> {
+        let declared = task.objectives();
+        let unsupported = |message: &str| ProblemError::Unsupported {
+            task: task.name().to_string(),
+            message: message.to_string(),
+        };
+        let (references, has_scalar, has_motion, has_hv): (Vec<f64>, bool, bool, bool) = match task
+        {
+            TaskSpec::Zdt(_) => (vec![1.0, 1.0], false, false, true),
+            TaskSpec::Kick(_) => {
+                // The kick's objectives are (ball distance r: maximise,
+                // chest peak speed V_max: minimise).
+                let senses: Vec<Sense> = declared.iter().map(|o| o.sense).collect();
+                if senses != [Sense::Maximise, Sense::Minimise] {
+                    return Err(unsupported(
+                        "expected the objectives (ball distance: maximise, chest speed: minimise)",
+                    ));
+                }
+                if !(kick_v_limit.is_finite() && kick_v_limit > 0.0) {
+                    return Err(unsupported("the chest-speed limit must be positive"));
+                }
+                (vec![0.0, kick_v_limit], true, true, true)
+            }
+            TaskSpec::Sit(_) => (vec![0.0; declared.len()], true, true, false),
+            TaskSpec::Null(_) => (vec![0.0; declared.len()], false, false, false),
+        };
+        if declared.is_empty() {
+            return Err(unsupported("it declares no objectives"));
+        }
+        let objectives = declared
+            .iter()
+            .zip(references)
+            .map(|(o, reference)| ObjectiveInfo {
+                name: o.name.to_string(),
+                sense: o.sense,
+                reference,
+            })
+            .collect();
+        Ok(Problem {
+            task: task.name().to_string(),
+            gene_count: task.gene_count(),
+            objectives,
+            has_scalar_fitness: has_scalar,
+            has_motion_metrics: has_motion,
+            has_hypervolume: has_hv,
+        })
+    }
+
+    /// Number of objectives.
+    pub fn objective_count(&self) -> usize {
+        self.objectives.len()
+    }
+
+    /// Raw objectives to costs (see the module doc).
+    pub fn costs(&self, raw: &[f64]) -> Vec<f64> {
+        self.objectives
+            .iter()
+            .enumerate()
+            .map(|(i, o)| {
+                let v = raw.get(i).copied().unwrap_or(f64::NAN);
+                match o.sense {
+                    Sense::Minimise => v - o.reference,
+                    Sense::Maximise => o.reference - v,
+                }
+            })
+            .collect()
+    }
+
+    /// Turns an evaluation into an individual.
+    pub fn individual(&self, genes: Vec<f64>, evaluation: Evaluation) -> Individual {
+        let violation = Violation::of(&evaluation.status);
+        let mut costs = self.costs(&evaluation.objectives);
+        // Costs of infeasible individuals carry no information; non-finite
+        // ones would break the ordering. Both are zeroed, never compared
+        // across the feasibility boundary (constraint domination).
+        if violation.is_violated() || costs.iter().any(|c| !c.is_finite()) {
+            costs.iter_mut().for_each(|c| *c = 0.0);
+        }
+        let violation =
+            if !violation.is_violated() && evaluation.objectives.iter().any(|v| !v.is_finite()) {
+                Violation {
+                    class: ViolationClass::Error,
+                    amount: 0.0,
+                }
+            } else {
+                violation
+            };
+        Individual {
+            genes,
+            evaluation,
+            costs,
+            violation,
+        }
+    }
+
+    /// The scalar fitness of an individual for `ga` (higher is better), if the task has one.
+    pub fn scalar_fitness(&self, ind: &Individual) -> Option<f64> {
+        self.has_scalar_fitness
+            .then_some(ind.evaluation.metrics.fitness)
+    }
+}
+
+/// How bad an infeasible individual is, as a class and an amount within it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum ViolationClass {
+    /// Feasible: no violation.
+    None,
+    /// Fell during the simulation.
+    Fell,
+    /// Rejected before simulation (lethal gene).
+    Lethal,
+    /// The evaluation failed.
+    Error,
+}
+
+/// Constraint violation: ordered by class (none < fell < lethal < error),
+/// then by amount (smaller is less violation). For a fall the amount is
+/// `-at_s`: the later the fall, the smaller the violation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Violation {
+    pub class: ViolationClass,
+    pub amount: f64,
+}
+
+impl Violation {
+    pub fn of(status: &Status) -> Self {
+        match *status {
+            Status::Ok => Violation {
+                class: ViolationClass::None,
+                amount: 0.0,
+            },
+            Status::Fell { at_s } => Violation {
+                class: ViolationClass::Fell,
+                amount: if at_s.is_finite() { -at_s } else { 0.0 },
+            },
+            Status::Lethal(_) => Violation {
+                class: ViolationClass::Lethal,
+                amount: 0.0,
+            },
+            Status::Error(_) => Violation {
+                class: ViolationClass::Error,
+                amount: 0.0,
+            },
+        }
+    }
+
+    pub fn is_violated(&self) -> bool {
+        self.class != ViolationClass::None
+    }
+
+    /// Total order: class first, then amount.
+    pub fn compare(&self, other: &Violation) -> std::cmp::Ordering {
+        self.class
+            .cmp(&other.class)
+            .then(self.amount.total_cmp(&other.amount))
+    }
+}
+
+/// An evaluated genome.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Individual {
+    pub genes: Vec<f64>,
+    pub evaluation: Evaluation,
+    /// Objectives in the cost frame (minimise; 0 for infeasible individuals).
+    pub costs: Vec<f64>,
+    pub violation: Violation,
+}
+
+impl Individual {
+    pub fn is_feasible(&self) -> bool {
+        !self.violation.is_violated()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+
+    #[test]
+    fn zdt_costs_are_shifted_by_the_reference() {
+        let task = TaskSpec::Zdt(ZdtTask {
+            problem: Zdt::Zdt1,
+            genes: 30,
+        });
+        let p = Problem::from_task(&task, DEFAULT_KICK_V_LIMIT_MPS).unwrap();
+        assert_eq!(p.gene_count, 30);
+        assert_eq!(p.costs(&[0.25, 0.5]), vec![-0.75, -0.5]);
+        assert!(!p.has_scalar_fitness);
+    }
+
+    #[test]
+    fn later_fall_is_less_violation_and_lethal_is_worse() {
+        let early = Violation::of(&Status::Fell { at_s: 1.0 });
+        let late = Violation::of(&Status::Fell { at_s: 3.0 });
+        let lethal = Violation::of(&Status::Lethal(hoap_evaluator::LethalReason::JointLimit));
+        let ok = Violation::of(&Status::Ok);
+        use std::cmp::Ordering::Less;
+        assert_eq!(ok.compare(&late), Less);
+        assert_eq!(late.compare(&early), Less);
+        assert_eq!(early.compare(&lethal), Less);
+    }
+}

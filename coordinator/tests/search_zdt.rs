@@ -1,0 +1,126 @@
+//! The search core on ZDT1-3 (30 genes) with the threads backend: NSGA-II
+//! reaches the hypervolumes at reference (1, 1); MOGA's figures are
+//! printed beside them (`cargo test --release -p hoap-coordinator --test
+//! search_zdt -- --nocapture`); the same seed gives the same front.
+
+use hoap_coordinator::backend::threads::ThreadsBackend;
+use hoap_coordinator::search::engine::{InitConfig, front_hypervolume};
+use hoap_coordinator::search::ga::GaConfig;
+use hoap_coordinator::search::island::MigrationConfig;
+use hoap_coordinator::search::moga::MogaConfig;
+use hoap_coordinator::search::operators::{CrossoverConfig, MutationConfig};
+use hoap_coordinator::search::{AlgorithmKind, Problem, Search, SearchConfig};
+use hoap_evaluator::TaskSpec;
+use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+
+fn config(
+    algorithm: AlgorithmKind,
+    islands: usize,
+    population: usize,
+    generations: usize,
+    seed: u64,
+) -> SearchConfig {
+    SearchConfig {
+        algorithm,
+        islands,
+        population,
+        generations,
+        seed,
+        crossover: CrossoverConfig::default(),
+        mutation: MutationConfig::default(),
+        migration: MigrationConfig::default(),
+        ga: GaConfig::default(),
+        moga: MogaConfig::default(),
+        init: InitConfig::default(),
+        archive_capacity: 200,
+    }
+}
+
+/// Runs to the end; returns (hypervolume of the final population, of the archive, the search).
+fn run(problem: Zdt, config: SearchConfig) -> (f64, f64, Search) {
+    let task = TaskSpec::Zdt(ZdtTask { problem, genes: 30 });
+    let p = Problem::from_task(&task, 1.0).unwrap();
+    let mut backend = ThreadsBackend::new(task, 2).unwrap();
+    let mut search = Search::new(config, p, None).unwrap();
+    while !search.is_finished() {
+        search.step(&mut backend).unwrap();
+    }
+    let all: Vec<_> = search.islands().iter().flatten().cloned().collect();
+    let population_hv = front_hypervolume(&all);
+    let archive_hv = front_hypervolume(&search.archive().members);
+    (population_hv, archive_hv, search)
+}
+
+fn nsga2_reaches(problem: Zdt, target: f64) {
+    let (pop_hv, archive_hv, search) = run(problem, config(AlgorithmKind::Nsga2, 1, 100, 250, 1));
+    let evaluations = search.state().evaluations;
+    println!(
+        "NSGA-II {problem:?}: population hv {pop_hv:.4}, archive hv {archive_hv:.4}, {evaluations} evaluations"
+    );
+    assert_eq!(evaluations, 100 * 251);
+    assert!(
+        pop_hv >= target,
+        "NSGA-II on {problem:?}: hypervolume {pop_hv} < {target}"
+    );
+}
+
+#[test]
+fn nsga2_zdt1() {
+    nsga2_reaches(Zdt::Zdt1, 0.655);
+}
+
+#[test]
+fn nsga2_zdt2() {
+    nsga2_reaches(Zdt::Zdt2, 0.322);
+}
+
+#[test]
+fn nsga2_zdt3() {
+    nsga2_reaches(Zdt::Zdt3, 1.025);
+}
+
+/// MOGA (population 100, 250 generations, roulette, no elitism: Fonseca and
+/// Fleming's generational scheme) is reported, not held to NSGA-II's targets;
+/// it must still get within 15 % of the true front's hypervolume.
+#[test]
+fn moga_figures() {
+    for (problem, true_hv) in [
+        (Zdt::Zdt1, 2.0 / 3.0),
+        (Zdt::Zdt2, 1.0 / 3.0),
+        (Zdt::Zdt3, 1.04442),
+    ] {
+        let (initial, _, _) = run(problem, config(AlgorithmKind::Moga, 1, 100, 0, 1));
+        let (pop_hv, archive_hv, _) = run(problem, config(AlgorithmKind::Moga, 1, 100, 250, 1));
+        println!(
+            "MOGA {problem:?}: population hv {pop_hv:.4}, archive hv {archive_hv:.4} (true front {true_hv:.4}, initial {initial:.4})"
+        );
+        assert!(
+            archive_hv >= 0.85 * true_hv,
+            "MOGA on {problem:?}: archive hypervolume {archive_hv}"
+        );
+    }
+}
+
+#[test]
+fn same_seed_same_front_and_islands_migrate() {
+    let c = config(AlgorithmKind::Nsga2, 3, 20, 12, 42);
+    let (_, _, a) = run(Zdt::Zdt1, c.clone());
+    let (_, _, b) = run(Zdt::Zdt1, c.clone());
+    assert_eq!(a.archive().sorted(), b.archive().sorted());
+    assert_eq!(a.state(), b.state());
+    let (_, _, other) = run(Zdt::Zdt1, SearchConfig { seed: 43, ..c });
+    assert_ne!(a.archive().sorted(), other.archive().sorted());
+}
+
+#[test]
+fn ga_on_zdt_is_refused() {
+    let task = TaskSpec::Zdt(ZdtTask {
+        problem: Zdt::Zdt1,
+        genes: 30,
+    });
+    let p = Problem::from_task(&task, 1.0).unwrap();
+    let err = Search::new(config(AlgorithmKind::Ga, 1, 10, 1, 1), p, None)
+        .err()
+        .unwrap();
+    assert!(err.to_string().contains("algorithm"), "{err}");
+}
