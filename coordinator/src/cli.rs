@@ -132,6 +132,9 @@ pub struct RunArgs {
     /// Run directory (default: runs/<task>-<algorithm>-<timestamp>).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Stop (as if interrupted, after the checkpoint) once generation G is done; for tests of resume.
+    #[arg(long, value_name = "G", hide = true)]
+    pub stop_after: Option<usize>,
 }
 
 #[derive(Debug, Args)]

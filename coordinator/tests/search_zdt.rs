@@ -124,3 +124,91 @@ fn ga_on_zdt_is_refused() {
         .unwrap();
     assert!(err.to_string().contains("algorithm"), "{err}");
 }
+
+/// A backend scoring the scalar fitness 1 - |x - 0.3|^2 / n, with genomes
+/// whose first gene is above 0.95 "falling" (infeasible) to exercise
+/// constraint handling.
+struct Sphere;
+
+impl hoap_coordinator::backend::Backend for Sphere {
+    fn evaluate_batch(
+        &mut self,
+        genomes: &[Vec<f64>],
+    ) -> Result<Vec<hoap_evaluator::Evaluation>, hoap_coordinator::backend::BackendError> {
+        use hoap_evaluator::{Evaluation, Metrics, Status};
+        Ok(genomes
+            .iter()
+            .map(|g| {
+                let d: f64 = g.iter().map(|x| (x - 0.3).powi(2)).sum::<f64>() / g.len() as f64;
+                let fell = g[0] > 0.95;
+                Evaluation {
+                    status: if fell {
+                        Status::Fell { at_s: 1.0 }
+                    } else {
+                        Status::Ok
+                    },
+                    objectives: vec![1.0 - d, d],
+                    metrics: Metrics {
+                        fitness: if fell { 0.0 } else { 1.0 - d },
+                        ..Metrics::default()
+                    },
+                    sim_steps: 0,
+                    cpu_s: 0.0,
+                }
+            })
+            .collect())
+    }
+
+    fn stats(&self) -> hoap_coordinator::backend::BackendStats {
+        Default::default()
+    }
+}
+
+#[test]
+fn elitist_ga_improves_monotonically_on_a_scalar_fitness() {
+    use hoap_coordinator::search::problem::ObjectiveInfo;
+    use hoap_evaluator::task::Sense;
+    let problem = Problem {
+        task: "sphere".into(),
+        gene_count: 10,
+        objectives: vec![
+            ObjectiveInfo {
+                name: "fitness".into(),
+                sense: Sense::Maximise,
+                reference: 0.0,
+            },
+            ObjectiveInfo {
+                name: "d".into(),
+                sense: Sense::Minimise,
+                reference: 1.0,
+            },
+        ],
+        has_scalar_fitness: true,
+        has_motion_metrics: false,
+        has_hypervolume: false,
+    };
+    let mut c = config(AlgorithmKind::Ga, 2, 20, 40, 3);
+    c.crossover.operator = hoap_coordinator::search::operators::CrossoverKind::Blx;
+    c.mutation.operator = hoap_coordinator::search::operators::MutationKind::Gaussian;
+    let mut search = Search::new(c, problem, None).unwrap();
+    let mut backend = Sphere;
+    let mut bests = Vec::new();
+    while !search.is_finished() {
+        let r = search.step(&mut backend).unwrap();
+        bests.push(
+            r.islands
+                .iter()
+                .filter_map(|s| s.best_fitness)
+                .fold(f64::MIN, f64::max),
+        );
+    }
+    assert!(
+        bests.windows(2).all(|w| w[1] >= w[0]),
+        "elitism lost the best: {bests:?}"
+    );
+    let (first, last) = (bests[0], *bests.last().unwrap());
+    println!("GA sphere: best fitness {first:.4} -> {last:.4}");
+    assert!(last > 0.999 && last > first, "{first} -> {last}");
+    // Elites are not re-evaluated: 2 x 20 initial + 40 x 2 x 19 offspring.
+    assert_eq!(search.state().evaluations, 40 + 40 * 38);
+}

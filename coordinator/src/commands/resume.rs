@@ -1,11 +1,29 @@
-//! `hoap-evo resume` (not wired yet).
+//! `hoap-evo resume DIR`: continue a stopped run from its checkpoint with the
+//! configuration it was started with (DIR/config.toml), to its configured end.
 
 use super::Context;
+use super::run::{build_task, make_backend, report};
 use crate::cli::ResumeArgs;
-use crate::error::Failure;
+use crate::error::{Failure, ResultExt};
+use crate::run::session::{self, SessionOptions, Start};
 
-pub fn run(_args: &ResumeArgs, _ctx: Context) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!(
-        "`hoap-evo resume` is not implemented yet"
-    )))
+pub fn run(args: &ResumeArgs, ctx: Context) -> Result<(), Failure> {
+    crate::interrupt::install_handler();
+    let (config, source) = session::read_run_config(&args.dir).input()?;
+    let task = build_task(&config)?;
+    let mut backend = make_backend(&config, &task)?;
+    let options = SessionOptions {
+        stop_after: None,
+        quiet: false,
+    };
+    let result = session::execute(
+        &args.dir,
+        &config,
+        &source,
+        &task,
+        backend.as_mut(),
+        Start::Resume,
+        options,
+    );
+    report(result, ctx)
 }

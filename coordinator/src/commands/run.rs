@@ -1,11 +1,176 @@
-//! `hoap-evo run` (not wired yet).
+//! `hoap-evo run`: load the configuration (file + flags), build the task and
+//! the evaluation backend, run the search into the run directory, report.
+
+use std::path::PathBuf;
+
+use anyhow::anyhow;
+use hoap_evaluator::TaskSpec;
+use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
 
 use super::Context;
+use crate::backend::Backend;
+use crate::backend::threads::ThreadsBackend;
 use crate::cli::RunArgs;
-use crate::error::Failure;
+use crate::error::{Failure, ResultExt};
+use crate::run::config::{BackendKind, RunConfig, TaskKind};
+use crate::run::observer::Outcome;
+use crate::run::outputs::Summary;
+use crate::run::session::{self, SessionError, SessionOptions, Start};
 
-pub fn run(_args: &RunArgs, _ctx: Context) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!(
-        "`hoap-evo run` is not implemented yet"
-    )))
+pub fn run(args: &RunArgs, ctx: Context) -> Result<(), Failure> {
+    crate::interrupt::install_handler();
+    let (config, source) = RunConfig::load(args).input()?;
+    let task = build_task(&config)?;
+    let dir = args.out.clone().unwrap_or_else(|| default_run_dir(&config));
+    let mut backend = make_backend(&config, &task)?;
+    let options = SessionOptions {
+        stop_after: args.stop_after,
+        quiet: false,
+    };
+    let result = session::execute(
+        &dir,
+        &config,
+        &source,
+        &task,
+        backend.as_mut(),
+        Start::Fresh,
+        options,
+    );
+    report(result, ctx)
+}
+
+/// The task a configuration names.
+///
+/// TO WIRE (lead): kick and sit are built by the sim helper's functions from
+/// `config.kick.motion` / `config.sit.motion`; until they land this refuses.
+pub fn build_task(config: &RunConfig) -> Result<TaskSpec, Failure> {
+    let zdt = |problem| {
+        Ok(TaskSpec::Zdt(ZdtTask {
+            problem,
+            genes: config.zdt.genes,
+        }))
+    };
+    match config.task {
+        TaskKind::Zdt1 => zdt(Zdt::Zdt1),
+        TaskKind::Zdt2 => zdt(Zdt::Zdt2),
+        TaskKind::Zdt3 => zdt(Zdt::Zdt3),
+        TaskKind::Kick | TaskKind::Sit => Err(Failure::Input(anyhow!(
+            "task {} needs the simulation (not built yet)",
+            config.task.name()
+        ))),
+    }
+}
+
+/// The evaluation backend a configuration asks for, holding `task`.
+///
+/// TO WIRE (lead): `processes` is the pool helper's `ProcessPool` with
+/// `evaluators` processes; until it lands this refuses.
+pub fn make_backend(config: &RunConfig, task: &TaskSpec) -> Result<Box<dyn Backend>, Failure> {
+    let workers = config.evaluators.unwrap_or_else(available_cores);
+    match config.backend {
+        BackendKind::Threads => Ok(Box::new(
+            ThreadsBackend::new(task.clone(), workers).internal()?,
+        )),
+        BackendKind::Processes => Err(Failure::Input(anyhow!(
+            "backend processes is not built yet; use --backend threads"
+        ))),
+    }
+}
+
+fn available_cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// runs/<task>-<algorithm>-<UTC timestamp>.
+fn default_run_dir(config: &RunConfig) -> PathBuf {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    PathBuf::from("runs").join(format!(
+        "{}-{}-{}",
+        config.task.name(),
+        config.algorithm.name(),
+        utc_stamp(secs)
+    ))
+}
+
+/// `YYYYMMDD-HHMMSS` of a Unix time (UTC; Hinnant's civil-from-days).
+fn utc_stamp(secs: u64) -> String {
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}{month:02}{day:02}-{:02}{:02}{:02}",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+/// Prints the outcome of a session and sorts its failure.
+pub fn report(
+    result: Result<(Outcome, Summary), SessionError>,
+    ctx: Context,
+) -> Result<(), Failure> {
+    let (outcome, summary) = result.map_err(|e| {
+        if e.is_input() {
+            Failure::Input(e.into())
+        } else {
+            Failure::Internal(e.into())
+        }
+    })?;
+    if ctx.json {
+        super::print_json(&summary)?;
+    } else {
+        print_human(&summary);
+    }
+    match outcome {
+        Outcome::Finished => Ok(()),
+        Outcome::Stopped => Err(Failure::Interrupted),
+    }
+}
+
+fn print_human(s: &Summary) {
+    let state = if s.finished {
+        "finished"
+    } else {
+        "stopped (resume with `hoap-evo resume`)"
+    };
+    println!(
+        "{} {} {state}: {} generations, {} evaluations in {:.1} s",
+        s.task, s.algorithm, s.generations, s.evaluations, s.wall_s
+    );
+    if let Some(f) = s.best.fitness {
+        println!("best fitness {f:.4}");
+    }
+    if let (Some(r), Some(v)) = (s.best.ball_distance_m, s.best.chest_vmax_mps) {
+        println!("best kick: r = {r:.3} m, chest Vmax = {v:.3} m/s");
+    }
+    if let Some(h) = s.hypervolume {
+        println!("front: {} members, hypervolume {h:.4}", s.front.len());
+    }
+    if s.lost_evaluations + s.retried_evaluations > 0 {
+        println!(
+            "lost evaluations {}, retried {}",
+            s.lost_evaluations, s.retried_evaluations
+        );
+    }
+    println!("run directory: {}", s.run_dir);
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn utc_stamp_by_hand() {
+        assert_eq!(super::utc_stamp(0), "19700101-000000");
+        assert_eq!(super::utc_stamp(1_709_210_096), "20240229-123456");
+    }
 }

@@ -1,0 +1,480 @@
+//! The run configuration: TOML with every field defaulted and unknown fields
+//! refused, overridden by command-line flags. Errors name the file, the line
+//! and the field (or the flag). The defaults are a kick MOGA on the process
+//! pool sized to finish in a few minutes on 2 cores.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::cli::{AlgorithmName, BackendName, RunArgs, TaskName};
+use crate::search::engine::{AlgorithmKind, InitConfig, SearchConfig, SearchError};
+use crate::search::ga::GaConfig;
+use crate::search::island::MigrationConfig;
+use crate::search::moga::MogaConfig;
+use crate::search::operators::{CrossoverConfig, MutationConfig};
+use crate::search::problem::DEFAULT_KICK_V_LIMIT_MPS;
+
+/// Default islands, individuals per island and generations. A kick
+/// evaluation costs about 0.5-1 s of CPU, so 2 x 8 x (8 + 1) = 144
+/// evaluations take about 1-2 minutes on 2 cores. To be tuned once the real
+/// kick timings exist.
+pub const DEFAULT_ISLANDS: usize = 2;
+pub const DEFAULT_POPULATION: usize = 8;
+pub const DEFAULT_GENERATIONS: usize = 8;
+/// Default size of the front archive.
+pub const DEFAULT_ARCHIVE_CAPACITY: usize = 200;
+
+/// Which problem a run optimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TaskKind {
+    Kick,
+    Sit,
+    Zdt1,
+    Zdt2,
+    Zdt3,
+}
+
+impl TaskKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            TaskKind::Kick => "kick",
+            TaskKind::Sit => "sit",
+            TaskKind::Zdt1 => "zdt1",
+            TaskKind::Zdt2 => "zdt2",
+            TaskKind::Zdt3 => "zdt3",
+        }
+    }
+}
+
+/// Where evaluations run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BackendKind {
+    /// The iceoryx2 pool of evaluator processes.
+    Processes,
+    /// In-process rayon threads.
+    Threads,
+}
+
+/// `[kick]`: options of the kick task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct KickOptions {
+    /// Base motion (4 keyframes) the genome is ranged around and seeded from.
+    pub motion: PathBuf,
+    /// Chest-speed limit V_limit [m/s]: MOGA maximises V_limit - V_max, and
+    /// it bounds the hypervolume.
+    pub v_limit_mps: f64,
+}
+
+impl Default for KickOptions {
+    fn default() -> Self {
+        KickOptions {
+            motion: PathBuf::from("models/motions/kick.toml"),
+            v_limit_mps: DEFAULT_KICK_V_LIMIT_MPS,
+        }
+    }
+}
+
+/// `[sit]`: options of the sitting task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SitOptions {
+    pub motion: PathBuf,
+}
+
+impl Default for SitOptions {
+    fn default() -> Self {
+        SitOptions {
+            motion: PathBuf::from("models/motions/sit.toml"),
+        }
+    }
+}
+
+/// `[zdt]`: options of the ZDT benchmarks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ZdtOptions {
+    pub genes: usize,
+}
+
+impl Default for ZdtOptions {
+    fn default() -> Self {
+        ZdtOptions { genes: 30 }
+    }
+}
+
+/// A whole run configuration (plain values first, then tables, as TOML wants).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunConfig {
+    pub task: TaskKind,
+    pub algorithm: AlgorithmKind,
+    pub islands: usize,
+    /// Individuals per island.
+    pub population: usize,
+    pub generations: usize,
+    /// Evaluator processes or threads; absent means one per available core.
+    pub evaluators: Option<usize>,
+    pub backend: BackendKind,
+    pub seed: u64,
+    pub archive_capacity: usize,
+    pub crossover: CrossoverConfig,
+    pub mutation: MutationConfig,
+    pub migration: MigrationConfig,
+    pub ga: GaConfig,
+    pub moga: MogaConfig,
+    pub init: InitConfig,
+    pub kick: KickOptions,
+    pub sit: SitOptions,
+    pub zdt: ZdtOptions,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        RunConfig {
+            task: TaskKind::Kick,
+            algorithm: AlgorithmKind::Moga,
+            islands: DEFAULT_ISLANDS,
+            population: DEFAULT_POPULATION,
+            generations: DEFAULT_GENERATIONS,
+            evaluators: None,
+            backend: BackendKind::Processes,
+            seed: 1,
+            archive_capacity: DEFAULT_ARCHIVE_CAPACITY,
+            crossover: CrossoverConfig::default(),
+            mutation: MutationConfig::default(),
+            migration: MigrationConfig::default(),
+            ga: GaConfig::default(),
+            moga: MogaConfig::default(),
+            init: InitConfig::default(),
+            kick: KickOptions::default(),
+            sit: SitOptions::default(),
+            zdt: ZdtOptions::default(),
+        }
+    }
+}
+
+/// A configuration error, located.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("{file}: cannot read: {source}")]
+    Read {
+        file: String,
+        source: std::io::Error,
+    },
+    #[error("{file}:{line}:{column}: {message}")]
+    Parse {
+        file: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("{place}: {field}: {message}")]
+    Invalid {
+        place: String,
+        field: String,
+        message: String,
+    },
+}
+
+/// Where the values of a configuration came from, to locate errors.
+#[derive(Clone, Debug, Default)]
+pub struct ConfigSource {
+    /// The file read, if any.
+    pub file: Option<PathBuf>,
+    /// Its text.
+    pub text: String,
+    /// Fields set by command-line flags (`population`, ...).
+    pub flags: Vec<&'static str>,
+}
+
+impl ConfigSource {
+    /// An error about `field` (dotted: `crossover.probability`), placed at
+    /// its flag, its line in the file, or the file / the defaults.
+    pub fn invalid(&self, field: &str, message: impl Into<String>) -> ConfigError {
+        let place = if self.flags.contains(&field) {
+            format!("command line --{field}")
+        } else if let Some(file) = &self.file {
+            match find_line(&self.text, field) {
+                Some(line) => format!("{}:{line}", file.display()),
+                None => file.display().to_string(),
+            }
+        } else {
+            "default configuration".to_string()
+        };
+        ConfigError::Invalid {
+            place,
+            field: field.to_string(),
+            message: message.into(),
+        }
+    }
+
+    /// Locates a search-core validation error.
+    pub fn search_error(&self, e: SearchError) -> ConfigError {
+        match e {
+            SearchError::Config { field, message } => self.invalid(field, message),
+        }
+    }
+}
+
+/// The 1-based line where `field` (`key` or `table.key`) is set in TOML `text`.
+fn find_line(text: &str, field: &str) -> Option<usize> {
+    let (table, key) = match field.rsplit_once('.') {
+        Some((t, k)) => (t, k),
+        None => ("", field),
+    };
+    let mut current = String::new();
+    for (n, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if let Some(header) = line.strip_prefix('[') {
+            current = header.trim_end_matches(']').trim().to_string();
+            continue;
+        }
+        let Some((k, _)) = line.split_once('=') else {
+            continue;
+        };
+        let k = k.trim().trim_matches('"');
+        let full = if current.is_empty() {
+            k.to_string()
+        } else {
+            format!("{current}.{k}")
+        };
+        if full == field || (current == table && k == key) {
+            return Some(n + 1);
+        }
+    }
+    None
+}
+
+impl RunConfig {
+    /// Parses TOML `text` read from `file`.
+    pub fn parse(text: &str, file: &Path) -> Result<Self, ConfigError> {
+        toml::from_str(text).map_err(|e| {
+            let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
+            ConfigError::Parse {
+                file: file.display().to_string(),
+                line,
+                column,
+                message: e.message().trim().to_string(),
+            }
+        })
+    }
+
+    /// Reads a config file (or the defaults without one) and applies the flags.
+    pub fn load(args: &RunArgs) -> Result<(Self, ConfigSource), ConfigError> {
+        let mut source = ConfigSource::default();
+        let mut config = match &args.config {
+            Some(path) => {
+                let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Read {
+                    file: path.display().to_string(),
+                    source: e,
+                })?;
+                let c = RunConfig::parse(&text, path)?;
+                source.file = Some(path.clone());
+                source.text = text;
+                c
+            }
+            None => RunConfig::default(),
+        };
+        source.flags = config.apply_flags(args);
+        config.validate(&source)?;
+        Ok((config, source))
+    }
+
+    /// Applies command-line overrides; returns the fields they set.
+    pub fn apply_flags(&mut self, args: &RunArgs) -> Vec<&'static str> {
+        let mut set = Vec::new();
+        if let Some(t) = args.task {
+            self.task = match t {
+                TaskName::Kick => TaskKind::Kick,
+                TaskName::Sit => TaskKind::Sit,
+                TaskName::Zdt1 => TaskKind::Zdt1,
+                TaskName::Zdt2 => TaskKind::Zdt2,
+                TaskName::Zdt3 => TaskKind::Zdt3,
+            };
+            set.push("task");
+        }
+        if let Some(a) = args.algorithm {
+            self.algorithm = match a {
+                AlgorithmName::Ga => AlgorithmKind::Ga,
+                AlgorithmName::Moga => AlgorithmKind::Moga,
+                AlgorithmName::Nsga2 => AlgorithmKind::Nsga2,
+            };
+            set.push("algorithm");
+        }
+        if let Some(b) = args.backend {
+            self.backend = match b {
+                BackendName::Processes => BackendKind::Processes,
+                BackendName::Threads => BackendKind::Threads,
+            };
+            set.push("backend");
+        }
+        macro_rules! flag {
+            ($field:ident, $wrap:expr) => {
+                if let Some(v) = args.$field {
+                    self.$field = $wrap(v);
+                    set.push(stringify!($field));
+                }
+            };
+        }
+        flag!(islands, |v| v);
+        flag!(population, |v| v);
+        flag!(generations, |v| v);
+        flag!(evaluators, Some);
+        flag!(seed, |v| v);
+        set
+    }
+
+    /// Checks values that need no task; the search re-checks against the problem.
+    pub fn validate(&self, source: &ConfigSource) -> Result<(), ConfigError> {
+        if self.evaluators == Some(0) {
+            return Err(source.invalid(
+                "evaluators",
+                "must be at least 1 (leave it out for one per core)",
+            ));
+        }
+        if self.seed > i64::MAX as u64 {
+            return Err(source.invalid("seed", format!("must be at most {}", i64::MAX)));
+        }
+        if self.zdt.genes < 2 {
+            return Err(source.invalid("zdt.genes", "must be at least 2"));
+        }
+        if !(self.kick.v_limit_mps > 0.0 && self.kick.v_limit_mps.is_finite()) {
+            return Err(source.invalid("kick.v_limit_mps", "must be positive"));
+        }
+        Ok(())
+    }
+
+    /// The search core's part.
+    pub fn search(&self) -> SearchConfig {
+        SearchConfig {
+            algorithm: self.algorithm,
+            islands: self.islands,
+            population: self.population,
+            generations: self.generations,
+            seed: self.seed,
+            crossover: self.crossover.clone(),
+            mutation: self.mutation.clone(),
+            migration: self.migration.clone(),
+            ga: self.ga.clone(),
+            moga: self.moga.clone(),
+            init: self.init.clone(),
+            archive_capacity: self.archive_capacity,
+        }
+    }
+
+    /// The configuration as TOML (what `config.toml` in a run directory holds).
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).expect("a RunConfig is always serialisable")
+    }
+
+    /// Hash of everything that decides a run's results: all fields but where
+    /// evaluations run (`backend`, `evaluators`), which must not change them.
+    pub fn result_hash(&self) -> u64 {
+        let mut c = self.clone();
+        c.backend = BackendKind::Threads;
+        c.evaluators = None;
+        hoap_evaluator::task::fnv1a(c.to_toml().as_bytes())
+    }
+}
+
+/// 1-based line and column of byte offset `at` in `text`.
+fn line_column(text: &str, at: usize) -> (usize, usize) {
+    let before = &text[..at.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args() -> RunArgs {
+        RunArgs {
+            config: None,
+            task: None,
+            algorithm: None,
+            islands: None,
+            population: None,
+            generations: None,
+            evaluators: None,
+            backend: None,
+            seed: None,
+            out: None,
+            stop_after: None,
+        }
+    }
+
+    #[test]
+    fn defaults_round_trip_through_toml() {
+        let c = RunConfig::default();
+        let back = RunConfig::parse(&c.to_toml(), Path::new("x.toml")).unwrap();
+        assert_eq!(back, c);
+        assert_eq!(RunConfig::parse("", Path::new("x.toml")).unwrap(), c);
+    }
+
+    #[test]
+    fn unknown_field_names_file_line_and_field() {
+        let text = "task = \"zdt1\"\n\n[crossover]\noperator = \"blx\"\nalpah = 0.3\n";
+        let e = RunConfig::parse(text, Path::new("run.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("run.toml:5:"), "{e}");
+        assert!(e.contains("alpah"), "{e}");
+    }
+
+    #[test]
+    fn bad_value_names_its_line() {
+        let e = RunConfig::parse("islands = 2\nalgorithm = \"pso\"\n", Path::new("c.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("c.toml:2:"), "{e}");
+        assert!(e.contains("pso"), "{e}");
+    }
+
+    #[test]
+    fn invalid_values_name_the_field_and_line_or_flag() {
+        let source = ConfigSource {
+            file: Some(PathBuf::from("c.toml")),
+            text: "seed = 3\n[crossover]\nprobability = 2.0\n".into(),
+            flags: vec!["population"],
+        };
+        let e = source
+            .invalid("crossover.probability", "must lie in [0, 1]")
+            .to_string();
+        assert_eq!(e, "c.toml:3: crossover.probability: must lie in [0, 1]");
+        let e = source
+            .invalid("population", "must be at least 2")
+            .to_string();
+        assert_eq!(
+            e,
+            "command line --population: population: must be at least 2"
+        );
+    }
+
+    #[test]
+    fn flags_override_the_file() {
+        let mut a = args();
+        a.population = Some(30);
+        a.task = Some(TaskName::Zdt2);
+        let mut c = RunConfig::parse("population = 4\nislands = 3\n", Path::new("c.toml")).unwrap();
+        let set = c.apply_flags(&a);
+        assert_eq!((c.population, c.islands, c.task), (30, 3, TaskKind::Zdt2));
+        assert_eq!(set, vec!["task", "population"]);
+    }
+
+    #[test]
+    fn backend_and_evaluators_do_not_change_the_result_hash() {
+        let a = RunConfig::default();
+        let mut b = a.clone();
+        b.backend = BackendKind::Threads;
+        b.evaluators = Some(3);
+        assert_eq!(a.result_hash(), b.result_hash());
+        b.seed = 2;
+        assert_ne!(a.result_hash(), b.result_hash());
+    }
+}

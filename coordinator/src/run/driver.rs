@@ -1,0 +1,78 @@
+//! The driver loop of a run: step the search one generation (one batch to the
+//! backend), record it, checkpoint it, tell the observers; stop at the end,
+//! on Ctrl-C (`crate::interrupt`) or after a requested generation.
+
+use std::time::Instant;
+
+use super::RunError;
+use super::checkpoint::{self, Checkpoint};
+use super::observer::{Observer, Outcome, RunContext};
+use super::record::RunRecord;
+use crate::backend::{Backend, BackendError, BackendStats};
+use crate::search::Search;
+
+/// Hashes a checkpoint must carry to be resumed under this run.
+#[derive(Clone, Copy, Debug)]
+pub struct Identity {
+    pub config_hash: u64,
+    pub task_hash: u64,
+}
+
+/// Runs `search` to its configured end (or a stop), checkpointing every generation into `ctx.dir`.
+pub fn drive(
+    ctx: &RunContext,
+    identity: Identity,
+    search: &mut Search,
+    backend: &mut dyn Backend,
+    record: &mut RunRecord,
+    observers: &mut [&mut dyn Observer],
+    stop_after: Option<usize>,
+) -> Result<Outcome, RunError> {
+    let started = Instant::now();
+    let wall_before = record.wall_s;
+    let backend_before = record.backend;
+    let outcome = loop {
+        if search.is_finished() {
+            break Outcome::Finished;
+        }
+        let stop_requested =
+            stop_after.is_some_and(|g| search.generation().is_some_and(|done| done >= g));
+        if crate::interrupt::requested() || stop_requested {
+            break Outcome::Stopped;
+        }
+        let t = Instant::now();
+        let report = match search.step(backend) {
+            Ok(r) => r,
+            Err(BackendError::Interrupted) => break Outcome::Stopped,
+            Err(e) => return Err(RunError::Backend(e)),
+        };
+        let batch_s = t.elapsed().as_secs_f64();
+        record.add(ctx.problem, &report, batch_s);
+        record.wall_s = wall_before + started.elapsed().as_secs_f64();
+        record.backend = add_stats(backend_before, backend.stats());
+        let cp = Checkpoint {
+            config_hash: identity.config_hash,
+            task_hash: identity.task_hash,
+            search: search.state(),
+            record: record.clone(),
+        };
+        checkpoint::write(ctx.dir, &cp)?;
+        for o in observers.iter_mut() {
+            o.on_generation(ctx, search, &report, record)?;
+        }
+    };
+    record.wall_s = wall_before + started.elapsed().as_secs_f64();
+    for o in observers.iter_mut() {
+        o.on_finish(ctx, search, record, outcome)?;
+    }
+    Ok(outcome)
+}
+
+fn add_stats(a: BackendStats, b: BackendStats) -> BackendStats {
+    BackendStats {
+        evaluations: a.evaluations + b.evaluations,
+        lost_evaluations: a.lost_evaluations + b.lost_evaluations,
+        retried_evaluations: a.retried_evaluations + b.retried_evaluations,
+        evaluator_restarts: a.evaluator_restarts + b.evaluator_restarts,
+    }
+}

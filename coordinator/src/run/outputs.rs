@@ -1,0 +1,272 @@
+//! The run directory's files: config.toml (as run), generations.csv (rewritten
+//! after every generation from the checkpointed record), and at the end
+//! front.json, front.csv, best.motion.toml (kick) and the plots; plus the
+//! `--json` summary. front.json is deterministic: only results (genes,
+//! objectives, status, metrics), no timings, floats in serde_json's shortest
+//! round-trip form.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::path::Path;
+
+use hoap_evaluator::{Metrics, Status, TaskSpec};
+use serde::Serialize;
+
+use super::RunError;
+use super::observer::{Observer, Outcome, RunContext};
+use super::plots;
+use super::record::RunRecord;
+use crate::search::engine::front_hypervolume;
+use crate::search::{GenerationReport, Individual, Search};
+
+pub const CONFIG_FILE: &str = "config.toml";
+
+fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), RunError> {
+    fs::write(path, contents).map_err(|source| RunError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes `config.toml` (the configuration as run).
+pub fn write_config(dir: &Path, toml_text: &str) -> Result<(), RunError> {
+    write(&dir.join(CONFIG_FILE), toml_text)
+}
+
+/// One member of the final front.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FrontEntry {
+    pub genes: Vec<f64>,
+    pub objectives: Vec<f64>,
+    pub status: Status,
+    pub metrics: Metrics,
+}
+
+/// Contents of front.json.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FrontFile {
+    pub task: String,
+    pub algorithm: String,
+    pub seed: u64,
+    pub generations: usize,
+    pub evaluations: u64,
+    pub objectives: Vec<String>,
+    /// Hypervolume of the front (reference: the task's reference point), if defined.
+    pub hypervolume: Option<f64>,
+    pub front: Vec<FrontEntry>,
+}
+
+/// The final front, sorted by objective.
+pub fn front_file(ctx: &RunContext, search: &Search) -> FrontFile {
+    let front = search.archive().sorted();
+    FrontFile {
+        task: ctx.problem.task.clone(),
+        algorithm: ctx.config.algorithm.name().to_string(),
+        seed: ctx.config.seed,
+        generations: search.generation().unwrap_or(0),
+        evaluations: search.state().evaluations,
+        objectives: ctx
+            .problem
+            .objectives
+            .iter()
+            .map(|o| o.name.clone())
+            .collect(),
+        hypervolume: ctx
+            .problem
+            .has_hypervolume
+            .then(|| front_hypervolume(&front)),
+        front: front
+            .iter()
+            .map(|i| FrontEntry {
+                genes: i.genes.clone(),
+                objectives: i.evaluation.objectives.clone(),
+                status: i.evaluation.status,
+                metrics: i.evaluation.metrics,
+            })
+            .collect(),
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |x| x.to_string())
+}
+
+/// generations.csv from the record.
+pub fn generations_csv(record: &RunRecord) -> String {
+    let mut s = String::from(
+        "generation,island,evaluations,best_fitness,best_ball_distance_m,least_chest_vmax_mps,hypervolume,feasible,lethal,fallen,errors,evaluations_per_s\n",
+    );
+    for r in &record.rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{:.1}",
+            r.generation,
+            r.island,
+            r.evaluations,
+            opt(r.best_fitness),
+            opt(r.best_ball_distance_m),
+            opt(r.least_chest_vmax_mps),
+            opt(r.hypervolume),
+            r.feasible,
+            r.lethal,
+            r.fallen,
+            r.errors,
+            r.evaluations_per_s
+        );
+    }
+    s
+}
+
+fn status_name(s: &Status) -> String {
+    match s {
+        Status::Ok => "ok".into(),
+        Status::Lethal(r) => format!("lethal:{r:?}"),
+        Status::Fell { at_s } => format!("fell:{at_s}"),
+        Status::Error(e) => format!("error:{e:?}"),
+    }
+}
+
+/// front.csv: one row per front member: status, objectives, metrics, genes.
+pub fn front_csv(file: &FrontFile) -> String {
+    let genes = file.front.first().map_or(0, |e| e.genes.len());
+    let mut s = String::from("status");
+    for o in &file.objectives {
+        let _ = write!(s, ",{o}");
+    }
+    s.push_str(",fitness,ball_distance_m,chest_vmax_mps,max_tilt_rad,min_zmp_margin_m,waist_box_distance_m,max_zmp_error_m,duration_s");
+    for g in 0..genes {
+        let _ = write!(s, ",g{g}");
+    }
+    s.push('\n');
+    for e in &file.front {
+        s.push_str(&status_name(&e.status));
+        for v in &e.objectives {
+            let _ = write!(s, ",{v}");
+        }
+        let m = &e.metrics;
+        for v in [
+            m.fitness,
+            m.ball_distance_m,
+            m.chest_vmax_mps,
+            m.max_tilt_rad,
+            m.min_zmp_margin_m,
+            m.waist_box_distance_m,
+            m.max_zmp_error_m,
+            m.duration_s,
+        ] {
+            let _ = write!(s, ",{v}");
+        }
+        for v in &e.genes {
+            let _ = write!(s, ",{v}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The best genome as a motion file (TOML), for tasks that decode to motions.
+///
+/// TO WIRE (lead, when the sim branch lands): for `TaskSpec::Kick(t)` return
+/// `Some(t.decode_motion(genes).map(|m| <Motion TOML writer>(&m)))`, and the
+/// same for sit. Until then no task decodes to a motion and no
+/// best.motion.toml is written.
+pub fn best_motion_toml(task: &TaskSpec, genes: &[f64]) -> Option<Result<String, String>> {
+    let _ = genes;
+    match task {
+        TaskSpec::Kick(_) | TaskSpec::Sit(_) | TaskSpec::Zdt(_) | TaskSpec::Null(_) => None,
+    }
+}
+
+/// The `--json` summary of a run.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    pub run_dir: String,
+    pub task: String,
+    pub algorithm: String,
+    pub finished: bool,
+    pub generations: usize,
+    pub evaluations: u64,
+    pub wall_s: f64,
+    pub best: BestSummary,
+    pub hypervolume: Option<f64>,
+    /// Objective vectors of the front, sorted.
+    pub front: Vec<Vec<f64>>,
+    pub lost_evaluations: u64,
+    pub retried_evaluations: u64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct BestSummary {
+    pub fitness: Option<f64>,
+    pub ball_distance_m: Option<f64>,
+    pub chest_vmax_mps: Option<f64>,
+}
+
+pub fn summary(ctx: &RunContext, search: &Search, record: &RunRecord, outcome: Outcome) -> Summary {
+    let file = front_file(ctx, search);
+    let best: Option<&Individual> = record.best.as_ref();
+    let motion = ctx.problem.has_motion_metrics;
+    Summary {
+        run_dir: ctx.dir.display().to_string(),
+        task: file.task.clone(),
+        algorithm: file.algorithm.clone(),
+        finished: outcome == Outcome::Finished,
+        generations: file.generations,
+        evaluations: file.evaluations,
+        wall_s: record.wall_s,
+        best: BestSummary {
+            fitness: best.map(|b| b.evaluation.metrics.fitness),
+            ball_distance_m: best
+                .filter(|_| motion)
+                .map(|b| b.evaluation.metrics.ball_distance_m),
+            chest_vmax_mps: best
+                .filter(|_| motion)
+                .map(|b| b.evaluation.metrics.chest_vmax_mps),
+        },
+        hypervolume: file.hypervolume,
+        front: file.front.iter().map(|e| e.objectives.clone()).collect(),
+        lost_evaluations: record.backend.lost_evaluations,
+        retried_evaluations: record.backend.retried_evaluations,
+    }
+}
+
+/// Writes the run directory's tables and plots.
+pub struct RunDirectory;
+
+impl Observer for RunDirectory {
+    fn on_generation(
+        &mut self,
+        ctx: &RunContext,
+        _search: &Search,
+        _report: &GenerationReport,
+        record: &RunRecord,
+    ) -> Result<(), RunError> {
+        write(&ctx.dir.join("generations.csv"), generations_csv(record))
+    }
+
+    fn on_finish(
+        &mut self,
+        ctx: &RunContext,
+        search: &Search,
+        record: &RunRecord,
+        _: Outcome,
+    ) -> Result<(), RunError> {
+        write(&ctx.dir.join("generations.csv"), generations_csv(record))?;
+        let file = front_file(ctx, search);
+        let json = serde_json::to_string_pretty(&file).expect("a front is serialisable");
+        write(&ctx.dir.join("front.json"), json + "\n")?;
+        write(&ctx.dir.join("front.csv"), front_csv(&file))?;
+        if let Some(best) = &record.best
+            && let Some(motion) = best_motion_toml(ctx.task, &best.genes)
+        {
+            let text = motion.map_err(RunError::Output)?;
+            write(&ctx.dir.join("best.motion.toml"), text)?;
+        }
+        plots::fitness_svg(&ctx.dir.join("fitness.svg"), ctx.problem, record)
+            .map_err(RunError::Output)?;
+        let front = search.archive().sorted();
+        plots::front_svg(&ctx.dir.join("front.svg"), ctx.problem, record, &front)
+            .map_err(RunError::Output)?;
+        Ok(())
+    }
+}

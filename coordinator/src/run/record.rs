@@ -1,0 +1,104 @@
+//! The run's own record beyond the search state: a row per generation and
+//! island (for generations.csv and fitness.svg), the objectives of every
+//! individual evaluated (for front.svg), the best individual by scalar
+//! fitness, wall time and the backend's counters. Checkpointed with the
+//! search, so a resumed run writes the same tables as a straight one.
+
+use serde::{Deserialize, Serialize};
+
+use crate::backend::BackendStats;
+use crate::search::ga;
+use crate::search::{GenerationReport, Individual, Problem};
+
+/// One line of generations.csv.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GenerationRow {
+    pub generation: usize,
+    pub island: usize,
+    pub evaluations: usize,
+    pub best_fitness: Option<f64>,
+    pub best_ball_distance_m: Option<f64>,
+    pub least_chest_vmax_mps: Option<f64>,
+    pub hypervolume: Option<f64>,
+    pub feasible: usize,
+    pub lethal: usize,
+    pub fallen: usize,
+    pub errors: usize,
+    /// Evaluations per second of the whole batch (a measurement, not a result).
+    pub evaluations_per_s: f64,
+}
+
+/// The raw objectives of one evaluated individual.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HistoryPoint {
+    pub generation: u32,
+    pub island: u32,
+    pub feasible: bool,
+    pub objectives: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    pub rows: Vec<GenerationRow>,
+    pub history: Vec<HistoryPoint>,
+    /// Best individual by the GA's order (violation, then scalar fitness), if the task has a fitness.
+    pub best: Option<Individual>,
+    /// Best archive hypervolume per generation.
+    pub archive_hypervolume: Vec<Option<f64>>,
+    /// Wall time of all sessions so far [s].
+    pub wall_s: f64,
+    /// Backend counters of all sessions so far.
+    pub backend: BackendStats,
+}
+
+impl RunRecord {
+    /// Takes in one generation that took `batch_s` seconds to evaluate.
+    pub fn add(&mut self, problem: &Problem, report: &GenerationReport, batch_s: f64) {
+        let rate = if batch_s > 0.0 {
+            report.batch as f64 / batch_s
+        } else {
+            0.0
+        };
+        for s in &report.islands {
+            self.rows.push(GenerationRow {
+                generation: report.generation,
+                island: s.island,
+                evaluations: s.evaluations,
+                best_fitness: s.best_fitness,
+                best_ball_distance_m: s.best_ball_distance_m,
+                least_chest_vmax_mps: s.least_chest_vmax_mps,
+                hypervolume: s.hypervolume,
+                feasible: s.feasible,
+                lethal: s.lethal,
+                fallen: s.fallen,
+                errors: s.errors,
+                evaluations_per_s: rate,
+            });
+        }
+        for (island, ind) in &report.evaluated {
+            self.history.push(HistoryPoint {
+                generation: report.generation as u32,
+                island: *island as u32,
+                feasible: ind.is_feasible(),
+                objectives: ind.evaluation.objectives.clone(),
+            });
+            if problem.has_scalar_fitness && self.best.as_ref().is_none_or(|b| ga::better(ind, b)) {
+                self.best = Some(ind.clone());
+            }
+        }
+        self.archive_hypervolume.push(report.archive_hypervolume);
+    }
+
+    /// Best fitness over all islands per generation (for fitness.svg).
+    pub fn per_generation(&self, f: impl Fn(&GenerationRow) -> Option<f64>) -> Vec<(usize, f64)> {
+        let mut out: Vec<(usize, f64)> = Vec::new();
+        for row in &self.rows {
+            let Some(v) = f(row) else { continue };
+            match out.last_mut() {
+                Some((g, best)) if *g == row.generation => *best = best.max(v),
+                _ => out.push((row.generation, v)),
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,152 @@
+//! One session of a run, fresh or resumed: prepare the run directory, build
+//! the problem and the search (or restore them from the checkpoint), drive
+//! it with the given backend and the standard observers (checkpoint, run
+//! directory, progress), and summarise. The commands `run` and `resume` are
+//! thin wrappers around [`execute`].
+
+use std::path::Path;
+
+use hoap_evaluator::TaskSpec;
+
+use super::RunError;
+use super::checkpoint::{self, CheckpointError};
+use super::config::{ConfigError, ConfigSource, RunConfig};
+use super::driver::{Identity, drive};
+use super::observer::{Observer, Outcome, RunContext};
+use super::outputs::{self, RunDirectory, Summary};
+use super::progress::Progress;
+use super::record::RunRecord;
+use crate::backend::Backend;
+use crate::search::problem::ProblemError;
+use crate::search::{Problem, Search};
+
+/// Fresh run or continuation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Start {
+    Fresh,
+    Resume,
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SessionOptions {
+    /// Stop once this generation is done (checkpoint written), as Ctrl-C would.
+    pub stop_after: Option<usize>,
+    /// No progress bar (log lines only).
+    pub quiet: bool,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    /// The user's configuration is wrong.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+    /// The run directory can't be used as asked.
+    #[error("{0}")]
+    Directory(String),
+    /// The checkpoint to resume from is refused.
+    #[error("{0}")]
+    Checkpoint(CheckpointError),
+    #[error(transparent)]
+    Run(#[from] RunError),
+}
+
+impl SessionError {
+    /// Whether the user's input is at fault (exit code 2) rather than the program.
+    pub fn is_input(&self) -> bool {
+        !matches!(self, SessionError::Run(_))
+    }
+}
+
+/// Runs or resumes the run in `dir` with `backend`.
+pub fn execute(
+    dir: &Path,
+    config: &RunConfig,
+    source: &ConfigSource,
+    task: &TaskSpec,
+    backend: &mut dyn Backend,
+    start: Start,
+    options: SessionOptions,
+) -> Result<(Outcome, Summary), SessionError> {
+    let problem = Problem::from_task(task, config.kick.v_limit_mps)?;
+    let search_config = config.search();
+    search_config
+        .validate(&problem)
+        .map_err(|e| source.search_error(e))?;
+    let identity = Identity {
+        config_hash: config.result_hash(),
+        task_hash: task.hash(),
+    };
+    let (mut search, mut record) = match start {
+        Start::Fresh => {
+            prepare_fresh_dir(dir)?;
+            outputs::write_config(dir, &config.to_toml())?;
+            let search = Search::new(search_config, problem.clone(), task.seed_genome())
+                .map_err(|e| source.search_error(e))?;
+            (search, RunRecord::default())
+        }
+        Start::Resume => {
+            let cp = checkpoint::read(dir, identity.config_hash, identity.task_hash)
+                .map_err(SessionError::Checkpoint)?;
+            let search = Search::resume(search_config, problem.clone(), cp.search)
+                .map_err(|e| source.search_error(e))?;
+            (search, cp.record)
+        }
+    };
+    let ctx = RunContext {
+        dir,
+        config,
+        task,
+        problem: &problem,
+    };
+    let mut files = RunDirectory;
+    let mut progress = Progress::new(config.generations, search.generation(), options.quiet);
+    let mut observers: [&mut dyn Observer; 2] = [&mut files, &mut progress];
+    let outcome = drive(
+        &ctx,
+        identity,
+        &mut search,
+        backend,
+        &mut record,
+        &mut observers,
+        options.stop_after,
+    )?;
+    Ok((outcome, outputs::summary(&ctx, &search, &record, outcome)))
+}
+
+/// Creates `dir` if needed; refuses a directory that already holds a run.
+fn prepare_fresh_dir(dir: &Path) -> Result<(), SessionError> {
+    for name in [checkpoint::FILE_NAME, outputs::CONFIG_FILE] {
+        if dir.join(name).exists() {
+            return Err(SessionError::Directory(format!(
+                "{} already holds a run ({name}); continue it with `hoap-evo resume {}` or choose another --out",
+                dir.display(),
+                dir.display()
+            )));
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|e| {
+        SessionError::Directory(format!(
+            "{}: cannot create the run directory: {e}",
+            dir.display()
+        ))
+    })
+}
+
+/// Reads the configuration a run directory was run with.
+pub fn read_run_config(dir: &Path) -> Result<(RunConfig, ConfigSource), ConfigError> {
+    let path = dir.join(outputs::CONFIG_FILE);
+    let text = std::fs::read_to_string(&path).map_err(|e| ConfigError::Read {
+        file: path.display().to_string(),
+        source: e,
+    })?;
+    let config = RunConfig::parse(&text, &path)?;
+    let source = ConfigSource {
+        file: Some(path),
+        text,
+        flags: Vec::new(),
+    };
+    config.validate(&source)?;
+    Ok((config, source))
+}

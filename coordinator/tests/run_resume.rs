@@ -1,0 +1,242 @@
+//! Runs end to end in the library with the threads backend on ZDT: the run
+//! directory's files, resume == straight run (byte-identical front.json),
+//! refusal of corrupt or mismatched checkpoints, located config errors.
+
+use std::path::{Path, PathBuf};
+
+use hoap_coordinator::backend::threads::ThreadsBackend;
+use hoap_coordinator::run::checkpoint::{self, CheckpointError};
+use hoap_coordinator::run::config::{BackendKind, ConfigSource, RunConfig, TaskKind};
+use hoap_coordinator::run::observer::Outcome;
+use hoap_coordinator::run::session::{self, SessionError, SessionOptions, Start};
+use hoap_coordinator::search::AlgorithmKind;
+use hoap_evaluator::TaskSpec;
+use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hoap-evo-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn config(algorithm: AlgorithmKind) -> RunConfig {
+    let mut c = RunConfig {
+        task: TaskKind::Zdt1,
+        algorithm,
+        backend: BackendKind::Threads,
+        ..RunConfig::default()
+    };
+    c.islands = 3;
+    c.population = 12;
+    c.generations = 10;
+    c.migration.interval = 3;
+    c.seed = 5;
+    c
+}
+
+fn task() -> TaskSpec {
+    TaskSpec::Zdt(ZdtTask {
+        problem: Zdt::Zdt1,
+        genes: 30,
+    })
+}
+
+fn execute(
+    dir: &Path,
+    c: &RunConfig,
+    start: Start,
+    stop_after: Option<usize>,
+    threads: usize,
+) -> Result<Outcome, SessionError> {
+    let mut backend = ThreadsBackend::new(task(), threads).unwrap();
+    let options = SessionOptions {
+        stop_after,
+        quiet: true,
+    };
+    session::execute(
+        dir,
+        c,
+        &ConfigSource::default(),
+        &task(),
+        &mut backend,
+        start,
+        options,
+    )
+    .map(|(o, _)| o)
+}
+
+fn read(path: PathBuf) -> Vec<u8> {
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn resumed_run_writes_the_same_front_as_a_straight_one() {
+    for algorithm in [AlgorithmKind::Nsga2, AlgorithmKind::Moga] {
+        let c = config(algorithm);
+        let straight = temp_dir(&format!("straight-{}", algorithm.name()));
+        assert_eq!(
+            execute(&straight, &c, Start::Fresh, None, 2).unwrap(),
+            Outcome::Finished
+        );
+        for name in [
+            "config.toml",
+            "generations.csv",
+            "front.json",
+            "front.csv",
+            "fitness.svg",
+            "front.svg",
+            "checkpoint.bin",
+            "checkpoint.prev.bin",
+        ] {
+            assert!(straight.join(name).exists(), "{name} missing");
+        }
+        for stop in [0, 4] {
+            let resumed = temp_dir(&format!("resumed-{}-{stop}", algorithm.name()));
+            assert_eq!(
+                execute(&resumed, &c, Start::Fresh, Some(stop), 1).unwrap(),
+                Outcome::Stopped
+            );
+            // A stopped run has a checkpoint of exactly that generation.
+            let cp = checkpoint::read(&resumed, c.result_hash(), task().hash()).unwrap();
+            assert_eq!(cp.search.generation, Some(stop));
+            let (c2, _) = session::read_run_config(&resumed).unwrap();
+            assert_eq!(c2, c);
+            assert_eq!(
+                execute(&resumed, &c2, Start::Resume, None, 3).unwrap(),
+                Outcome::Finished
+            );
+            assert_eq!(
+                read(straight.join("front.json")),
+                read(resumed.join("front.json")),
+                "{algorithm:?} stop {stop}"
+            );
+            let _ = std::fs::remove_dir_all(&resumed);
+        }
+        let _ = std::fs::remove_dir_all(&straight);
+    }
+}
+
+#[test]
+fn a_fresh_run_refuses_a_directory_holding_a_run() {
+    let dir = temp_dir("occupied");
+    let c = RunConfig {
+        generations: 1,
+        ..config(AlgorithmKind::Nsga2)
+    };
+    execute(&dir, &c, Start::Fresh, None, 1).unwrap();
+    let e = execute(&dir, &c, Start::Fresh, None, 1).unwrap_err();
+    assert!(e.is_input() && e.to_string().contains("resume"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn corrupt_or_mismatched_checkpoints_are_refused() {
+    let dir = temp_dir("corrupt");
+    let c = RunConfig {
+        generations: 3,
+        ..config(AlgorithmKind::Nsga2)
+    };
+    execute(&dir, &c, Start::Fresh, Some(2), 1).unwrap();
+    let good = read(dir.join("checkpoint.bin"));
+    let prev =
+        checkpoint::decode(&read(dir.join("checkpoint.prev.bin")), Path::new("prev")).unwrap();
+    assert_eq!(
+        prev.search.generation,
+        Some(1),
+        "the previous checkpoint is kept"
+    );
+
+    let try_resume = |bytes: &[u8]| {
+        std::fs::write(dir.join("checkpoint.bin"), bytes).unwrap();
+        let e = execute(&dir, &c, Start::Resume, None, 1).unwrap_err();
+        // A refused checkpoint is left as it was, not overwritten.
+        assert_eq!(read(dir.join("checkpoint.bin")), bytes);
+        assert!(e.is_input(), "{e}");
+        e.to_string()
+    };
+    let mut flipped = good.clone();
+    let last = flipped.len() - 1;
+    flipped[last] ^= 0x40;
+    assert!(try_resume(&flipped).contains("checksum"));
+    assert!(try_resume(&good[..good.len() / 2]).contains("truncated"));
+    let mut magic = good.clone();
+    magic[0] = b'X';
+    assert!(try_resume(&magic).contains("bad magic"));
+    let mut version = good.clone();
+    version[8] = 99;
+    assert!(try_resume(&version).contains("version 99"));
+    assert!(try_resume(b"").contains("bad magic"));
+
+    // A configuration that is not the checkpoint's.
+    std::fs::write(dir.join("checkpoint.bin"), &good).unwrap();
+    let other = RunConfig {
+        seed: 6,
+        ..c.clone()
+    };
+    let e = execute(&dir, &other, Start::Resume, None, 1).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SessionError::Checkpoint(CheckpointError::Mismatch {
+                what: "configuration",
+                ..
+            })
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("config.toml edited"), "{e}");
+
+    // The good one still resumes.
+    assert_eq!(
+        execute(&dir, &c, Start::Resume, None, 1).unwrap(),
+        Outcome::Finished
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn config_errors_name_file_line_and_field() {
+    let dir = temp_dir("config");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("run.toml");
+    std::fs::write(&path, "task = \"zdt2\"\npopulation = 1\n").unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let c = RunConfig::parse(&text, &path).unwrap();
+    let source = ConfigSource {
+        file: Some(path.clone()),
+        text,
+        flags: vec![],
+    };
+    let e = execute_with_source(&dir.join("run"), &c, &source)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}:2: population: must be at least 2 (got 1)",
+            path.display()
+        )
+    );
+
+    std::fs::write(&path, "task = \"zdt2\"\n[migration]\ntopology = \"star\"\n").unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let e = RunConfig::parse(&text, &path).unwrap_err().to_string();
+    assert!(
+        e.starts_with(&format!("{}:3:", path.display())) && e.contains("star"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn execute_with_source(
+    dir: &Path,
+    c: &RunConfig,
+    source: &ConfigSource,
+) -> Result<Outcome, SessionError> {
+    let mut backend = ThreadsBackend::new(task(), 1).unwrap();
+    let options = SessionOptions {
+        stop_after: None,
+        quiet: true,
+    };
+    session::execute(dir, c, source, &task(), &mut backend, Start::Fresh, options).map(|(o, _)| o)
+}
