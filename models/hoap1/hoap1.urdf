@@ -38,8 +38,10 @@
   (0.136753 kg); upper arm and forearm from H2's (0.218287 / 0.167592 kg), rotated from H2's arm-forward
   zero pose into this model's arm-down frame (rotation of 90 deg about y); right side mirrored (ixy, iyz
   change sign). Intermediate links: box inertia of a 0.02 m cube of 0.010 kg.
-  Collision boxes: the feet as above; the other boxes are rough link envelopes chosen so that no two boxes
-  touch in the zero pose (our own estimates, not from a source).
+  Collision boxes: the feet as above; the other boxes are rough link envelopes chosen so that no boxes of
+  different links touch in the zero pose (our own estimates, not from a source); the intermediate links get
+  0.008 m cubes next to their joint point (hip and shoulder: the yaw/pitch link's 5 mm above, the roll link's
+  5 mm below).
 
   Joint limits [OSG] (deg, left side; the right side mirrors yaw and roll): hip yaw [-30, 90],
   hip roll [-20, 30], hip pitch [-115, 70], knee [0, 120], ankle pitch [-60, 60], ankle roll [-18, 18],
@@ -79,8 +81,8 @@
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <geometry><box size="0.01 0.01 0.01"/></geometry>
+      <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
     </collision>
   </link>
   <link name="r_hip_roll_link">
@@ -90,8 +92,8 @@
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <geometry><box size="0.01 0.01 0.01"/></geometry>
+      <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
     </collision>
   </link>
   <link name="r_thigh">
@@ -124,7 +126,7 @@
     </inertial>
     <collision>
       <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <geometry><box size="0.01 0.01 0.01"/></geometry>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
     </collision>
   </link>
   <link name="r_foot">
@@ -145,8 +147,8 @@
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <geometry><box size="0.01 0.01 0.01"/></geometry>
+      <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
     </collision>
   </link>
   <link name="r_shoulder_roll_link">
@@ -156,8 +158,8 @@
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <geometry><box size="0.01 0.01 0.01"/></geometry>
+      <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
     </collision>
   </link>
   <link name="r_upper_arm">
@@ -189,8 +191,8 @@
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <geometry><box size="0.01 0.01 0.01"/></geometry>
+      <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
     </collision>
   </link>
   <link name="l_hip_roll_link">
@@ -200,8 +202,8 @@
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <geometry><box size="0.01 0.01 0.01"/></geometry>
+      <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
     </collision>
   </link>
   <link name="l_thigh">
@@ -234,7 +236,7 @@
     </inertial>
     <collision>
       <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <geometry><box size="0.01 0.01 0.01"/></geometry>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
     </collision>
   </link>
   <link name="l_foot">
@@ -255,8 +257,8 @@
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <geometry><box size="0.01 0.01 0.01"/></geometry>
+      <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
     </collision>
   </link>
   <link name="l_shoulder_roll_link">
@@ -266,8 +268,8 @@
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <geometry><box size="0.01 0.01 0.01"/></geometry>
+      <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
     </collision>
   </link>
   <link name="l_upper_arm">

@@ -2,6 +2,7 @@
 //! and the per-leg dimensions the analytic IK uses ([`LegGeometry`]).
 
 use std::path::Path;
+use std::sync::OnceLock;
 
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
@@ -85,13 +86,20 @@ pub struct Robot {
 }
 
 impl Robot {
-    /// The built-in HOAP-1 model. Its URDF is compiled in and tested, so this
-    /// cannot fail in practice; it panics only if that file were broken.
+    /// The built-in HOAP-1 model (a copy of [`Robot::hoap1_ref`]). Its URDF is
+    /// compiled in and tested, so this cannot fail in practice; it panics only
+    /// if that file were broken.
     pub fn hoap1() -> Robot {
-        match Robot::from_urdf_str(HOAP1_URDF, HOAP1_SOURCE) {
+        Robot::hoap1_ref().clone()
+    }
+
+    /// The built-in HOAP-1 model, parsed once per process.
+    pub fn hoap1_ref() -> &'static Robot {
+        static HOAP1: OnceLock<Robot> = OnceLock::new();
+        HOAP1.get_or_init(|| match Robot::from_urdf_str(HOAP1_URDF, HOAP1_SOURCE) {
             Ok(robot) => robot,
             Err(e) => panic!("the built-in HOAP-1 URDF is invalid: {e}"),
-        }
+        })
     }
 
     /// Loads and validates a URDF file.

@@ -406,3 +406,29 @@ fn malformed_xml_reports_the_line() {
         e => panic!("{e:?}"),
     }
 }
+
+#[test]
+fn collision_boxes_do_not_touch_in_the_zero_pose() {
+    let robot = Robot::hoap1();
+    let stand = robot.standing_pose();
+    let poses = robot.forward_kinematics(&stand.waist, &stand.q);
+    // In the zero pose every box is axis-aligned, so world AABBs are exact.
+    let mut boxes = Vec::new();
+    for (i, link) in robot.links.iter().enumerate() {
+        for b in &link.collision {
+            let pose = poses[i] * b.origin;
+            assert!(pose.rotation.angle() < EPS);
+            let c = pose.translation.vector;
+            boxes.push((link.name.as_str(), c - b.half_extents, c + b.half_extents));
+        }
+    }
+    for (k, a) in boxes.iter().enumerate() {
+        for b in &boxes[k + 1..] {
+            // Boxes of one link are one rigid body and may touch.
+            let overlap = a.0 != b.0 && (0..3).all(|d| a.1[d] < b.2[d] && b.1[d] < a.2[d]);
+            assert!(!overlap, "{} and {} overlap", a.0, b.0);
+        }
+        // Nothing below the floor; the soles are on it.
+        assert!(a.1.z > -EPS, "{} below the floor", a.0);
+    }
+}
