@@ -19,7 +19,7 @@ pub use error::{IkError, ModelError};
 pub use foot::{BodyPose, SoleRect};
 pub use ik::{LIMIT_TOLERANCE, REACH_TOLERANCE, leg_angles, set_leg};
 pub use kinematics::LinkPoses;
-pub use robot::{BoxShape, LegGeometry, Link, Robot};
+pub use robot::{BoxShape, Joint, LegGeometry, Link, Robot};
 pub use side::{JOINT_NAMES, Side, arm_joints, leg_joints};
 
 /// Number of actuated joints of HOAP-1.
