@@ -38,7 +38,7 @@ pub struct Checkpoint {
 
 #[derive(Debug, thiserror::Error)]
 pub enum CheckpointError {
-    #[error("{path}: {source}")]
+    #[error("{path}")]
     Io {
         path: PathBuf,
         source: std::io::Error,
@@ -185,4 +185,71 @@ pub fn read(dir: &Path, config_hash: u64, task_hash: u64) -> Result<Checkpoint, 
         });
     }
     Ok(c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::search::archive::Archive;
+    use crate::search::engine::RngState;
+    use rand::SeedableRng;
+
+    fn sample() -> Checkpoint {
+        Checkpoint {
+            config_hash: 1,
+            task_hash: 2,
+            search: SearchState {
+                generation: Some(3),
+                evaluations: 40,
+                islands: vec![],
+                archive: Archive::new(5),
+                rng: RngState::of(&rand_chacha::ChaCha8Rng::seed_from_u64(1)),
+            },
+            record: RunRecord::default(),
+        }
+    }
+
+    #[test]
+    fn round_trip_and_rotation() {
+        let dir = std::env::temp_dir().join(format!("hoap-ckpt-unit-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let mut c = sample();
+        write(&dir, &c).unwrap();
+        c.search.generation = Some(4);
+        write(&dir, &c).unwrap();
+        assert_eq!(read(&dir, 1, 2).unwrap(), c);
+        let prev = decode(
+            &fs::read(dir.join(PREVIOUS_FILE_NAME)).unwrap(),
+            Path::new("p"),
+        )
+        .unwrap();
+        assert_eq!(prev.search.generation, Some(3));
+        assert!(!dir.join(TEMP_FILE_NAME).exists());
+        assert!(matches!(
+            read(&dir, 9, 2),
+            Err(CheckpointError::Mismatch {
+                what: "configuration",
+                ..
+            })
+        ));
+        assert!(matches!(
+            read(&dir, 1, 9),
+            Err(CheckpointError::Mismatch { what: "task", .. })
+        ));
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn every_single_byte_flip_is_caught() {
+        let bytes = encode(&sample());
+        for i in 0..bytes.len() {
+            let mut bad = bytes.clone();
+            bad[i] ^= 0x01;
+            assert!(
+                decode(&bad, Path::new("x")).is_err(),
+                "flip at byte {i} accepted"
+            );
+        }
+    }
 }

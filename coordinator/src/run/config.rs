@@ -160,7 +160,7 @@ impl Default for RunConfig {
 /// A configuration error, located.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
-    #[error("{file}: cannot read: {source}")]
+    #[error("{file}: cannot read")]
     Read {
         file: String,
         source: std::io::Error,
@@ -195,9 +195,15 @@ impl ConfigSource {
     /// An error about `field` (dotted: `crossover.probability`), placed at
     /// its flag, its line in the file, or the file / the defaults.
     pub fn invalid(&self, field: &str, message: impl Into<String>) -> ConfigError {
-        let place = if self.flags.contains(&field) {
-            format!("command line --{field}")
-        } else if let Some(file) = &self.file {
+        if self.flags.contains(&field) {
+            let place = "command line".to_string();
+            return ConfigError::Invalid {
+                place,
+                field: format!("--{field}"),
+                message: message.into(),
+            };
+        }
+        let place = if let Some(file) = &self.file {
             match find_line(&self.text, field) {
                 Some(line) => format!("{}:{line}", file.display()),
                 None => file.display().to_string(),
@@ -450,10 +456,7 @@ mod tests {
         let e = source
             .invalid("population", "must be at least 2")
             .to_string();
-        assert_eq!(
-            e,
-            "command line --population: population: must be at least 2"
-        );
+        assert_eq!(e, "command line: --population: must be at least 2");
     }
 
     #[test]

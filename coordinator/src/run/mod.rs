@@ -20,7 +20,7 @@ pub enum RunError {
     Backend(#[from] crate::backend::BackendError),
     #[error(transparent)]
     Checkpoint(#[from] checkpoint::CheckpointError),
-    #[error("{path}: {source}")]
+    #[error("{path}")]
     Io {
         path: PathBuf,
         source: std::io::Error,

@@ -101,10 +101,10 @@ impl Observer for Progress {
             bar.finish_and_clear();
         }
         if outcome == Outcome::Stopped {
-            tracing::info!(
-                "stopped after generation {:?}; checkpoint written",
-                search.generation()
-            );
+            match search.generation() {
+                Some(g) => tracing::info!("stopped after generation {g}; checkpoint written"),
+                None => tracing::info!("stopped before the first generation"),
+            }
         }
         Ok(())
     }

@@ -566,3 +566,20 @@ fn summarise<'a>(
         errors,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rng_state_continues_the_stream_exactly() {
+        let mut rng = ChaCha8Rng::seed_from_u64(77);
+        for _ in 0..1001 {
+            let _: f64 = rng.random();
+        }
+        let mut restored = RngState::of(&rng).restore();
+        let a: Vec<u64> = (0..100).map(|_| rng.random()).collect();
+        let b: Vec<u64> = (0..100).map(|_| restored.random()).collect();
+        assert_eq!(a, b);
+    }
+}
