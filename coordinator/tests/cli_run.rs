@@ -1,0 +1,136 @@
+//! `hoap-evo run` and `hoap-evo resume` as a user types them (ZDT, threads
+//! backend): exit codes, the --json summary, and a stopped-then-resumed run
+//! writing the same front.json as a straight one.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hoap-evo-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn hoap_evo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
+        .args(args)
+        .output()
+        .expect("hoap-evo runs")
+}
+
+fn run_args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut v = vec![
+        "run",
+        "--task",
+        "zdt3",
+        "--algorithm",
+        "nsga2",
+        "--backend",
+        "threads",
+        "--islands",
+        "2",
+        "--population",
+        "10",
+        "--generations",
+        "7",
+        "--seed",
+        "9",
+        "--out",
+        out,
+    ];
+    v.extend_from_slice(extra);
+    v
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn stop_and_resume_on_the_command_line_matches_a_straight_run() {
+    let base = temp_dir("resume");
+    let straight = base.join("straight");
+    let stopped = base.join("stopped");
+    let (s, t) = (straight.to_str().unwrap(), stopped.to_str().unwrap());
+
+    let o = hoap_evo(&[&["--json"][..], &run_args(s, &[])].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "run_dir",
+        "task",
+        "algorithm",
+        "generations",
+        "evaluations",
+        "wall_s",
+        "best",
+        "hypervolume",
+        "front",
+        "lost_evaluations",
+        "retried_evaluations",
+    ] {
+        assert!(summary.get(key).is_some(), "summary lacks {key}: {summary}");
+    }
+    assert_eq!(summary["generations"], 7);
+    assert_eq!(summary["evaluations"], 2 * 10 * 8);
+
+    let o = hoap_evo(&run_args(t, &["--stop-after", "3"]));
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    // A stopped run still writes its partial outputs and its checkpoint.
+    assert!(stopped.join("front.json").exists() && stopped.join("checkpoint.bin").exists());
+    let o = hoap_evo(&["resume", t]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(straight.join("front.json")).unwrap(),
+        std::fs::read(stopped.join("front.json")).unwrap()
+    );
+
+    // A second fresh run into the same directory is refused as bad input.
+    let o = hoap_evo(&run_args(s, &[]));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("resume"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_place() {
+    let base = temp_dir("bad");
+    std::fs::create_dir_all(&base).unwrap();
+    let config = base.join("run.toml");
+    std::fs::write(&config, "task = \"zdt1\"\n\n[migration]\nintervall = 3\n").unwrap();
+    let out = base.join("out");
+    let o = hoap_evo(&[
+        "run",
+        "--config",
+        config.to_str().unwrap(),
+        "--backend",
+        "threads",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains(&format!("{}:4:", config.display())) && e.contains("intervall"),
+        "{e}"
+    );
+
+    let o = hoap_evo(&[
+        "run",
+        "--task",
+        "zdt1",
+        "--backend",
+        "threads",
+        "--population",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--population"), "{}", stderr(&o));
+
+    let o = hoap_evo(&["resume", base.join("nothing").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("config.toml"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&base);
+}
