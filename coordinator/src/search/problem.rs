@@ -126,23 +126,21 @@ impl Problem {
 
     /// Turns an evaluation into an individual.
     pub fn individual(&self, genes: Vec<f64>, evaluation: Evaluation) -> Individual {
-        let violation = Violation::of(&evaluation.status);
+        let mut violation = Violation::of(&evaluation.status);
         let mut costs = self.costs(&evaluation.objectives);
-        // Costs of infeasible individuals carry no information; non-finite
-        // ones would break the ordering. Both are zeroed, never compared
-        // across the feasibility boundary (constraint domination).
-        if violation.is_violated() || costs.iter().any(|c| !c.is_finite()) {
-            costs.iter_mut().for_each(|c| *c = 0.0);
-        }
-        let violation =
-            if !violation.is_violated() && evaluation.objectives.iter().any(|v| !v.is_finite()) {
-                Violation {
-                    class: ViolationClass::Error,
-                    amount: 0.0,
-                }
-            } else {
-                violation
+        // A "feasible" evaluation without a finite value for every objective
+        // is an evaluation error.
+        if !violation.is_violated() && costs.iter().any(|c| !c.is_finite()) {
+            violation = Violation {
+                class: ViolationClass::Error,
+                amount: 0.0,
             };
+        }
+        // Costs of infeasible individuals carry no information: zeroed, and
+        // never compared across the feasibility boundary (constraint domination).
+        if violation.is_violated() {
+            costs.fill(0.0);
+        }
         Individual {
             genes,
             evaluation,
@@ -245,6 +243,13 @@ mod tests {
         assert_eq!(p.gene_count, 30);
         assert_eq!(p.costs(&[0.25, 0.5]), vec![-0.75, -0.5]);
         assert!(!p.has_scalar_fitness);
+        let short = Evaluation {
+            objectives: vec![0.5],
+            ..Evaluation::rejected(Status::Ok, 1)
+        };
+        let ind = p.individual(vec![0.5; 30], short);
+        assert_eq!(ind.violation.class, ViolationClass::Error);
+        assert_eq!(ind.costs, vec![0.0, 0.0]);
     }
 
     #[test]
