@@ -59,7 +59,11 @@ pub fn fitness_svg(path: &Path, problem: &Problem, record: &RunRecord) -> Result
             .x_label_area_size(40)
             .y_label_area_size(60)
             .build_cartesian_2d(0f64..last_gen as f64, lo..hi)?;
-        chart.configure_mesh().x_desc("generation").draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("generation")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .draw()?;
         for (name, points, color) in &series {
             let color = *color;
             chart
@@ -98,12 +102,11 @@ pub fn front_svg(
         .map(|p| (p.objectives[0], p.objectives[1]))
         .filter(|(x, y)| x.is_finite() && y.is_finite())
         .collect();
-    let mut pareto: Vec<(f64, f64)> = front
+    let pareto: Vec<(f64, f64)> = front
         .iter()
         .filter(|i| i.is_feasible())
         .map(|i| (i.evaluation.objectives[0], i.evaluation.objectives[1]))
         .collect();
-    pareto.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (x0, x1) = range(all.iter().chain(&pareto).map(|p| p.0));
     let (y0, y1) = range(all.iter().chain(&pareto).map(|p| p.1));
     let names = (&problem.objectives[0].name, &problem.objectives[1].name);
@@ -134,7 +137,6 @@ pub fn front_svg(
             )?
             .label("evaluated")
             .legend(|(x, y)| Circle::new((x + 10, y), 3, RGBColor(150, 150, 150).filled()));
-        chart.draw_series(LineSeries::new(pareto.iter().copied(), RED.stroke_width(1)))?;
         chart
             .draw_series(
                 pareto
