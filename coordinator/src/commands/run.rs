@@ -64,7 +64,8 @@ pub fn build_task(config: &RunConfig) -> Result<TaskSpec, Failure> {
 /// The evaluation backend a configuration asks for, holding `task`.
 ///
 /// TO WIRE (lead): `processes` is the pool helper's `ProcessPool` with
-/// `evaluators` processes; until it lands this refuses.
+/// `evaluators` processes, e.g. `ProcessPool::start(task.clone(), PoolConfig {
+/// evaluators: workers, ..PoolConfig::default() })`; until it lands this refuses.
 pub fn make_backend(config: &RunConfig, task: &TaskSpec) -> Result<Box<dyn Backend>, Failure> {
     let workers = config.evaluators.unwrap_or_else(available_cores);
     match config.backend {
