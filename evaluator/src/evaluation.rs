@@ -22,6 +22,8 @@ pub enum LethalReason {
     BadGenome = 6,
     /// The ZMP correction did not converge to its tolerance.
     ZmpNotConverged = 7,
+    /// The motion does not start standing on both feet.
+    StartNotStanding = 8,
 }
 
 /// What went wrong inside an evaluation that is nobody's fault but the evaluator's.

@@ -4,19 +4,24 @@
 //! ZMP (`zmp`), Nishiwaki's waist correction (`balance`), the sampled output
 //! (`trajectory`), feasibility reasons (`feasibility`) and CSV export (`export`).
 
+pub mod balance;
 pub mod feasibility;
 pub mod motion;
 pub mod pose;
+pub mod schedule;
 pub mod spline;
 pub mod support;
 pub mod thomas;
 pub mod trajectory;
+pub mod zmp;
 
-/// One angle per joint (URDF order), as in `hoap_models`.
-pub type JointVector = [f64; 20];
+pub use hoap_models::JointVector;
+use hoap_models::Robot;
 
 pub use feasibility::Infeasible;
-pub use motion::{Keyframe, Motion, MotionError};
+pub use motion::{
+    Keyframe, Motion, MotionError, THREE_KEYFRAME_TIMES, random_three_keyframe_motion,
+};
 pub use pose::{GENE_COUNT, Pose, SupportType};
 pub use trajectory::{Frame, Support, Trajectory};
 
@@ -61,3 +66,58 @@ pub struct Plan {
     pub trajectory: Trajectory,
     pub report: PlanReport,
 }
+
+/// Converts a motion into a balanced trajectory, or says why it is infeasible.
+pub fn plan(
+    robot: &Robot,
+    motion: &Motion,
+    settings: &PipelineSettings,
+) -> Result<Plan, Infeasible> {
+    plan_with(&mut balance::Balancer::default(), robot, motion, settings)
+}
+
+/// [`plan`] with reusable buffers (for evaluating many motions).
+pub fn plan_with(
+    balancer: &mut balance::Balancer,
+    robot: &Robot,
+    motion: &Motion,
+    settings: &PipelineSettings,
+) -> Result<Plan, Infeasible> {
+    let keys = schedule::key_states(robot, motion)?;
+    let arms = schedule::arm_splines(motion);
+    let refs = schedule::frame_refs(&keys, &arms, settings.dt);
+    feasibility::check_feet(robot, &refs)?;
+    let balanced = balancer.balance(robot, &refs, settings)?;
+    feasibility::check_joint_limits(robot, &refs, &balanced)?;
+    let min_margin = feasibility::check_zmp_support(robot, &refs, &balanced)?;
+    let frames = refs
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let s = &balanced.samples[i];
+            Frame {
+                time_s: r.time_s,
+                q: balanced.q[i],
+                waist: balanced.waist[i],
+                zmp_desired: r.zmp_desired,
+                zmp_computed: s.zmp,
+                com: s.com,
+                support: r.support(),
+            }
+        })
+        .collect();
+    Ok(Plan {
+        trajectory: Trajectory {
+            dt: settings.dt,
+            frames,
+        },
+        report: PlanReport {
+            iterations: balanced.iterations,
+            max_zmp_error_m: balanced.max_error_m,
+            min_support_margin_m: min_margin,
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests;

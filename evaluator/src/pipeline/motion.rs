@@ -189,6 +189,32 @@ fn spanned(range: std::ops::Range<usize>, v: f64) -> Spanned<f64> {
     Spanned::new(range, v)
 }
 
+/// Keyframe times of the paper's Table 3 motions: upright, a pose, upright [s].
+pub const THREE_KEYFRAME_TIMES: [f64; 3] = [0.0, 1.5, 3.0];
+
+/// The paper's Table 3 setup: upright at 0 s, `pose` at 1.5 s, upright at 3 s.
+pub fn three_keyframe_motion(pose: Pose) -> Motion {
+    let [a, b, c] = THREE_KEYFRAME_TIMES;
+    Motion {
+        keyframes: vec![
+            Keyframe {
+                time_s: a,
+                pose: Pose::upright(),
+            },
+            Keyframe { time_s: b, pose },
+            Keyframe {
+                time_s: c,
+                pose: Pose::upright(),
+            },
+        ],
+    }
+}
+
+/// [`three_keyframe_motion`] of the pose decoded from `genes` (`pose::GENE_COUNT` of them).
+pub fn random_three_keyframe_motion(genes: &[f64]) -> Motion {
+    three_keyframe_motion(Pose::from_genes(genes))
+}
+
 impl Motion {
     /// Reads and validates a motion file.
     pub fn load(path: impl AsRef<Path>) -> Result<Motion, MotionError> {

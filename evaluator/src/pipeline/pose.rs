@@ -22,13 +22,18 @@
 //!   height above the support ankle (so h = 0 puts the swing sole on the floor).
 //! - (d) swing ankle attitude (roll, pitch, yaw) relative to the support
 //!   ankle's heading; yaw positive = toes outward, roll positive = sole
-//!   tilted outward-up, pitch positive = toes down (URDF pitch about +y). The
+//!   tilted outward-up, relative to the nominal roll that keeps the foot
+//!   perpendicular to its leg (`schedule::nominal_swing_roll`), pitch positive
+//!   = toes down (URDF pitch about +y). The
 //!   attitude is scaled down by the pipeline when the foot is near the floor
 //!   or near the other foot (see `trajectory`). Ignored in double support.
-//! - (e) the 8 arm joint angles, in the URDF's joint convention.
+//! - (e) the 8 arm joint angles, in the URDF's joint convention (e.g. a
+//!   negative shoulder pitch raises the arm forward).
 //! - (f) waist height: the waist (root link) origin's height above the floor.
 //! - (g) waist attitude (roll, pitch, yaw) relative to the support ankle's
-//!   heading (the right ankle in double support).
+//!   heading (the right ankle in double support); in single support the roll
+//!   is relative to a lean toward the support foot
+//!   (`schedule::nominal_waist_roll`).
 //!
 //! Every parameter has two ranges: [`ParamRange::gene`], the paper's
 //! deliberately narrow range onto which a gene in [0, 1] maps linearly
@@ -179,8 +184,8 @@ pub const RANGES: [ParamRange; GENE_COUNT - 1] = [
     p("swing.yaw_rad", (-0.25, 0.25), (-0.5, 0.5)),
     p(
         "arms.r_shoulder_pitch_rad",
-        (-45.0 * D, 90.0 * D),
-        (-88.0 * D, 148.0 * D),
+        (-90.0 * D, 30.0 * D),
+        (-178.0 * D, 58.0 * D),
     ),
     p(
         "arms.r_shoulder_roll_rad",
@@ -195,8 +200,8 @@ pub const RANGES: [ParamRange; GENE_COUNT - 1] = [
     p("arms.r_elbow_rad", (-80.0 * D, 0.0), (-88.0 * D, 0.0)),
     p(
         "arms.l_shoulder_pitch_rad",
-        (-45.0 * D, 90.0 * D),
-        (-88.0 * D, 148.0 * D),
+        (-90.0 * D, 30.0 * D),
+        (-178.0 * D, 58.0 * D),
     ),
     p(
         "arms.l_shoulder_roll_rad",

@@ -7,6 +7,7 @@
 //! the nearest edge), negative outside (then its magnitude is a lower bound of
 //! the distance to the polygon, exact where the nearest feature is an edge).
 
+use hoap_models::SoleRect;
 use nalgebra::{Isometry3, Point3};
 
 /// A point on the floor.
@@ -20,29 +21,15 @@ pub struct Support {
     pub right: Option<Isometry3<f64>>,
 }
 
-/// A sole rectangle in its foot's sole frame: x forward, y left.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SoleRect {
-    /// Centre of the rectangle in the sole frame.
-    pub centre: P2,
-    /// Length (x) and width (y).
-    pub size: P2,
+/// The centre of a sole rectangle in world coordinates, for a sole frame at `sole`.
+pub fn sole_centre(rect: &SoleRect, sole: &Isometry3<f64>) -> P2 {
+    let c = sole * Point3::new(rect.center_offset_x, 0.0, 0.0);
+    [c.x, c.y]
 }
 
-impl SoleRect {
-    /// The four corners in world coordinates, counter-clockwise seen from above
-    /// when the sole is flat.
-    pub fn corners(&self, sole: &Isometry3<f64>) -> [Point3<f64>; 4] {
-        let (hx, hy) = (self.size[0] / 2.0, self.size[1] / 2.0);
-        let c = self.centre;
-        [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
-            .map(|(dx, dy)| sole * Point3::new(c[0] + dx, c[1] + dy, 0.0))
-    }
-
-    /// The rectangle's centre in world coordinates.
-    pub fn centre_world(&self, sole: &Isometry3<f64>) -> Point3<f64> {
-        sole * Point3::new(self.centre[0], self.centre[1], 0.0)
-    }
+/// The four sole corners projected on the floor.
+pub fn sole_corners_2d(rect: &SoleRect, sole: &Isometry3<f64>) -> [P2; 4] {
+    rect.corners(sole).map(|c| [c.x, c.y])
 }
 
 fn cross(o: P2, a: P2, b: P2) -> f64 {
@@ -126,7 +113,7 @@ impl Polygon {
 pub fn support_polygon(support: &Support, sole: &SoleRect) -> Polygon {
     let mut pts: Vec<P2> = Vec::with_capacity(8);
     for pose in [support.left, support.right].into_iter().flatten() {
-        pts.extend(sole.corners(&pose).iter().map(|c| [c.x, c.y]));
+        pts.extend(sole_corners_2d(sole, &pose));
     }
     Polygon::hull(&pts)
 }
@@ -164,8 +151,9 @@ mod tests {
     #[test]
     fn hull_of_two_feet_is_ccw_and_has_expected_margins() {
         let sole = SoleRect {
-            centre: [0.011, 0.0],
-            size: [0.094, 0.062],
+            center_offset_x: 0.011,
+            half_length: 0.047,
+            half_width: 0.031,
         };
         let left = Isometry3::from_parts(
             Translation3::new(0.0, 0.039, 0.0),
