@@ -1,9 +1,94 @@
-//! `hoap-evo export` (not wired yet).
+//! `hoap-evo export MOTION.toml --out DIR`: converts a motion file into a
+//! balanced trajectory and writes joints.csv, waist.csv and zmp.csv (see
+//! `hoap_evaluator::pipeline::export`). A motion file that cannot be read or
+//! parsed, or a motion the pipeline finds infeasible, is bad input (exit 2);
+//! with `--json` the verdict is printed on stdout either way.
 
-use super::Context;
+use anyhow::anyhow;
+use hoap_evaluator::pipeline::{self, Motion, PipelineSettings};
+use hoap_models::Robot;
+use serde::Serialize;
+
+use super::{Context, print_json};
 use crate::cli::ExportArgs;
-use crate::error::Failure;
+use crate::error::{Failure, ResultExt};
 
-pub fn run(_args: &ExportArgs, _ctx: Context) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!("`hoap-evo export` is not implemented yet")))
+/// What `--json` prints.
+#[derive(Debug, Serialize)]
+struct ExportSummary {
+    motion: String,
+    feasible: bool,
+    /// The lethal reason when infeasible.
+    reason: Option<String>,
+    detail: Option<String>,
+    /// When the infeasibility was found [s].
+    at_s: Option<f64>,
+    frames: usize,
+    duration_s: f64,
+    iterations: usize,
+    max_zmp_error_m: Option<f64>,
+    min_support_margin_m: Option<f64>,
+    out: Option<String>,
+}
+
+pub fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
+    let motion = Motion::load(&args.motion).input()?;
+    let robot = Robot::hoap1();
+    let name = args.motion.display().to_string();
+    let result = pipeline::plan(&robot, &motion, &PipelineSettings::default());
+    let plan = match result {
+        Ok(plan) => plan,
+        Err(infeasible) => {
+            if ctx.json {
+                print_json(&ExportSummary {
+                    motion: name.clone(),
+                    feasible: false,
+                    reason: Some(format!("{:?}", infeasible.reason)),
+                    detail: Some(infeasible.detail.clone()),
+                    at_s: Some(infeasible.time_s),
+                    frames: 0,
+                    duration_s: motion.duration(),
+                    iterations: 0,
+                    max_zmp_error_m: None,
+                    min_support_margin_m: None,
+                    out: None,
+                })?;
+            }
+            return Err(Failure::Input(anyhow!(
+                "{name}: the motion is infeasible: {infeasible}"
+            )));
+        }
+    };
+    pipeline::export::write_all(&args.out, &plan.trajectory)
+        .map_err(|e| anyhow!("{}: cannot write the CSV files: {e}", args.out.display()))
+        .internal()?;
+    let report = plan.report;
+    let frames = plan.trajectory.frames.len();
+    if ctx.json {
+        print_json(&ExportSummary {
+            motion: name,
+            feasible: true,
+            reason: None,
+            detail: None,
+            at_s: None,
+            frames,
+            duration_s: plan.trajectory.duration(),
+            iterations: report.iterations,
+            max_zmp_error_m: Some(report.max_zmp_error_m),
+            min_support_margin_m: Some(report.min_support_margin_m),
+            out: Some(args.out.display().to_string()),
+        })?;
+    } else {
+        println!(
+            "{name}: feasible; {frames} frames ({:.3} s at {} ms); {} balance iterations; max ZMP error {:.3} mm; \
+             min support margin {:.1} mm; wrote joints.csv, waist.csv, zmp.csv to {}",
+            plan.trajectory.duration(),
+            plan.trajectory.dt * 1e3,
+            report.iterations,
+            report.max_zmp_error_m * 1e3,
+            report.min_support_margin_m * 1e3,
+            args.out.display()
+        );
+    }
+    Ok(())
 }

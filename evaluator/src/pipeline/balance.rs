@@ -19,8 +19,8 @@
 //! (choreonoid's WaistBalancer clamps at 1 m); an iteration that makes the
 //! error grow past 1 m is reported as not converged.
 
-use hoap_models::{LinkPoses, Robot, Side, leg_joints};
-use nalgebra::{Isometry3, Point3, Translation3};
+use hoap_models::{Robot, Side, leg_joints};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use super::feasibility::Infeasible;
 use super::schedule::FrameRef;
@@ -45,12 +45,23 @@ pub struct Balanced {
 }
 
 /// Reusable buffers, so that repeated plans do not allocate per frame.
+///
+/// Speed: only the legs change between iterations. The upper body (the root
+/// link and the arms) is fixed relative to the waist in each frame, so its
+/// link centres are computed once per plan (relative to the waist position)
+/// and only translated afterwards; each iteration runs IK and forward
+/// kinematics of the two legs only.
 #[derive(Clone, Debug, Default)]
 pub struct Balancer {
-    poses: LinkPoses,
-    link_coms: Vec<Point3<f64>>,
-    points: Vec<Point3<f64>>,
+    poses: Vec<Isometry3<f64>>,
+    /// Links whose pose does not depend on the legs (root and arms), then leg links.
+    upper_links: Vec<usize>,
+    leg_joints: Vec<usize>,
+    /// Masses in the order of `points` (upper links, then leg links).
     masses: Vec<f64>,
+    /// Upper-body link centres relative to the waist position, per frame.
+    upper_rel: Vec<Vector3<f64>>,
+    points: Vec<Point3<f64>>,
     lower: Vec<f64>,
     diag: Vec<f64>,
     upper: Vec<f64>,
@@ -60,6 +71,12 @@ pub struct Balancer {
 
 fn waist_pose(r: &FrameRef, xy: [f64; 2]) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::new(xy[0], xy[1], r.waist_z), r.waist_rotation)
+}
+
+fn joint_step(robot: &Robot, poses: &mut [Isometry3<f64>], j: usize, angle: f64) {
+    let joint = &robot.joints[j];
+    let turn = UnitQuaternion::from_axis_angle(&joint.axis, angle);
+    poses[joint.child_link] = poses[joint.parent_link] * joint.origin * turn;
 }
 
 impl Balancer {
@@ -89,6 +106,84 @@ impl Balancer {
         }
     }
 
+    /// Sorts links into upper body and legs, and computes the upper body's
+    /// link centres relative to the waist in every frame.
+    fn prepare(&mut self, robot: &Robot, refs: &[FrameRef], q: &[JointVector]) {
+        let links = robot.links.len();
+        let leg: Vec<usize> = Side::BOTH.iter().flat_map(|&s| leg_joints(s)).collect();
+        let mut is_leg_link = vec![false; links];
+        self.leg_joints.clear();
+        for (j, joint) in robot.joints.iter().enumerate() {
+            if leg.contains(&j) || is_leg_link[joint.parent_link] {
+                is_leg_link[joint.child_link] = true;
+                self.leg_joints.push(j);
+            }
+        }
+        self.upper_links.clear();
+        self.upper_links
+            .extend((0..links).filter(|&l| !is_leg_link[l]));
+        self.masses.clear();
+        self.masses
+            .extend(self.upper_links.iter().map(|&l| robot.links[l].mass));
+        self.masses.extend(
+            self.leg_joints
+                .iter()
+                .map(|&j| robot.links[robot.joints[j].child_link].mass),
+        );
+        self.poses.clear();
+        self.poses.resize(links, Isometry3::identity());
+        self.upper_rel.clear();
+        for (r, q) in refs.iter().zip(q) {
+            self.poses[0] = Isometry3::from_parts(Translation3::identity(), r.waist_rotation);
+            for (j, joint) in robot.joints.iter().enumerate() {
+                if !is_leg_link[joint.child_link] {
+                    joint_step(robot, &mut self.poses, j, q[j]);
+                }
+            }
+            for &l in &self.upper_links {
+                self.upper_rel
+                    .push((self.poses[l] * Point3::from(robot.links[l].com)).coords);
+            }
+        }
+    }
+
+    /// Leg IK and leg forward kinematics of frame `i`; appends its link centres to `points`.
+    fn frame_points(
+        &mut self,
+        robot: &Robot,
+        r: &FrameRef,
+        i: usize,
+        waist: &Isometry3<f64>,
+        q: &mut JointVector,
+    ) -> Result<(), Infeasible> {
+        Self::legs(robot, r, waist, q)?;
+        let u = self.upper_links.len();
+        let t = waist.translation.vector;
+        for rel in &self.upper_rel[i * u..(i + 1) * u] {
+            self.points.push(Point3::from(rel + t));
+        }
+        self.poses[0] = *waist;
+        for &j in &self.leg_joints {
+            joint_step(robot, &mut self.poses, j, q[j]);
+            let child = robot.joints[j].child_link;
+            self.points
+                .push(self.poses[child] * Point3::from(robot.links[child].com));
+        }
+        Ok(())
+    }
+
+    /// The centre of mass of the points of the last frame pushed.
+    fn last_com(&self) -> Point3<f64> {
+        let n = self.masses.len();
+        let pts = &self.points[self.points.len() - n..];
+        let total: f64 = self.masses.iter().sum();
+        let sum = pts
+            .iter()
+            .zip(&self.masses)
+            .fold(Vector3::zeros(), |acc, (p, m)| acc + p.coords * *m);
+        Point3::from(sum / total)
+    }
+
     /// IK + FK of every frame into `self.points`, then the ZMP samples.
     fn evaluate(
         &mut self,
@@ -97,14 +192,10 @@ impl Balancer {
         out: &mut Balanced,
         settings: &PipelineSettings,
     ) -> Result<(), Infeasible> {
-        let links = robot.links.len();
         self.points.clear();
         for (i, r) in refs.iter().enumerate() {
             let waist = out.waist[i];
-            Self::legs(robot, r, &waist, &mut out.q[i])?;
-            robot.forward_kinematics_into(&waist, &out.q[i], &mut self.poses);
-            robot.link_com_world_into(&self.poses, &mut self.link_coms);
-            self.points.extend_from_slice(&self.link_coms[..links]);
+            self.frame_points(robot, r, i, &waist, &mut out.q[i])?;
         }
         multibody_zmp(
             &self.masses,
@@ -124,8 +215,6 @@ impl Balancer {
         settings: &PipelineSettings,
     ) -> Result<Balanced, Infeasible> {
         let n = refs.len();
-        self.masses.clear();
-        self.masses.extend(robot.links.iter().map(|l| l.mass));
         let mut out = Balanced {
             waist: refs.iter().map(|r| waist_pose(r, r.zmp_desired)).collect(),
             q: vec![[0.0; 20]; n],
@@ -134,12 +223,16 @@ impl Balancer {
             max_error_m: f64::INFINITY,
         };
         let mut xy: Vec<[f64; 2]> = refs.iter().map(|r| r.zmp_desired).collect();
-        // Initial guess: static CoM over the desired ZMP.
         for (i, r) in refs.iter().enumerate() {
             Self::arms(r, &mut out.q[i]);
-            Self::legs(robot, r, &out.waist[i], &mut out.q[i])?;
-            robot.forward_kinematics_into(&out.waist[i], &out.q[i], &mut self.poses);
-            let com = robot.center_of_mass(&self.poses);
+        }
+        self.prepare(robot, refs, &out.q);
+        // Initial guess: each frame's static centre of mass over its desired ZMP.
+        for (i, r) in refs.iter().enumerate() {
+            self.points.clear();
+            let waist = out.waist[i];
+            self.frame_points(robot, r, i, &waist, &mut out.q[i])?;
+            let com = self.last_com();
             xy[i][0] += r.zmp_desired[0] - com.x;
             xy[i][1] += r.zmp_desired[1] - com.y;
             out.waist[i] = waist_pose(r, xy[i]);

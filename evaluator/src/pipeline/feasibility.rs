@@ -89,8 +89,17 @@ pub fn check_zmp_support(
     b: &Balanced,
 ) -> Result<f64, Infeasible> {
     let mut min_margin = f64::INFINITY;
+    let mut cached: Option<(super::support::Support, super::support::Polygon)> = None;
     for (r, s) in refs.iter().zip(&b.samples) {
-        let polygon = support_polygon(&r.support(), &robot.sole);
+        let support = r.support();
+        let polygon = match &cached {
+            Some((last, polygon)) if *last == support => polygon,
+            _ => {
+                &cached
+                    .insert((support, support_polygon(&support, &robot.sole)))
+                    .1
+            }
+        };
         let margin = polygon.margin(s.zmp);
         if margin < 0.0 {
             return Err(Infeasible::new(

@@ -5,6 +5,7 @@
 //! (`trajectory`), feasibility reasons (`feasibility`) and CSV export (`export`).
 
 pub mod balance;
+pub mod export;
 pub mod feasibility;
 pub mod motion;
 pub mod pose;
