@@ -1,0 +1,363 @@
+//! HOAP-1 as a rapier3d multibody in reduced coordinates: one rigid body per
+//! link (mass, centre of mass and inertia from the model; box colliders), one
+//! revolute multibody joint with a force-based position motor per joint, the
+//! multibody's default damping removed (REFERENCE.md §4), placed at a given
+//! waist pose and joint vector with its soles on the floor.
+//!
+//! Contacts inside the robot: the left leg's links touch the right leg's (so
+//! crossing feet are caught); links joined by a joint never touch; the upper
+//! body touches only the environment.
+
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, Vector3};
+use rapier3d::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::convert::{iso_to_rapier, mat_to_rapier, vec_to_rapier};
+use super::scene::groups;
+use super::servo::ServoParams;
+
+/// Which collision family a link belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LinkGroup {
+    LeftLeg,
+    RightLeg,
+    UpperBody,
+}
+
+/// A link box collider: pose in the link frame and half extents [m].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BoxPlan {
+    pub origin: Isometry3<f64>,
+    pub half_extents: Vector3<f64>,
+}
+
+/// One link as the simulation needs it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LinkPlan {
+    pub name: String,
+    pub mass: f64,
+    /// Centre of mass in the link frame [m].
+    pub com: Vector3<f64>,
+    /// Inertia about the centre of mass, link frame axes [kg m^2].
+    pub inertia: Matrix3<f64>,
+    pub boxes: Vec<BoxPlan>,
+    pub group: LinkGroup,
+}
+
+/// One revolute joint as the simulation needs it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointPlan {
+    pub name: String,
+    pub parent: usize,
+    pub child: usize,
+    /// Pose of the joint frame (the child frame at angle 0) in the parent frame.
+    pub origin: Isometry3<f64>,
+    /// Rotation axis in the joint frame.
+    pub axis: Unit<Vector3<f64>>,
+    pub lower: f64,
+    pub upper: f64,
+}
+
+/// The robot as the simulation builds it. Joints are in the model's joint
+/// order (the order of a trajectory's joint vector), each joint's parent comes
+/// before it in the tree.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BodyPlan {
+    pub links: Vec<LinkPlan>,
+    pub joints: Vec<JointPlan>,
+    /// The floating root link (the waist).
+    pub root: usize,
+    /// The link whose speed and tilt are measured (HOAP-1's waist carries the chest).
+    pub chest: usize,
+    /// Left and right foot links: their boxes are the soles.
+    pub feet: [usize; 2],
+}
+
+/// The smallest mass and principal inertia a link gets, so that massless
+/// (virtual) links keep the multibody's mass matrix invertible.
+const MIN_LINK_MASS: f64 = 1e-3;
+const MIN_LINK_INERTIA: f64 = 1e-7;
+
+/// Why a model cannot be simulated.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum PlanError {
+    #[error("the model has no root link (every link has a parent joint)")]
+    NoRoot,
+    #[error("joint {0} refers to a link that does not exist")]
+    BadLink(String),
+    #[error("joint {0} comes before its parent link's joint: joints must be in tree order")]
+    NotTreeOrder(String),
+    #[error("could not find the {0} foot (a leaf link of a leg below the waist)")]
+    NoFoot(&'static str),
+    #[error("the initial joint vector has {got} entries, the robot {expected} joints")]
+    JointCount { expected: usize, got: usize },
+    #[error("link {0}: {1}")]
+    BadLinkData(String, String),
+}
+
+impl BodyPlan {
+    /// World poses of every link for a root pose and joint vector (forward kinematics).
+    pub fn link_poses(&self, root: &Isometry3<f64>, q: &[f64]) -> Vec<Isometry3<f64>> {
+        let mut poses = vec![Isometry3::identity(); self.links.len()];
+        poses[self.root] = *root;
+        for (j, joint) in self.joints.iter().enumerate() {
+            let rot = nalgebra::UnitQuaternion::from_axis_angle(&joint.axis, q[j]);
+            poses[joint.child] = poses[joint.parent] * joint.origin * rot;
+        }
+        poses
+    }
+
+    /// World corners of every box of a link at `pose`.
+    pub fn box_corners(&self, link: usize, pose: &Isometry3<f64>) -> Vec<Point3<f64>> {
+        let mut out = Vec::new();
+        for b in &self.links[link].boxes {
+            let h = b.half_extents;
+            for sx in [-1.0, 1.0] {
+                for sy in [-1.0, 1.0] {
+                    for sz in [-1.0, 1.0] {
+                        let local = Point3::new(sx * h.x, sy * h.y, sz * h.z);
+                        out.push(pose * (b.origin * local));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Lowest point of the soles for a root pose and joint vector [m].
+    pub fn lowest_sole_z(&self, root: &Isometry3<f64>, q: &[f64]) -> f64 {
+        let poses = self.link_poses(root, q);
+        self.feet
+            .iter()
+            .flat_map(|&f| self.box_corners(f, &poses[f]))
+            .map(|p| p.z)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Total mass [kg].
+    pub fn total_mass(&self) -> f64 {
+        self.links.iter().map(|l| l.mass.max(MIN_LINK_MASS)).sum()
+    }
+
+    /// Checks the tree order and the link data.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let n = self.links.len();
+        let mut reached = vec![false; n];
+        reached[self.root] = true;
+        for j in &self.joints {
+            if j.parent >= n || j.child >= n {
+                return Err(PlanError::BadLink(j.name.clone()));
+            }
+            if !reached[j.parent] {
+                return Err(PlanError::NotTreeOrder(j.name.clone()));
+            }
+            reached[j.child] = true;
+        }
+        for l in &self.links {
+            if !(l.mass.is_finite() && l.mass >= 0.0) {
+                return Err(PlanError::BadLinkData(l.name.clone(), format!("mass {}", l.mass)));
+            }
+            if l.inertia.iter().any(|v| !v.is_finite()) || l.com.iter().any(|v| !v.is_finite()) {
+                return Err(PlanError::BadLinkData(l.name.clone(), "non-finite inertia or com".into()));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The robot inside a rapier world.
+#[derive(Clone, Debug)]
+pub struct SimRobot {
+    /// Rigid body of every link, in the plan's link order.
+    pub bodies: Vec<RigidBodyHandle>,
+    /// Colliders of every link.
+    pub colliders: Vec<Vec<ColliderHandle>>,
+    /// Multibody joint of every joint, in the plan's joint order.
+    pub joints: Vec<MultibodyJointHandle>,
+    /// Link id of every joint's child inside the multibody.
+    pub link_ids: Vec<usize>,
+    /// Mass of every link as simulated [kg].
+    pub masses: Vec<f64>,
+    /// Centre of mass of every link in its frame [m].
+    pub coms: Vec<Vector3<f64>>,
+    /// The servo settings of every joint.
+    pub servo: ServoParams,
+    /// The angle last commanded to every joint [rad].
+    pub command: Vec<f64>,
+}
+
+fn link_filter(group: LinkGroup) -> (Group, Group) {
+    match group {
+        LinkGroup::LeftLeg => (groups::LEFT_LEG, groups::ENVIRONMENT.union(groups::RIGHT_LEG)),
+        LinkGroup::RightLeg => (groups::RIGHT_LEG, groups::ENVIRONMENT.union(groups::LEFT_LEG)),
+        LinkGroup::UpperBody => (groups::UPPER_BODY, groups::ENVIRONMENT),
+    }
+}
+
+/// Sole friction coefficient of the robot's links (rubber pads).
+pub const LINK_FRICTION: f64 = 1.0;
+
+impl SimRobot {
+    /// Builds the robot in `world` with its root at `root` and joints at `q`,
+    /// lifted or lowered along z so that its lowest sole point touches z = 0.
+    pub fn insert(
+        world: &mut PhysicsWorld,
+        plan: &BodyPlan,
+        servo: &ServoParams,
+        root: &Isometry3<f64>,
+        q: &[f64],
+    ) -> Result<SimRobot, PlanError> {
+        plan.validate()?;
+        if q.len() != plan.joints.len() {
+            return Err(PlanError::JointCount { expected: plan.joints.len(), got: q.len() });
+        }
+        let lift = -plan.lowest_sole_z(root, q);
+        let root = Translation3::new(0.0, 0.0, lift) * root;
+        let poses = plan.link_poses(&root, q);
+
+        let mut bodies = Vec::with_capacity(plan.links.len());
+        let mut colliders = Vec::with_capacity(plan.links.len());
+        let mut masses = Vec::with_capacity(plan.links.len());
+        for (link, pose) in plan.links.iter().zip(&poses) {
+            let mass = link.mass.max(MIN_LINK_MASS);
+            let mut inertia = link.inertia;
+            for i in 0..3 {
+                inertia[(i, i)] = inertia[(i, i)].max(MIN_LINK_INERTIA);
+            }
+            let mprops = MassProperties::with_inertia_matrix(
+                vec_to_rapier(&link.com),
+                mass as Real,
+                mat_to_rapier(&inertia),
+            );
+            let body = RigidBodyBuilder::dynamic()
+                .pose(iso_to_rapier(pose))
+                .additional_mass_properties(mprops)
+                .can_sleep(false)
+                .build();
+            let handle = world.insert_body(body);
+            let (membership, filter) = link_filter(link.group);
+            let mut handles = Vec::new();
+            for b in &link.boxes {
+                let h = b.half_extents;
+                let collider = ColliderBuilder::cuboid(h.x as Real, h.y as Real, h.z as Real)
+                    .position(iso_to_rapier(&b.origin))
+                    .density(0.0)
+                    .friction(LINK_FRICTION as Real)
+                    .collision_groups(InteractionGroups::new(membership, filter, InteractionTestMode::And))
+                    .build();
+                handles.push(world.insert_collider(collider, Some(handle)));
+            }
+            bodies.push(handle);
+            colliders.push(handles);
+            masses.push(mass);
+        }
+
+        let mut joints = Vec::with_capacity(plan.joints.len());
+        for (j, joint) in plan.joints.iter().enumerate() {
+            let axis = vec_to_rapier(&joint.axis.into_inner());
+            let ra = GenericJoint::complete_ang_frame(axis);
+            let origin = iso_to_rapier(&joint.origin);
+            let frame1 = Pose::from_parts(origin.translation, origin.rotation * ra);
+            let frame2 = Pose::from_parts(Vector::ZERO, ra);
+            let data = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                .local_frame1(frame1)
+                .local_frame2(frame2)
+                .limits(JointAxis::AngX, [joint.lower as Real, joint.upper as Real])
+                .motor_model(JointAxis::AngX, MotorModel::ForceBased)
+                .set_motor(JointAxis::AngX, q[j] as Real, 0.0, servo.stiffness as Real, servo.damping as Real)
+                .motor_max_force(JointAxis::AngX, servo.max_torque_nm as Real)
+                .contacts_enabled(false)
+                .build();
+            let handle = world
+                .multibody_joints
+                .insert(bodies[joint.parent], bodies[joint.child], data, true)
+                .ok_or_else(|| PlanError::NotTreeOrder(joint.name.clone()))?;
+            joints.push(handle);
+        }
+
+        // Zero the default damping, set the joint angles and the root pose.
+        let mut link_ids = Vec::with_capacity(joints.len());
+        if let Some(&first) = joints.first() {
+            let (mb, _) = world.multibody_joints.get_mut(first).expect("just inserted");
+            mb.damping_mut().fill(0.0);
+            let mut disp = vec![0.0 as Real; mb.ndofs()];
+            for j in 0..joints.len() {
+                let link_id = world_link_id(mb, bodies[plan.joints[j].child]);
+                let assembly = mb.link(link_id).expect("link").assembly_id();
+                disp[assembly] = q[j] as Real;
+                link_ids.push(link_id);
+            }
+            mb.apply_displacements(&disp);
+            mb.forward_kinematics(&world.bodies, true);
+            mb.update_rigid_bodies(&mut world.bodies, true);
+        }
+        Ok(SimRobot {
+            bodies,
+            colliders,
+            joints,
+            link_ids,
+            masses,
+            coms: plan.links.iter().map(|l| l.com).collect(),
+            servo: *servo,
+            command: q.to_vec(),
+        })
+    }
+
+    /// Sends the next trajectory angles to the servos (slew-limited to the
+    /// servo's top speed).
+    pub fn command(&mut self, world: &mut PhysicsWorld, targets: &[f64], dt: f64) {
+        let Some(&first) = self.joints.first() else { return };
+        let (mb, _) = world.multibody_joints.get_mut(first).expect("robot multibody");
+        for (j, &target) in targets.iter().enumerate().take(self.joints.len()) {
+            let cmd = self.servo.slew(self.command[j], target, dt);
+            self.command[j] = cmd.position;
+            if let Some(link) = mb.link_mut(self.link_ids[j]) {
+                link.joint.data.set_motor(
+                    JointAxis::AngX,
+                    cmd.position as Real,
+                    cmd.velocity as Real,
+                    self.servo.stiffness as Real,
+                    self.servo.damping as Real,
+                );
+            }
+        }
+    }
+
+    /// The measured joint angles [rad], in joint order.
+    pub fn joint_angles(&self, world: &PhysicsWorld) -> Vec<f64> {
+        let Some(&first) = self.joints.first() else { return Vec::new() };
+        let (mb, _) = world.multibody_joints.get(first).expect("robot multibody");
+        self.link_ids
+            .iter()
+            .map(|&id| mb.link(id).map_or(f64::NAN, |l| f64::from(l.joint().coords()[3])))
+            .collect()
+    }
+
+    /// World pose of a link.
+    pub fn link_pose(&self, world: &PhysicsWorld, link: usize) -> Isometry3<f64> {
+        super::convert::iso_from_rapier(world.bodies[self.bodies[link]].position())
+    }
+
+    /// World centre of mass of a link.
+    pub fn link_com(&self, world: &PhysicsWorld, link: usize) -> Point3<f64> {
+        self.link_pose(world, link) * Point3::from(self.coms[link])
+    }
+
+    /// World centre of mass of the whole robot.
+    pub fn com(&self, world: &PhysicsWorld) -> Point3<f64> {
+        let mut sum = Vector3::zeros();
+        let mut mass = 0.0;
+        for (i, m) in self.masses.iter().enumerate() {
+            sum += self.link_com(world, i).coords * *m;
+            mass += m;
+        }
+        Point3::from(sum / mass)
+    }
+}
+
+fn world_link_id(mb: &Multibody, body: RigidBodyHandle) -> usize {
+    mb.links()
+        .find(|l| l.rigid_body_handle() == body)
+        .map(|l| l.link_id())
+        .expect("every robot body is a multibody link")
+}

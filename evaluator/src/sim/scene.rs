@@ -1,0 +1,286 @@
+//! The world around the robot: the floor, the ball of the kick task and the box
+//! of the sit task, with their documented and calibrated parameters, and the
+//! rapier settings every simulation uses.
+//!
+//! Frame: z up, x forward, y left; the floor's top surface is z = 0.
+
+use nalgebra::{Point3, Vector3};
+use rapier3d::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::convert::{point_to_rapier, vec_to_rapier};
+
+/// Collision groups: who touches whom.
+pub mod groups {
+    use rapier3d::prelude::Group;
+    /// The floor.
+    pub const FLOOR: Group = Group::GROUP_1;
+    /// The kick task's ball.
+    pub const BALL: Group = Group::GROUP_2;
+    /// The sit task's box.
+    pub const BOX: Group = Group::GROUP_3;
+    /// Left leg links (thigh, shank, foot).
+    pub const LEFT_LEG: Group = Group::GROUP_4;
+    /// Right leg links.
+    pub const RIGHT_LEG: Group = Group::GROUP_5;
+    /// Waist, chest, head and arms.
+    pub const UPPER_BODY: Group = Group::GROUP_6;
+    /// Everything that is not the robot.
+    pub const ENVIRONMENT: Group = FLOOR.union(BALL).union(BOX);
+}
+
+/// The rapier step settings measured to work for this robot (REFERENCE.md §4).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepParams {
+    /// Step length [s]: HOAP-1's control period.
+    pub dt: f64,
+    /// Solver iterations (substeps) per step: 4 stands and kicks; 2 also kicked.
+    pub solver_iterations: usize,
+    /// Solve friction in the bias pass too: without it the standing feet creep
+    /// about 0.8 mm/s.
+    pub friction_in_bias_pass: bool,
+}
+
+impl Default for StepParams {
+    fn default() -> Self {
+        StepParams { dt: 0.002, solver_iterations: 4, friction_in_bias_pass: true }
+    }
+}
+
+impl StepParams {
+    /// Rapier's integration parameters for these settings.
+    pub fn integration_parameters(&self) -> IntegrationParameters {
+        IntegrationParameters {
+            dt: self.dt as Real,
+            num_solver_iterations: self.solver_iterations,
+            friction_in_bias_pass: self.friction_in_bias_pass,
+            ..IntegrationParameters::default()
+        }
+    }
+}
+
+/// The floor: a large fixed slab whose top is z = 0.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FloorParams {
+    /// Coulomb friction of the floor (combined with each collider's by rapier's
+    /// default average rule). 1.0: rubber soles on carpet.
+    pub friction: f64,
+    /// Half extent of the slab in x and y [m].
+    pub half_size_m: f64,
+}
+
+impl Default for FloorParams {
+    fn default() -> Self {
+        FloorParams { friction: 1.0, half_size_m: 20.0 }
+    }
+}
+
+/// The kick task's ball.
+///
+/// Rapier has no rolling resistance; the ball's angular damping stands in for
+/// it and decides where a rolling ball stops. With angular damping `c` a solid
+/// ball rolling without slipping decelerates as dv/dt = -(2/7) c v, so it
+/// travels 3.5 v0 / c from speed v0. `rolling_damping` is calibrated so that a
+/// ball launched rolling at 1.83 m/s (the release speed of a golf
+/// stimpmeter) stops after 3.0 m, the reading of a medium putting carpet
+/// ("stimp 10"): c = 3.5 x 1.83 / 3.0 = 2.1. The test
+/// `ball_rolls_the_calibrated_distance_on_carpet` checks it in the simulator.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BallParams {
+    /// Radius [m]: a small toy ball, about a third of HOAP-1's shank length.
+    pub radius_m: f64,
+    /// Mass [kg].
+    pub mass_kg: f64,
+    /// Friction coefficient of the ball's surface.
+    pub friction: f64,
+    /// Restitution of the ball.
+    pub restitution: f64,
+    /// Angular damping standing in for rolling resistance [1/s] (see above).
+    pub rolling_damping: f64,
+    /// Gap between the right toe and the ball at the start [m].
+    pub toe_gap_m: f64,
+}
+
+impl Default for BallParams {
+    fn default() -> Self {
+        BallParams {
+            radius_m: 0.035,
+            mass_kg: 0.05,
+            friction: 0.8,
+            restitution: 0.3,
+            rolling_damping: 2.1,
+            toe_gap_m: 0.005,
+        }
+    }
+}
+
+/// The sit task's box, behind the robot.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BoxParams {
+    /// Half extents in x (depth) and y (width) [m]; the box stands on the floor.
+    pub half_extents_m: [f64; 2],
+    /// Height of the top surface above the floor [m].
+    pub top_height_m: f64,
+    /// Distance of the box's front face behind the ankle axes [m].
+    pub behind_ankles_m: f64,
+    /// Friction coefficient of the box surface.
+    pub friction: f64,
+}
+
+impl Default for BoxParams {
+    fn default() -> Self {
+        BoxParams {
+            half_extents_m: [0.1, 0.15],
+            top_height_m: 0.10,
+            behind_ankles_m: 0.06,
+            friction: 0.8,
+        }
+    }
+}
+
+/// Which objects share the floor with the robot.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Props {
+    /// The robot alone.
+    None,
+    /// A ball in front of the right foot.
+    Ball(BallParams),
+    /// A box behind the robot.
+    Box(BoxParams),
+}
+
+/// Everything about the world but the robot.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SceneParams {
+    pub step: StepParams,
+    pub floor: FloorParams,
+    pub props: Props,
+}
+
+impl SceneParams {
+    /// The robot alone on the floor.
+    pub fn plain() -> Self {
+        SceneParams { step: StepParams::default(), floor: FloorParams::default(), props: Props::None }
+    }
+
+    /// The kick scene with the default ball.
+    pub fn kick() -> Self {
+        SceneParams { props: Props::Ball(BallParams::default()), ..Self::plain() }
+    }
+
+    /// The sit scene with the default box.
+    pub fn sit() -> Self {
+        SceneParams { props: Props::Box(BoxParams::default()), ..Self::plain() }
+    }
+
+    /// Checks that every parameter is physically possible.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{name} must be > 0, got {v}")) }
+        };
+        let non_negative = |name: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(format!("{name} must be >= 0, got {v}")) }
+        };
+        positive("step.dt", self.step.dt)?;
+        if self.step.dt > 0.02 {
+            return Err(format!("step.dt must be at most 0.02 s, got {}", self.step.dt));
+        }
+        if self.step.solver_iterations == 0 {
+            return Err("step.solver_iterations must be >= 1".into());
+        }
+        non_negative("floor.friction", self.floor.friction)?;
+        positive("floor.half_size_m", self.floor.half_size_m)?;
+        match self.props {
+            Props::None => {}
+            Props::Ball(b) => {
+                positive("ball.radius_m", b.radius_m)?;
+                positive("ball.mass_kg", b.mass_kg)?;
+                non_negative("ball.friction", b.friction)?;
+                non_negative("ball.restitution", b.restitution)?;
+                non_negative("ball.rolling_damping", b.rolling_damping)?;
+                non_negative("ball.toe_gap_m", b.toe_gap_m)?;
+            }
+            Props::Box(b) => {
+                for (i, h) in b.half_extents_m.iter().enumerate() {
+                    positive(&format!("box.half_extents_m[{i}]"), *h)?;
+                }
+                positive("box.top_height_m", b.top_height_m)?;
+                non_negative("box.behind_ankles_m", b.behind_ankles_m)?;
+                non_negative("box.friction", b.friction)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Inserts the floor; returns its collider.
+pub fn insert_floor(world: &mut PhysicsWorld, floor: &FloorParams) -> ColliderHandle {
+    let h = floor.half_size_m as Real;
+    let body = world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.5)));
+    let collider = ColliderBuilder::cuboid(h, h, 0.5)
+        .friction(floor.friction as Real)
+        .collision_groups(InteractionGroups::new(
+            groups::FLOOR,
+            Group::ALL.difference(groups::FLOOR),
+            InteractionTestMode::And,
+        ))
+        .build();
+    world.insert_collider(collider, Some(body))
+}
+
+/// Inserts a ball resting on the floor with its centre above `ground_xy`;
+/// returns its body and collider.
+pub fn insert_ball(
+    world: &mut PhysicsWorld,
+    ball: &BallParams,
+    centre: Point3<f64>,
+    linvel: Vector3<f64>,
+    angvel: Vector3<f64>,
+) -> (RigidBodyHandle, ColliderHandle) {
+    let r = ball.radius_m as Real;
+    let body = RigidBodyBuilder::dynamic()
+        .translation(point_to_rapier(&centre))
+        .linvel(vec_to_rapier(&linvel))
+        .angvel(vec_to_rapier(&angvel))
+        .angular_damping(ball.rolling_damping as Real)
+        .can_sleep(false)
+        .build();
+    let body = world.insert_body(body);
+    // A solid ball: density from the mass and volume.
+    let volume = 4.0 / 3.0 * std::f64::consts::PI * ball.radius_m.powi(3);
+    let collider = ColliderBuilder::ball(r)
+        .density((ball.mass_kg / volume) as Real)
+        .friction(ball.friction as Real)
+        .restitution(ball.restitution as Real)
+        .collision_groups(InteractionGroups::new(groups::BALL, Group::ALL, InteractionTestMode::And))
+        .build();
+    let collider = world.insert_collider(collider, Some(body));
+    (body, collider)
+}
+
+/// Inserts the box with its front face `behind_ankles_m` behind `ankle_x`,
+/// centred on y = 0; returns its collider.
+pub fn insert_box(world: &mut PhysicsWorld, params: &BoxParams, ankle_x: f64) -> ColliderHandle {
+    let [hx, hy] = params.half_extents_m;
+    let hz = params.top_height_m / 2.0;
+    let centre = Vector3::new(ankle_x - params.behind_ankles_m - hx, 0.0, params.top_height_m - hz);
+    let body = world.insert_body(RigidBodyBuilder::fixed().translation(vec_to_rapier(&centre)));
+    let collider = ColliderBuilder::cuboid(hx as Real, hy as Real, hz as Real)
+        .friction(params.friction as Real)
+        .collision_groups(InteractionGroups::new(
+            groups::BOX,
+            Group::ALL.difference(groups::FLOOR),
+            InteractionTestMode::And,
+        ))
+        .build();
+    world.insert_collider(collider, Some(body))
+}
+
+/// A fresh world with gravity along -z and the given step settings.
+pub fn new_world(step: &StepParams) -> PhysicsWorld {
+    PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -9.81),
+        integration_parameters: step.integration_parameters(),
+        ..PhysicsWorld::default()
+    }
+}
