@@ -42,7 +42,10 @@ pub fn rot_from_rapier(q: Rotation) -> UnitQuaternion<f64> {
 
 /// A nalgebra isometry as a rapier pose.
 pub fn iso_to_rapier(iso: &Isometry3<f64>) -> Pose {
-    Pose::from_parts(vec_to_rapier(&iso.translation.vector), rot_to_rapier(&iso.rotation))
+    Pose::from_parts(
+        vec_to_rapier(&iso.translation.vector),
+        rot_to_rapier(&iso.rotation),
+    )
 }
 
 /// A rapier pose as a nalgebra isometry.

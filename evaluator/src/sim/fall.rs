@@ -33,7 +33,10 @@ pub struct FallParams {
 
 impl Default for FallParams {
     fn default() -> Self {
-        FallParams { max_tilt_rad: 1.0, min_waist_height_m: 0.08 }
+        FallParams {
+            max_tilt_rad: 1.0,
+            min_waist_height_m: 0.08,
+        }
     }
 }
 
@@ -75,13 +78,31 @@ mod tests {
     #[test]
     fn a_fall_is_latched() {
         let mut d = FallDetector::new(FallParams::default());
-        let upright = Reading { waist_height_m: 0.23, ..Reading::default() };
+        let upright = Reading {
+            waist_height_m: 0.23,
+            ..Reading::default()
+        };
         assert!(d.check(&upright).is_none());
-        let tilted = Reading { time_s: 1.0, tilt_rad: 1.2, ..upright };
+        let tilted = Reading {
+            time_s: 1.0,
+            tilt_rad: 1.2,
+            ..upright
+        };
         assert_eq!(d.check(&tilted), Some((1.0, FallCause::Tilt)));
-        let later = Reading { time_s: 2.0, ..upright };
+        let later = Reading {
+            time_s: 2.0,
+            ..upright
+        };
         assert_eq!(d.check(&later), Some((1.0, FallCause::Tilt)));
-        let low = Reading { waist_height_m: 0.05, ..Reading::default() };
-        assert_eq!(FallDetector::new(FallParams::default()).check(&low).map(|f| f.1), Some(FallCause::Height));
+        let low = Reading {
+            waist_height_m: 0.05,
+            ..Reading::default()
+        };
+        assert_eq!(
+            FallDetector::new(FallParams::default())
+                .check(&low)
+                .map(|f| f.1),
+            Some(FallCause::Height)
+        );
     }
 }

@@ -155,10 +155,16 @@ impl BodyPlan {
         }
         for l in &self.links {
             if !(l.mass.is_finite() && l.mass >= 0.0) {
-                return Err(PlanError::BadLinkData(l.name.clone(), format!("mass {}", l.mass)));
+                return Err(PlanError::BadLinkData(
+                    l.name.clone(),
+                    format!("mass {}", l.mass),
+                ));
             }
             if l.inertia.iter().any(|v| !v.is_finite()) || l.com.iter().any(|v| !v.is_finite()) {
-                return Err(PlanError::BadLinkData(l.name.clone(), "non-finite inertia or com".into()));
+                return Err(PlanError::BadLinkData(
+                    l.name.clone(),
+                    "non-finite inertia or com".into(),
+                ));
             }
         }
         Ok(())
@@ -188,8 +194,14 @@ pub struct SimRobot {
 
 fn link_filter(group: LinkGroup) -> (Group, Group) {
     match group {
-        LinkGroup::LeftLeg => (groups::LEFT_LEG, groups::ENVIRONMENT.union(groups::RIGHT_LEG)),
-        LinkGroup::RightLeg => (groups::RIGHT_LEG, groups::ENVIRONMENT.union(groups::LEFT_LEG)),
+        LinkGroup::LeftLeg => (
+            groups::LEFT_LEG,
+            groups::ENVIRONMENT.union(groups::RIGHT_LEG),
+        ),
+        LinkGroup::RightLeg => (
+            groups::RIGHT_LEG,
+            groups::ENVIRONMENT.union(groups::LEFT_LEG),
+        ),
         LinkGroup::UpperBody => (groups::UPPER_BODY, groups::ENVIRONMENT),
     }
 }
@@ -209,7 +221,10 @@ impl SimRobot {
     ) -> Result<SimRobot, PlanError> {
         plan.validate()?;
         if q.len() != plan.joints.len() {
-            return Err(PlanError::JointCount { expected: plan.joints.len(), got: q.len() });
+            return Err(PlanError::JointCount {
+                expected: plan.joints.len(),
+                got: q.len(),
+            });
         }
         let lift = -plan.lowest_sole_z(root, q);
         let root = Translation3::new(0.0, 0.0, lift) * root;
@@ -243,7 +258,11 @@ impl SimRobot {
                     .position(iso_to_rapier(&b.origin))
                     .density(0.0)
                     .friction(LINK_FRICTION as Real)
-                    .collision_groups(InteractionGroups::new(membership, filter, InteractionTestMode::And))
+                    .collision_groups(InteractionGroups::new(
+                        membership,
+                        filter,
+                        InteractionTestMode::And,
+                    ))
                     .build();
                 handles.push(world.insert_collider(collider, Some(handle)));
             }
@@ -264,7 +283,13 @@ impl SimRobot {
                 .local_frame2(frame2)
                 .limits(JointAxis::AngX, [joint.lower as Real, joint.upper as Real])
                 .motor_model(JointAxis::AngX, MotorModel::ForceBased)
-                .set_motor(JointAxis::AngX, q[j] as Real, 0.0, servo.stiffness as Real, servo.damping as Real)
+                .set_motor(
+                    JointAxis::AngX,
+                    q[j] as Real,
+                    0.0,
+                    servo.stiffness as Real,
+                    servo.damping as Real,
+                )
                 .motor_max_force(JointAxis::AngX, servo.max_torque_nm as Real)
                 .contacts_enabled(false)
                 .build();
@@ -278,9 +303,12 @@ impl SimRobot {
         // Zero the default damping, set the joint angles and the root pose.
         let mut link_ids = Vec::with_capacity(joints.len());
         if let Some(&first) = joints.first() {
-            let (mb, _) = world.multibody_joints.get_mut(first).expect("just inserted");
+            let (mb, _) = world
+                .multibody_joints
+                .get_mut(first)
+                .expect("just inserted");
             mb.damping_mut().fill(0.0);
-            let mut disp = vec![0.0 as Real; mb.ndofs()];
+            let mut disp: Vec<Real> = vec![0.0; mb.ndofs()];
             for j in 0..joints.len() {
                 let link_id = world_link_id(mb, bodies[plan.joints[j].child]);
                 let assembly = mb.link(link_id).expect("link").assembly_id();
@@ -306,8 +334,13 @@ impl SimRobot {
     /// Sends the next trajectory angles to the servos (slew-limited to the
     /// servo's top speed).
     pub fn command(&mut self, world: &mut PhysicsWorld, targets: &[f64], dt: f64) {
-        let Some(&first) = self.joints.first() else { return };
-        let (mb, _) = world.multibody_joints.get_mut(first).expect("robot multibody");
+        let Some(&first) = self.joints.first() else {
+            return;
+        };
+        let (mb, _) = world
+            .multibody_joints
+            .get_mut(first)
+            .expect("robot multibody");
         for (j, &target) in targets.iter().enumerate().take(self.joints.len()) {
             let cmd = self.servo.slew(self.command[j], target, dt);
             self.command[j] = cmd.position;
@@ -325,11 +358,16 @@ impl SimRobot {
 
     /// The measured joint angles [rad], in joint order.
     pub fn joint_angles(&self, world: &PhysicsWorld) -> Vec<f64> {
-        let Some(&first) = self.joints.first() else { return Vec::new() };
+        let Some(&first) = self.joints.first() else {
+            return Vec::new();
+        };
         let (mb, _) = world.multibody_joints.get(first).expect("robot multibody");
         self.link_ids
             .iter()
-            .map(|&id| mb.link(id).map_or(f64::NAN, |l| f64::from(l.joint().coords()[3])))
+            .map(|&id| {
+                mb.link(id)
+                    .map_or(f64::NAN, |l| f64::from(l.joint().coords()[3]))
+            })
             .collect()
     }
 
@@ -360,4 +398,63 @@ fn world_link_id(mb: &Multibody, body: RigidBodyHandle) -> usize {
         .find(|l| l.rigid_body_handle() == body)
         .map(|l| l.link_id())
         .expect("every robot body is a multibody link")
+}
+
+impl BodyPlan {
+    /// The simulation's view of a model: links with their boxes and collision
+    /// families (leg links by side, everything else upper body), the root
+    /// (waist) as the chest link, and the two foot links.
+    pub fn from_robot(robot: &hoap_models::Robot) -> BodyPlan {
+        use hoap_models::Side;
+        let mut groups = vec![LinkGroup::UpperBody; robot.links.len()];
+        for side in Side::BOTH {
+            let group = match side {
+                Side::Left => LinkGroup::LeftLeg,
+                Side::Right => LinkGroup::RightLeg,
+            };
+            for j in side.leg_joints() {
+                groups[robot.joints[j].child_link] = group;
+            }
+        }
+        let links = robot
+            .links
+            .iter()
+            .zip(&groups)
+            .map(|(l, &group)| LinkPlan {
+                name: l.name.clone(),
+                mass: l.mass,
+                com: l.com,
+                inertia: l.inertia,
+                boxes: l
+                    .collision
+                    .iter()
+                    .map(|b| BoxPlan {
+                        origin: b.origin,
+                        half_extents: b.half_extents,
+                    })
+                    .collect(),
+                group,
+            })
+            .collect();
+        let joints = robot
+            .joints
+            .iter()
+            .map(|j| JointPlan {
+                name: j.name.clone(),
+                parent: j.parent_link,
+                child: j.child_link,
+                origin: j.origin,
+                axis: j.axis,
+                lower: j.lower,
+                upper: j.upper,
+            })
+            .collect();
+        BodyPlan {
+            links,
+            joints,
+            root: robot.root_link(),
+            chest: robot.root_link(),
+            feet: [robot.foot_link(Side::Left), robot.foot_link(Side::Right)],
+        }
+    }
 }

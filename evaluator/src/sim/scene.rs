@@ -43,7 +43,11 @@ pub struct StepParams {
 
 impl Default for StepParams {
     fn default() -> Self {
-        StepParams { dt: 0.002, solver_iterations: 4, friction_in_bias_pass: true }
+        StepParams {
+            dt: 0.002,
+            solver_iterations: 4,
+            friction_in_bias_pass: true,
+        }
     }
 }
 
@@ -71,7 +75,10 @@ pub struct FloorParams {
 
 impl Default for FloorParams {
     fn default() -> Self {
-        FloorParams { friction: 1.0, half_size_m: 20.0 }
+        FloorParams {
+            friction: 1.0,
+            half_size_m: 20.0,
+        }
     }
 }
 
@@ -160,30 +167,51 @@ pub struct SceneParams {
 impl SceneParams {
     /// The robot alone on the floor.
     pub fn plain() -> Self {
-        SceneParams { step: StepParams::default(), floor: FloorParams::default(), props: Props::None }
+        SceneParams {
+            step: StepParams::default(),
+            floor: FloorParams::default(),
+            props: Props::None,
+        }
     }
 
     /// The kick scene with the default ball.
     pub fn kick() -> Self {
-        SceneParams { props: Props::Ball(BallParams::default()), ..Self::plain() }
+        SceneParams {
+            props: Props::Ball(BallParams::default()),
+            ..Self::plain()
+        }
     }
 
     /// The sit scene with the default box.
     pub fn sit() -> Self {
-        SceneParams { props: Props::Box(BoxParams::default()), ..Self::plain() }
+        SceneParams {
+            props: Props::Box(BoxParams::default()),
+            ..Self::plain()
+        }
     }
 
     /// Checks that every parameter is physically possible.
     pub fn validate(&self) -> Result<(), String> {
         let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{name} must be > 0, got {v}")) }
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} must be > 0, got {v}"))
+            }
         };
         let non_negative = |name: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(format!("{name} must be >= 0, got {v}")) }
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} must be >= 0, got {v}"))
+            }
         };
         positive("step.dt", self.step.dt)?;
         if self.step.dt > 0.02 {
-            return Err(format!("step.dt must be at most 0.02 s, got {}", self.step.dt));
+            return Err(format!(
+                "step.dt must be at most 0.02 s, got {}",
+                self.step.dt
+            ));
         }
         if self.step.solver_iterations == 0 {
             return Err("step.solver_iterations must be >= 1".into());
@@ -216,7 +244,8 @@ impl SceneParams {
 /// Inserts the floor; returns its collider.
 pub fn insert_floor(world: &mut PhysicsWorld, floor: &FloorParams) -> ColliderHandle {
     let h = floor.half_size_m as Real;
-    let body = world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.5)));
+    let body =
+        world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.5)));
     let collider = ColliderBuilder::cuboid(h, h, 0.5)
         .friction(floor.friction as Real)
         .collision_groups(InteractionGroups::new(
@@ -252,7 +281,11 @@ pub fn insert_ball(
         .density((ball.mass_kg / volume) as Real)
         .friction(ball.friction as Real)
         .restitution(ball.restitution as Real)
-        .collision_groups(InteractionGroups::new(groups::BALL, Group::ALL, InteractionTestMode::And))
+        .collision_groups(InteractionGroups::new(
+            groups::BALL,
+            Group::ALL,
+            InteractionTestMode::And,
+        ))
         .build();
     let collider = world.insert_collider(collider, Some(body));
     (body, collider)
@@ -263,7 +296,11 @@ pub fn insert_ball(
 pub fn insert_box(world: &mut PhysicsWorld, params: &BoxParams, ankle_x: f64) -> ColliderHandle {
     let [hx, hy] = params.half_extents_m;
     let hz = params.top_height_m / 2.0;
-    let centre = Vector3::new(ankle_x - params.behind_ankles_m - hx, 0.0, params.top_height_m - hz);
+    let centre = Vector3::new(
+        ankle_x - params.behind_ankles_m - hx,
+        0.0,
+        params.top_height_m - hz,
+    );
     let body = world.insert_body(RigidBodyBuilder::fixed().translation(vec_to_rapier(&centre)));
     let collider = ColliderBuilder::cuboid(hx as Real, hy as Real, hz as Real)
         .friction(params.friction as Real)

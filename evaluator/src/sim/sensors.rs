@@ -46,7 +46,9 @@ pub fn floor_contacts(
 ) {
     let dt = f64::from(world.integration_parameters.dt);
     for &c in colliders {
-        let Some(pair) = world.narrow_phase.contact_pair(floor, c) else { continue };
+        let Some(pair) = world.narrow_phase.contact_pair(floor, c) else {
+            continue;
+        };
         let Some(rigid) = pair.rigid() else { continue };
         let pose1 = world.colliders[pair.collider1].position();
         for manifold in rigid.solver_manifolds() {
@@ -62,7 +64,11 @@ pub fn floor_contacts(
 }
 
 /// Whether any collider of `colliders` carries a contact force from the floor.
-pub fn touches_floor(world: &PhysicsWorld, floor: ColliderHandle, colliders: &[ColliderHandle]) -> bool {
+pub fn touches_floor(
+    world: &PhysicsWorld,
+    floor: ColliderHandle,
+    colliders: &[ColliderHandle],
+) -> bool {
     colliders.iter().any(|&c| {
         world
             .narrow_phase
@@ -153,10 +159,17 @@ mod tests {
 
     #[test]
     fn hull_and_margin_of_a_square() {
-        let pts: Vec<Point2<f64>> = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.5, 0.5), (0.5, 0.0)]
-            .iter()
-            .map(|&(x, y)| Point2::new(x, y))
-            .collect();
+        let pts: Vec<Point2<f64>> = [
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.0, 1.0),
+            (0.0, 1.0),
+            (0.5, 0.5),
+            (0.5, 0.0),
+        ]
+        .iter()
+        .map(|&(x, y)| Point2::new(x, y))
+        .collect();
         let hull = convex_hull(&pts);
         assert_eq!(hull.len(), 4);
         let m = polygon_margin(&hull, &Point2::new(0.5, 0.25)).unwrap();
@@ -167,7 +180,10 @@ mod tests {
 
     #[test]
     fn centre_of_pressure_weights_points_by_force() {
-        let pts = [(Point3::new(0.0, 0.0, 0.0), 1.0), (Point3::new(1.0, 2.0, 0.0), 3.0)];
+        let pts = [
+            (Point3::new(0.0, 0.0, 0.0), 1.0),
+            (Point3::new(1.0, 2.0, 0.0), 3.0),
+        ];
         let (c, f) = centre_of_pressure(&pts).unwrap();
         assert!((c.x - 0.75).abs() < 1e-12 && (c.y - 1.5).abs() < 1e-12 && (f - 4.0).abs() < 1e-12);
         assert!(centre_of_pressure(&[]).is_none());

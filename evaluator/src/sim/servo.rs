@@ -6,11 +6,16 @@
 //! The numbers are model parameters, not HOAP-1 datasheet values:
 //! - `max_torque_nm` 9 N·m and `max_speed_rps` 5 rad/s are the servo limits
 //!   the Webots HOAP-2 model uses on every joint (REFERENCE.md §1);
-//! - `stiffness` 500 N·m/rad and `damping` 5 N·m·s/rad (stiffness / 100) sit in
-//!   the range REFERENCE.md §4 found to stand and kick in rapier3d 0.36 with
-//!   force-based motors (300–1000, damping about stiffness / 100). At 500 a
-//!   joint deflects 1 mrad per 0.5 N·m of load: the support knee of a squat
-//!   carries about 2 N·m, i.e. 4 mrad of droop.
+//! - `stiffness` 500 N·m/rad, in the range REFERENCE.md §4 found to stand and
+//!   kick in rapier3d 0.36 with force-based motors (300–1000). At 500 a joint
+//!   deflects 1 mrad per 0.5 N·m of load.
+//! - `damping` 40 N·m·s/rad. Measured here (zero pose standing 5 s, 4 solver
+//!   iterations): with damping 5 and 10 (stiffness / 100 and / 50) the standing
+//!   robot rocks in a slow limit cycle (knees ±4 mrad, feet creeping mm; at 300
+//!   it fell over backwards); 20 still creeps 0.07 mm/s; 40 settles within
+//!   0.5 s to a still stance (feet 0.12 mm from where they were placed, then
+//!   no creep). The command's velocity is fed forward, so the damping brakes
+//!   only the speed error and does not slow the tracking of fast motions.
 
 use serde::{Deserialize, Serialize};
 
@@ -29,7 +34,12 @@ pub struct ServoParams {
 
 impl Default for ServoParams {
     fn default() -> Self {
-        ServoParams { stiffness: 500.0, damping: 5.0, max_torque_nm: 9.0, max_speed_rps: 5.0 }
+        ServoParams {
+            stiffness: 500.0,
+            damping: 40.0,
+            max_torque_nm: 9.0,
+            max_speed_rps: 5.0,
+        }
     }
 }
 
@@ -49,7 +59,10 @@ impl ServoParams {
     pub fn slew(&self, previous: f64, target: f64, dt: f64) -> ServoCommand {
         let max_step = self.max_speed_rps * dt;
         let step = (target - previous).clamp(-max_step, max_step);
-        ServoCommand { position: previous + step, velocity: step / dt }
+        ServoCommand {
+            position: previous + step,
+            velocity: step / dt,
+        }
     }
 }
 

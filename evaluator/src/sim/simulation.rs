@@ -59,7 +59,10 @@ impl SimSettings {
             return Err(format!("servo.damping must be >= 0, got {}", s.damping));
         }
         if !(self.fall.max_tilt_rad.is_finite() && self.fall.max_tilt_rad > 0.0) {
-            return Err(format!("fall.max_tilt_rad must be > 0, got {}", self.fall.max_tilt_rad));
+            return Err(format!(
+                "fall.max_tilt_rad must be > 0, got {}",
+                self.fall.max_tilt_rad
+            ));
         }
         if !self.fall.min_waist_height_m.is_finite() {
             return Err("fall.min_waist_height_m must be finite".into());
@@ -114,7 +117,13 @@ impl Simulation {
             Props::None => {}
             Props::Ball(b) => {
                 let centre = ball_start(plan, &robot, &world, &b);
-                ball = Some(scene::insert_ball(&mut world, &b, centre, Vector3::zeros(), Vector3::zeros()));
+                ball = Some(scene::insert_ball(
+                    &mut world,
+                    &b,
+                    centre,
+                    Vector3::zeros(),
+                    Vector3::zeros(),
+                ));
             }
             Props::Box(b) => {
                 let ankles_x = plan
@@ -172,19 +181,33 @@ impl Simulation {
         self.prev_chest = chest;
         let up = chest_pose.rotation * Vector3::z();
         let tilt_rad = up.z.clamp(-1.0, 1.0).acos();
-        let waist_height_m = self.robot.link_pose(&self.world, self.plan.root).translation.vector.z;
+        let waist_height_m = self
+            .robot
+            .link_pose(&self.world, self.plan.root)
+            .translation
+            .vector
+            .z;
 
         self.contacts.clear();
-        sensors::floor_contacts(&self.world, self.floor, &self.foot_colliders, &mut self.contacts);
+        sensors::floor_contacts(
+            &self.world,
+            self.floor,
+            &self.foot_colliders,
+            &mut self.contacts,
+        );
         let cop = sensors::centre_of_pressure(&self.contacts);
         let zmp_margin_m = cop.and_then(|(zmp, _)| {
             let pts: Vec<_> = self.contacts.iter().map(|(p, _)| p.xy()).collect();
             sensors::polygon_margin(&sensors::convex_hull(&pts), &zmp)
         });
-        let non_sole_floor_contact = sensors::touches_floor(&self.world, self.floor, &self.other_colliders);
+        let non_sole_floor_contact =
+            sensors::touches_floor(&self.world, self.floor, &self.other_colliders);
         let ball = self.ball.map(|(b, _)| {
             let body = &self.world.bodies[b];
-            (point_from_rapier(body.translation()), vec_from_rapier(body.linvel()))
+            (
+                point_from_rapier(body.translation()),
+                vec_from_rapier(body.linvel()),
+            )
         });
         Reading {
             time_s: self.time_s,
@@ -226,7 +249,9 @@ fn check_state(r: &Reading) -> Result<(), ErrorKind> {
             return Err(ErrorKind::Exploded);
         }
     }
-    if r.chest_velocity.norm() > EXPLODED_SPEED_MPS || r.chest_position.coords.norm() > EXPLODED_DISTANCE_M {
+    if r.chest_velocity.norm() > EXPLODED_SPEED_MPS
+        || r.chest_position.coords.norm() > EXPLODED_DISTANCE_M
+    {
         return Err(ErrorKind::Exploded);
     }
     Ok(())
@@ -234,10 +259,18 @@ fn check_state(r: &Reading) -> Result<(), ErrorKind> {
 
 /// Where the ball starts: on the floor, in front of the right foot's toe by
 /// the scene's gap, level with the foot's centre line.
-fn ball_start(plan: &BodyPlan, robot: &SimRobot, world: &PhysicsWorld, ball: &BallParams) -> Point3<f64> {
+fn ball_start(
+    plan: &BodyPlan,
+    robot: &SimRobot,
+    world: &PhysicsWorld,
+    ball: &BallParams,
+) -> Point3<f64> {
     let right = plan.feet[1];
     let corners = plan.box_corners(right, &robot.link_pose(world, right));
-    let toe_x = corners.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
+    let toe_x = corners
+        .iter()
+        .map(|p| p.x)
+        .fold(f64::NEG_INFINITY, f64::max);
     let y = corners.iter().map(|p| p.y).sum::<f64>() / corners.len() as f64;
     Point3::new(toe_x + ball.toe_gap_m + ball.radius_m, y, ball.radius_m)
 }
@@ -280,7 +313,9 @@ pub fn run<'a>(
     frames: impl IntoIterator<Item = &'a [f64]>,
     record: bool,
 ) -> RunOutcome {
-    let ball_start = sim.ball.map(|(b, _)| point_from_rapier(sim.world.bodies[b].translation()));
+    let ball_start = sim
+        .ball
+        .map(|(b, _)| point_from_rapier(sim.world.bodies[b].translation()));
     let mut out = RunOutcome {
         fell: None,
         error: None,
@@ -319,7 +354,10 @@ pub fn run<'a>(
                     out.min_zmp_margin_m = out.min_zmp_margin_m.min(m);
                 }
                 if record {
-                    out.trace.push(TraceRow { reading: r, q: sim.robot.joint_angles(&sim.world) });
+                    out.trace.push(TraceRow {
+                        reading: r,
+                        q: sim.robot.joint_angles(&sim.world),
+                    });
                 }
                 if let Some(f) = sim.fall.check(&r) {
                     out.fell = Some(f);
@@ -365,7 +403,11 @@ pub struct RollParams {
 
 impl Default for RollParams {
     fn default() -> Self {
-        RollParams { dt: 0.01, cap_s: 20.0, rest_speed_mps: 0.002 }
+        RollParams {
+            dt: 0.01,
+            cap_s: 20.0,
+            rest_speed_mps: 0.002,
+        }
     }
 }
 
@@ -378,7 +420,10 @@ pub fn roll_to_rest(
     roll: &RollParams,
     start: &BallEnd,
 ) -> Result<(Point3<f64>, u64), ErrorKind> {
-    let step = StepParams { dt: roll.dt, ..StepParams::default() };
+    let step = StepParams {
+        dt: roll.dt,
+        ..StepParams::default()
+    };
     let mut world = scene::new_world(&step);
     scene::insert_floor(&mut world, floor);
     let (b, _) = scene::insert_ball(&mut world, ball, start.position, start.linvel, start.angvel);
