@@ -3,9 +3,11 @@
 //! it against a task (`task`). The `hoap-evaluator` binary serves these
 //! evaluations to a coordinator over iceoryx2 (`worker`).
 
+pub mod cpu;
 pub mod evaluation;
 pub mod pipeline;
 pub mod sim;
+pub mod stability;
 pub mod task;
 pub mod worker;
 

@@ -1,9 +1,143 @@
-//! `hoap-evo evaluate` (not wired yet).
+//! `hoap-evo evaluate MOTION.toml [--task kick|sit] [--trace DIR]`: convert one
+//! motion with the pipeline, simulate it in the task's scene and report its
+//! metrics; `--trace` writes the simulated joints, the measured and planned
+//! ZMP and the centre of mass as CSV.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::Context as _;
+use hoap_evaluator::pipeline::{Motion, Trajectory};
+use hoap_evaluator::sim::simulation::TraceRow;
+use hoap_evaluator::task::kick::{KickTask, MotionReport};
+use hoap_evaluator::task::sit::SitTask;
+use hoap_evaluator::Status;
+use hoap_models::JOINT_NAMES;
+use serde::Serialize;
 
 use super::Context;
-use crate::cli::EvaluateArgs;
-use crate::error::Failure;
+use crate::cli::{EvaluateArgs, MotionTask};
+use crate::error::{Failure, ResultExt};
 
-pub fn run(_args: &EvaluateArgs, _ctx: Context) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!("`hoap-evo evaluate` is not implemented yet")))
+/// What `evaluate` prints.
+#[derive(Debug, Serialize)]
+pub struct EvaluateReport {
+    pub motion: String,
+    pub task: &'static str,
+    /// "ok", "lethal", "fell" or "error".
+    pub status: &'static str,
+    /// The lethal reason, fall time or error kind.
+    pub detail: String,
+    pub fell: bool,
+    pub ball_distance_m: f64,
+    pub chest_vmax_mps: f64,
+    pub fitness: f64,
+    pub max_tilt_rad: f64,
+    pub min_zmp_margin_m: f64,
+    pub waist_box_distance_m: f64,
+    pub duration_s: f64,
+    pub objectives: Vec<f64>,
+    pub sim_steps: u64,
+    pub cpu_s: f64,
+}
+
+pub fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
+    let motion = Motion::load(&args.motion).input()?;
+    let record = args.trace.is_some();
+    let (task, report) = match args.task {
+        MotionTask::Kick => ("kick", KickTask::builtin().evaluate_motion(&motion, record)),
+        MotionTask::Sit => ("sit", SitTask::builtin().evaluate_motion(&motion, record)),
+    };
+    if let Some(dir) = &args.trace {
+        write_trace(dir, &report).internal()?;
+    }
+    let e = &report.evaluation;
+    let (status, detail) = match e.status {
+        Status::Ok => ("ok", String::new()),
+        Status::Lethal(r) => ("lethal", format!("{r:?}")),
+        Status::Fell { at_s } => ("fell", format!("at {at_s:.3} s")),
+        Status::Error(k) => ("error", format!("{k:?}")),
+    };
+    let out = EvaluateReport {
+        motion: args.motion.display().to_string(),
+        task,
+        status,
+        detail,
+        fell: matches!(e.status, Status::Fell { .. }),
+        ball_distance_m: e.metrics.ball_distance_m,
+        chest_vmax_mps: e.metrics.chest_vmax_mps,
+        fitness: e.metrics.fitness,
+        max_tilt_rad: e.metrics.max_tilt_rad,
+        min_zmp_margin_m: e.metrics.min_zmp_margin_m,
+        waist_box_distance_m: e.metrics.waist_box_distance_m,
+        duration_s: e.metrics.duration_s,
+        objectives: e.objectives.clone(),
+        sim_steps: e.sim_steps,
+        cpu_s: e.cpu_s,
+    };
+    if ctx.json {
+        super::print_json(&out)
+    } else {
+        println!("motion            {}", out.motion);
+        println!("task              {}", out.task);
+        println!("status            {} {}", out.status, out.detail);
+        println!("fell              {}", out.fell);
+        println!("ball_distance_m   {:.4}", out.ball_distance_m);
+        println!("chest_vmax_mps    {:.4}", out.chest_vmax_mps);
+        println!("fitness           {:.4}", out.fitness);
+        println!("max_tilt_rad      {:.4}", out.max_tilt_rad);
+        println!("min_zmp_margin_m  {:.4}", out.min_zmp_margin_m);
+        if task == "sit" {
+            println!("waist_box_dist_m  {:.4}", out.waist_box_distance_m);
+        }
+        println!("sim_steps         {}", out.sim_steps);
+        println!("cpu_s             {:.3}", out.cpu_s);
+        Ok(())
+    }
+}
+
+/// Writes joints.csv (time, the 20 measured joint angles), zmp.csv (time,
+/// measured ZMP, planned ZMP, margin) and com.csv (time, measured and planned
+/// centre of mass, chest speed).
+fn write_trace(dir: &Path, report: &MotionReport) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let rows = &report.trace;
+    let planned = |i: usize| report.trajectory.as_ref().and_then(|t: &Trajectory| t.frames.get(i + 1));
+    let mut joints = String::from("time");
+    for n in JOINT_NAMES {
+        write!(joints, ",{n}")?;
+    }
+    joints.push('\n');
+    let mut zmp = String::from("time,zmp_x,zmp_y,planned_zmp_x,planned_zmp_y,margin_m,foot_force_n\n");
+    let mut com = String::from("time,com_x,com_y,com_z,planned_com_x,planned_com_y,planned_com_z,chest_speed_mps,tilt_rad\n");
+    for (i, TraceRow { reading: r, q }) in rows.iter().enumerate() {
+        write!(joints, "{:.3}", r.time_s)?;
+        for a in q {
+            write!(joints, ",{a:.6}")?;
+        }
+        joints.push('\n');
+        let (zx, zy) = r.zmp.map_or((f64::NAN, f64::NAN), |p| (p.x, p.y));
+        let (pzx, pzy) = planned(i).map_or((f64::NAN, f64::NAN), |f| (f.zmp_desired[0], f.zmp_desired[1]));
+        let m = r.zmp_margin_m.unwrap_or(f64::NAN);
+        writeln!(zmp, "{:.3},{zx:.6},{zy:.6},{pzx:.6},{pzy:.6},{m:.6},{:.4}", r.time_s, r.foot_force_n)?;
+        let pc = planned(i).map_or([f64::NAN; 3], |f| f.com);
+        writeln!(
+            com,
+            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.5},{:.5}",
+            r.time_s,
+            r.com.x,
+            r.com.y,
+            r.com.z,
+            pc[0],
+            pc[1],
+            pc[2],
+            r.chest_velocity.norm(),
+            r.tilt_rad
+        )?;
+    }
+    for (name, text) in [("joints.csv", joints), ("zmp.csv", zmp), ("com.csv", com)] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
 }

@@ -1,9 +1,69 @@
-//! `hoap-evo stability` (not wired yet).
+//! `hoap-evo stability --trials N [--seed S]`: the paper's Table 3. N random
+//! three-keyframe motions per method (`3dcg`: random joint angles, no balance;
+//! `zmp`: random pose genes through the pipeline), simulated in parallel
+//! (rayon); the zmp trials are split by the middle pose's support type.
+
+use hoap_evaluator::pipeline::GENE_COUNT;
+use hoap_evaluator::stability::{self, Row};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
 
 use super::Context;
 use crate::cli::StabilityArgs;
-use crate::error::Failure;
+use crate::error::{Failure, ResultExt};
 
-pub fn run(_args: &StabilityArgs, _ctx: Context) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!("`hoap-evo stability` is not implemented yet")))
+#[derive(Debug, Serialize)]
+struct StabilityReport {
+    trials: usize,
+    seed: u64,
+    rows: Vec<Row>,
+    wall_s: f64,
+}
+
+/// The random numbers of trial `i` of a stream: one generator per trial, so the
+/// draws do not depend on the order the threads run them in.
+fn draws(seed: u64, stream: u64, i: usize, n: usize) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    rng.set_word_pos(i as u128 * 64);
+    (0..n).map(|_| rng.random::<f64>()).collect()
+}
+
+pub fn run(args: &StabilityArgs, ctx: Context) -> Result<(), Failure> {
+    if args.trials == 0 {
+        return Err(Failure::Input(anyhow::anyhow!("--trials must be at least 1")));
+    }
+    let start = std::time::Instant::now();
+    let upright = stability::upright_frame()
+        .map_err(|e| anyhow::anyhow!("the upright pose is infeasible: {:?} {}", e.reason, e.detail))
+        .internal()?;
+    let cg3d: Vec<_> = (0..args.trials)
+        .into_par_iter()
+        .map(|i| {
+            let u = draws(args.seed, 1, i, 20);
+            let u: [f64; 20] = std::array::from_fn(|j| u[j]);
+            stability::cg3d_trial(&u, &upright)
+        })
+        .collect();
+    let zmp: Vec<_> = (0..args.trials)
+        .into_par_iter()
+        .map(|i| stability::zmp_trial(&draws(args.seed, 2, i, GENE_COUNT)))
+        .collect();
+    let rows = stability::table(&cg3d, &zmp);
+    let report = StabilityReport { trials: args.trials, seed: args.seed, rows, wall_s: start.elapsed().as_secs_f64() };
+    if ctx.json {
+        super::print_json(&report)
+    } else {
+        println!("{:<18} {:>9} {:>9} {:>8}   (fell / lethal / error)", "method", "successes", "failures", "rate %");
+        for r in &report.rows {
+            println!(
+                "{:<18} {:>9} {:>9} {:>8.1}   ({} / {} / {})",
+                r.method, r.successes, r.failures, r.rate_percent, r.fell, r.lethal, r.errors
+            );
+        }
+        println!("{} trials per method, seed {}, {:.1} s", report.trials, report.seed, report.wall_s);
+        Ok(())
+    }
 }

@@ -452,3 +452,29 @@ pub fn roll_to_rest(
     }
     Ok((point_from_rapier(world.bodies[b].translation()), steps))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::scene::FloorParams;
+
+    /// The calibration of `BallParams::rolling_damping`: a ball launched
+    /// rolling at 1.83 m/s stops after about 3.0 m ("stimp 10" carpet).
+    #[test]
+    fn ball_rolls_the_calibrated_distance_on_carpet() {
+        let ball = BallParams::default();
+        let v = 1.83;
+        let start = BallEnd {
+            start: Point3::new(0.0, 0.0, ball.radius_m),
+            position: Point3::new(0.0, 0.0, ball.radius_m),
+            linvel: Vector3::new(v, 0.0, 0.0),
+            angvel: Vector3::new(0.0, v / ball.radius_m, 0.0),
+        };
+        let (rest, steps) =
+            roll_to_rest(&FloorParams::default(), &ball, &RollParams::default(), &start).unwrap();
+        let d = (rest - start.position).xy().norm();
+        eprintln!("rolled {d} m in {steps} steps");
+        assert!((d - 3.0).abs() < 0.3, "rolled {d} m");
+        assert!(rest.y.abs() < 1e-3);
+    }
+}

@@ -3,10 +3,15 @@
 //! [`TaskSpec::hash`], so an evaluator never scores genes against a task it
 //! does not hold. [`TaskSpec::evaluate`] is a pure function of (task, genes).
 
+pub mod error;
+pub mod genome;
 pub mod kick;
 pub mod null;
+pub mod simulate;
 pub mod sit;
 pub mod zdt;
+
+pub use error::TaskError;
 
 use serde::{Deserialize, Serialize};
 
