@@ -55,7 +55,10 @@ pub fn upright_frame() -> Result<(nalgebra::Isometry3<f64>, JointVector), pipeli
 
 /// A `3dcg` trial: `u` (20 numbers in [0, 1]) picks the middle joint angles
 /// within the limits. The result depends on `u` only.
-pub fn cg3d_trial(u: &[f64; 20], upright: &(nalgebra::Isometry3<f64>, JointVector)) -> TrialOutcome {
+pub fn cg3d_trial(
+    u: &[f64; 20],
+    upright: &(nalgebra::Isometry3<f64>, JointVector),
+) -> TrialOutcome {
     let (robot, _) = hoap1();
     let (waist, q0) = upright;
     let middle: JointVector = std::array::from_fn(|j| {
@@ -65,8 +68,9 @@ pub fn cg3d_trial(u: &[f64; 20], upright: &(nalgebra::Isometry3<f64>, JointVecto
     let settings = trial_settings();
     let dt = settings.scene.step.dt;
     let times = THREE_KEYFRAME_TIMES;
-    let splines: Vec<CubicSpline> =
-        (0..20).map(|j| CubicSpline::clamped(&times, &[q0[j], middle[j], q0[j]], 0.0, 0.0)).collect();
+    let splines: Vec<CubicSpline> = (0..20)
+        .map(|j| CubicSpline::clamped(&times, &[q0[j], middle[j], q0[j]], 0.0, 0.0))
+        .collect();
     let n = (times[2] / dt).round() as usize;
     let frames: Vec<JointVector> = (1..=n)
         .map(|k| std::array::from_fn(|j| splines[j].eval(k as f64 * dt)))
@@ -84,7 +88,16 @@ pub fn zmp_trial(genes: &[f64]) -> (SupportType, TrialOutcome) {
         Err(e) => return (support, TrialOutcome::Lethal(e.reason)),
     };
     let (root, q0, frames) = split(&traj);
-    (support, outcome_of(simulate::simulate(&trial_settings(), &root, &q0, &frames, false)))
+    (
+        support,
+        outcome_of(simulate::simulate(
+            &trial_settings(),
+            &root,
+            &q0,
+            &frames,
+            false,
+        )),
+    )
 }
 
 fn outcome_of(sim: Result<simulate::Simulated, crate::sim::PlanError>) -> TrialOutcome {
@@ -119,9 +132,18 @@ impl Row {
     /// Counts outcomes into a row.
     pub fn count(method: &str, outcomes: &[TrialOutcome]) -> Row {
         let successes = outcomes.iter().filter(|o| o.success()).count();
-        let fell = outcomes.iter().filter(|o| matches!(o, TrialOutcome::Fell(_))).count();
-        let lethal = outcomes.iter().filter(|o| matches!(o, TrialOutcome::Lethal(_))).count();
-        let errors = outcomes.iter().filter(|o| matches!(o, TrialOutcome::Error)).count();
+        let fell = outcomes
+            .iter()
+            .filter(|o| matches!(o, TrialOutcome::Fell(_)))
+            .count();
+        let lethal = outcomes
+            .iter()
+            .filter(|o| matches!(o, TrialOutcome::Lethal(_)))
+            .count();
+        let errors = outcomes
+            .iter()
+            .filter(|o| matches!(o, TrialOutcome::Error))
+            .count();
         let trials = outcomes.len();
         Row {
             method: method.into(),
@@ -131,7 +153,11 @@ impl Row {
             fell,
             lethal,
             errors,
-            rate_percent: if trials == 0 { 0.0 } else { 100.0 * successes as f64 / trials as f64 },
+            rate_percent: if trials == 0 {
+                0.0
+            } else {
+                100.0 * successes as f64 / trials as f64
+            },
         }
     }
 }
@@ -139,7 +165,9 @@ impl Row {
 /// Table 3 from the trials' outcomes: 3dcg, zmp total, zmp by support type.
 pub fn table(cg3d: &[TrialOutcome], zmp: &[(SupportType, TrialOutcome)]) -> Vec<Row> {
     let all: Vec<TrialOutcome> = zmp.iter().map(|z| z.1).collect();
-    let of = |s: SupportType| -> Vec<TrialOutcome> { zmp.iter().filter(|z| z.0 == s).map(|z| z.1).collect() };
+    let of = |s: SupportType| -> Vec<TrialOutcome> {
+        zmp.iter().filter(|z| z.0 == s).map(|z| z.1).collect()
+    };
     vec![
         Row::count("3dcg", cg3d),
         Row::count("zmp: total", &all),

@@ -7,11 +7,11 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::Context as _;
+use hoap_evaluator::Status;
 use hoap_evaluator::pipeline::{Motion, Trajectory};
 use hoap_evaluator::sim::simulation::TraceRow;
 use hoap_evaluator::task::kick::{KickTask, MotionReport};
 use hoap_evaluator::task::sit::SitTask;
-use hoap_evaluator::Status;
 use hoap_models::JOINT_NAMES;
 use serde::Serialize;
 
@@ -102,14 +102,22 @@ pub fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
 fn write_trace(dir: &Path, report: &MotionReport) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let rows = &report.trace;
-    let planned = |i: usize| report.trajectory.as_ref().and_then(|t: &Trajectory| t.frames.get(i + 1));
+    let planned = |i: usize| {
+        report
+            .trajectory
+            .as_ref()
+            .and_then(|t: &Trajectory| t.frames.get(i + 1))
+    };
     let mut joints = String::from("time");
     for n in JOINT_NAMES {
         write!(joints, ",{n}")?;
     }
     joints.push('\n');
-    let mut zmp = String::from("time,zmp_x,zmp_y,planned_zmp_x,planned_zmp_y,margin_m,foot_force_n\n");
-    let mut com = String::from("time,com_x,com_y,com_z,planned_com_x,planned_com_y,planned_com_z,chest_speed_mps,tilt_rad\n");
+    let mut zmp =
+        String::from("time,zmp_x,zmp_y,planned_zmp_x,planned_zmp_y,margin_m,foot_force_n\n");
+    let mut com = String::from(
+        "time,com_x,com_y,com_z,planned_com_x,planned_com_y,planned_com_z,chest_speed_mps,tilt_rad\n",
+    );
     for (i, TraceRow { reading: r, q }) in rows.iter().enumerate() {
         write!(joints, "{:.3}", r.time_s)?;
         for a in q {
@@ -117,9 +125,15 @@ fn write_trace(dir: &Path, report: &MotionReport) -> anyhow::Result<()> {
         }
         joints.push('\n');
         let (zx, zy) = r.zmp.map_or((f64::NAN, f64::NAN), |p| (p.x, p.y));
-        let (pzx, pzy) = planned(i).map_or((f64::NAN, f64::NAN), |f| (f.zmp_desired[0], f.zmp_desired[1]));
+        let (pzx, pzy) = planned(i).map_or((f64::NAN, f64::NAN), |f| {
+            (f.zmp_desired[0], f.zmp_desired[1])
+        });
         let m = r.zmp_margin_m.unwrap_or(f64::NAN);
-        writeln!(zmp, "{:.3},{zx:.6},{zy:.6},{pzx:.6},{pzy:.6},{m:.6},{:.4}", r.time_s, r.foot_force_n)?;
+        writeln!(
+            zmp,
+            "{:.3},{zx:.6},{zy:.6},{pzx:.6},{pzy:.6},{m:.6},{:.4}",
+            r.time_s, r.foot_force_n
+        )?;
         let pc = planned(i).map_or([f64::NAN; 3], |f| f.com);
         writeln!(
             com,

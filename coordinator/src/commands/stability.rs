@@ -33,11 +33,19 @@ fn draws(seed: u64, stream: u64, i: usize, n: usize) -> Vec<f64> {
 
 pub fn run(args: &StabilityArgs, ctx: Context) -> Result<(), Failure> {
     if args.trials == 0 {
-        return Err(Failure::Input(anyhow::anyhow!("--trials must be at least 1")));
+        return Err(Failure::Input(anyhow::anyhow!(
+            "--trials must be at least 1"
+        )));
     }
     let start = std::time::Instant::now();
     let upright = stability::upright_frame()
-        .map_err(|e| anyhow::anyhow!("the upright pose is infeasible: {:?} {}", e.reason, e.detail))
+        .map_err(|e| {
+            anyhow::anyhow!(
+                "the upright pose is infeasible: {:?} {}",
+                e.reason,
+                e.detail
+            )
+        })
         .internal()?;
     let cg3d: Vec<_> = (0..args.trials)
         .into_par_iter()
@@ -52,18 +60,29 @@ pub fn run(args: &StabilityArgs, ctx: Context) -> Result<(), Failure> {
         .map(|i| stability::zmp_trial(&draws(args.seed, 2, i, GENE_COUNT)))
         .collect();
     let rows = stability::table(&cg3d, &zmp);
-    let report = StabilityReport { trials: args.trials, seed: args.seed, rows, wall_s: start.elapsed().as_secs_f64() };
+    let report = StabilityReport {
+        trials: args.trials,
+        seed: args.seed,
+        rows,
+        wall_s: start.elapsed().as_secs_f64(),
+    };
     if ctx.json {
         super::print_json(&report)
     } else {
-        println!("{:<18} {:>9} {:>9} {:>8}   (fell / lethal / error)", "method", "successes", "failures", "rate %");
+        println!(
+            "{:<18} {:>9} {:>9} {:>8}   (fell / lethal / error)",
+            "method", "successes", "failures", "rate %"
+        );
         for r in &report.rows {
             println!(
                 "{:<18} {:>9} {:>9} {:>8.1}   ({} / {} / {})",
                 r.method, r.successes, r.failures, r.rate_percent, r.fell, r.lethal, r.errors
             );
         }
-        println!("{} trials per method, seed {}, {:.1} s", report.trials, report.seed, report.wall_s);
+        println!(
+            "{} trials per method, seed {}, {:.1} s",
+            report.trials, report.seed, report.wall_s
+        );
         Ok(())
     }
 }

@@ -470,8 +470,13 @@ mod tests {
             linvel: Vector3::new(v, 0.0, 0.0),
             angvel: Vector3::new(0.0, v / ball.radius_m, 0.0),
         };
-        let (rest, steps) =
-            roll_to_rest(&FloorParams::default(), &ball, &RollParams::default(), &start).unwrap();
+        let (rest, steps) = roll_to_rest(
+            &FloorParams::default(),
+            &ball,
+            &RollParams::default(),
+            &start,
+        )
+        .unwrap();
         let d = (rest - start.position).xy().norm();
         eprintln!("rolled {d} m in {steps} steps");
         assert!((d - 3.0).abs() < 0.3, "rolled {d} m");

@@ -9,11 +9,21 @@ pub enum TaskError {
     #[error(transparent)]
     Motion(#[from] MotionError),
     /// The base motion is well-formed but the pipeline rejects it.
-    #[error("{source_name}: the base motion is infeasible at t = {time_s:.3} s: {reason:?}: {detail}")]
-    Infeasible { source_name: String, reason: crate::LethalReason, time_s: f64, detail: String },
+    #[error(
+        "{source_name}: the base motion is infeasible at t = {time_s:.3} s: {reason:?}: {detail}"
+    )]
+    Infeasible {
+        source_name: String,
+        reason: crate::LethalReason,
+        time_s: f64,
+        detail: String,
+    },
     /// The base motion does not have the shape the task needs.
     #[error("{source_name}: {message}")]
-    BadBase { source_name: String, message: String },
+    BadBase {
+        source_name: String,
+        message: String,
+    },
     /// A scene, servo or fall setting is impossible.
     #[error("impossible task settings: {0}")]
     Settings(String),

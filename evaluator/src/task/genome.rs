@@ -29,16 +29,16 @@
 //! ankle genes are ignored.
 //!
 //! The intermediate keyframes of the base: support type of the base trajectory
-//! at that time; the right ankle where the base trajectory has it; every other
-//! parameter the mean of the two neighbours'.
+//! at that time; the right ankle halfway between the neighbours' (a foot on the
+//! floor counts at the standard stance); every other parameter the mean of the
+//! two neighbours'.
 
-use hoap_models::Side;
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::simulate::{gene_to, to_gene};
 use crate::evaluation::LethalReason;
-use crate::pipeline::pose::{GENE_COUNT as POSE_PARAMS_PLUS_ONE, WAIST_WIDTH_M};
+use crate::pipeline::pose::{GENE_COUNT as POSE_PARAMS_PLUS_ONE, RANGES, WAIST_WIDTH_M};
 use crate::pipeline::{Keyframe, Motion, Pose, SupportType, Trajectory};
 
 /// Genes of the kick genome.
@@ -94,7 +94,18 @@ pub fn world_to_swing(left: &SupportAnkle, p: &Point3<f64>) -> (f64, f64, f64) {
     let origin = left.position + right * WAIST_WIDTH_M;
     let d = p - origin;
     let (a, b) = (d.dot(&right), d.dot(&forward));
-    (a.hypot(b), b.atan2(a), p.z - left.position.z)
+    let r = a.hypot(b);
+    let mut theta = b.atan2(a);
+    // Straight ahead or behind, rounding can put the angle a hair past ±π/2
+    // (or flip it to ±π when the foot is right on the origin): snap it back.
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    if a.abs() <= 1e-12 * r.max(1e-12) {
+        theta = half_pi.copysign(b);
+    }
+    if r < 1e-12 {
+        theta = 0.0;
+    }
+    (r, theta, p.z - left.position.z)
 }
 
 fn mean_pose(a: &Pose, b: &Pose, support: SupportType) -> Pose {
@@ -111,6 +122,35 @@ fn mean_pose(a: &Pose, b: &Pose, support: SupportType) -> Pose {
     p
 }
 
+/// Parameters within `SNAP` of their valid range (rounding of the
+/// coordinate conversions and of the base trajectory's kinematics) are moved
+/// onto it; anything further out stays invalid.
+const SNAP: f64 = 1e-6;
+
+fn snap_into_valid(pose: &mut Pose) {
+    let mut v = pose.params();
+    for (x, r) in v.iter_mut().zip(RANGES.iter()) {
+        if *x < r.valid.0 && *x > r.valid.0 - SNAP {
+            *x = r.valid.0;
+        }
+        if *x > r.valid.1 && *x < r.valid.1 + SNAP {
+            *x = r.valid.1;
+        }
+    }
+    *pose = Pose::from_params(pose.support, &v);
+}
+
+/// The right ankle of a keyframe pose: its swing position in left support,
+/// the standard stance (feet parallel, the waist width apart) otherwise.
+fn right_ankle_of(pose: &Pose, left: &SupportAnkle) -> Point3<f64> {
+    match pose.support {
+        SupportType::Left => {
+            swing_to_world(left, pose.swing.r_m, pose.swing.theta_rad, pose.swing.h_m)
+        }
+        _ => swing_to_world(left, 0.0, 0.0, 0.0),
+    }
+}
+
 fn frame_at(traj: &Trajectory, t: f64) -> usize {
     ((t / traj.dt).round() as usize).min(traj.frames.len().saturating_sub(1))
 }
@@ -125,10 +165,17 @@ fn left_ankle(traj: &Trajectory, t: f64, ankle_height: f64) -> Option<SupportAnk
 
 impl KickGenome {
     /// Builds the genome around a 4-keyframe base motion and its trajectory.
-    pub fn new(robot: &hoap_models::Robot, motion: &Motion, traj: &Trajectory) -> Result<KickGenome, String> {
+    pub fn new(
+        robot: &hoap_models::Robot,
+        motion: &Motion,
+        traj: &Trajectory,
+    ) -> Result<KickGenome, String> {
         let k = &motion.keyframes;
         if k.len() != 4 {
-            return Err(format!("a kick base motion has 4 keyframes, this one has {}", k.len()));
+            return Err(format!(
+                "a kick base motion has 4 keyframes, this one has {}",
+                k.len()
+            ));
         }
         let mut keys: Vec<Keyframe> = Vec::with_capacity(7);
         for i in 0..4 {
@@ -145,13 +192,15 @@ impl KickGenome {
                 let mut pose = mean_pose(&k[i].pose, &k[i + 1].pose, support);
                 if support == SupportType::Left {
                     let left = left_ankle(traj, t, robot.ankle_height()).ok_or("no left sole")?;
-                    let poses = robot.forward_kinematics(&f.waist, &f.q);
-                    let ankle = Point3::from(poses[robot.foot_link(Side::Right)].translation.vector);
-                    let (r, theta, h) = world_to_swing(&left, &ankle);
+                    let a = right_ankle_of(&k[i].pose, &left);
+                    let b = right_ankle_of(&k[i + 1].pose, &left);
+                    let (r, theta, h) =
+                        world_to_swing(&left, &Point3::from((a.coords + b.coords) / 2.0));
                     pose.swing.r_m = r;
                     pose.swing.theta_rad = theta;
                     pose.swing.h_m = h;
                 }
+                snap_into_valid(&mut pose);
                 keys.push(Keyframe { time_s: t, pose });
             }
         }
@@ -176,7 +225,12 @@ impl KickGenome {
             ]);
             left_ankles.push(left);
         }
-        Ok(KickGenome { base: Motion { keyframes: keys }, durations, centres, left_ankles })
+        Ok(KickGenome {
+            base: Motion { keyframes: keys },
+            durations,
+            centres,
+            left_ankles,
+        })
     }
 
     fn duration_range(&self, i: usize) -> (f64, f64) {
@@ -191,14 +245,21 @@ impl KickGenome {
             genes.push(to_gene(self.durations[i], self.duration_range(i)));
             genes.extend([0.5; GENES_PER_KEYFRAME - 1]);
         }
-        genes.push(to_gene(self.durations[INTERIOR], self.duration_range(INTERIOR)));
+        genes.push(to_gene(
+            self.durations[INTERIOR],
+            self.duration_range(INTERIOR),
+        ));
         genes
     }
 
     /// The 7-keyframe motion of a genome (41 genes, each in [0, 1]); a genome
     /// whose poses leave their parameters' valid ranges is lethal.
     pub fn decode(&self, genes: &[f64]) -> Result<Motion, LethalReason> {
-        if genes.len() != GENE_COUNT || genes.iter().any(|g| !(g.is_finite() && (0.0..=1.0).contains(g))) {
+        if genes.len() != GENE_COUNT
+            || genes
+                .iter()
+                .any(|g| !(g.is_finite() && (0.0..=1.0).contains(g)))
+        {
             return Err(LethalReason::BadGenome);
         }
         let mut keys = self.base.keyframes.clone();
@@ -207,7 +268,9 @@ impl KickGenome {
             let g = &genes[i * GENES_PER_KEYFRAME..(i + 1) * GENES_PER_KEYFRAME];
             t += gene_to(g[0], self.duration_range(i));
             let c = &self.centres[i];
-            let v: [f64; 7] = std::array::from_fn(|j| gene_to(g[j + 1], (c[j] - HALF_RANGES[j], c[j] + HALF_RANGES[j])));
+            let v: [f64; 7] = std::array::from_fn(|j| {
+                gene_to(g[j + 1], (c[j] - HALF_RANGES[j], c[j] + HALF_RANGES[j]))
+            });
             let key = &mut keys[i + 1];
             key.time_s = t;
             let p = &mut key.pose;
@@ -216,11 +279,13 @@ impl KickGenome {
             p.arms.r_shoulder_pitch_rad = v[2];
             p.arms.l_shoulder_pitch_rad = v[3];
             if p.support == SupportType::Left {
-                let (r, theta, h) = world_to_swing(&self.left_ankles[i], &Point3::new(v[4], v[5], v[6]));
+                let (r, theta, h) =
+                    world_to_swing(&self.left_ankles[i], &Point3::new(v[4], v[5], v[6]));
                 p.swing.r_m = r;
                 p.swing.theta_rad = theta;
                 p.swing.h_m = h;
             }
+            snap_into_valid(p);
             if let Some((range, _)) = p.first_invalid() {
                 return Err(if range.name.starts_with("swing") {
                     LethalReason::IkUnreachable
@@ -241,12 +306,23 @@ mod tests {
 
     #[test]
     fn swing_coordinates_round_trip() {
-        let left = SupportAnkle { position: Point3::new(0.01, 0.039, 0.04), yaw: 0.2 };
+        let left = SupportAnkle {
+            position: Point3::new(0.01, 0.039, 0.04),
+            yaw: 0.2,
+        };
         let p = swing_to_world(&left, 0.03, 0.7, 0.02);
         let (r, th, h) = world_to_swing(&left, &p);
         assert!((r - 0.03).abs() < 1e-12 && (th - 0.7).abs() < 1e-12 && (h - 0.02).abs() < 1e-12);
         // r = 0 is the standard stance: waist width to the right of the left ankle.
-        let q = swing_to_world(&SupportAnkle { position: Point3::new(0.0, 0.039, 0.04), yaw: 0.0 }, 0.0, 0.0, 0.0);
+        let q = swing_to_world(
+            &SupportAnkle {
+                position: Point3::new(0.0, 0.039, 0.04),
+                yaw: 0.0,
+            },
+            0.0,
+            0.0,
+            0.0,
+        );
         assert!((q - Point3::new(0.0, -0.039, 0.04)).norm() < 1e-12);
     }
 }

@@ -21,8 +21,14 @@ use crate::sim::SceneParams;
 use crate::sim::simulation::{SimSettings, TraceRow};
 
 pub const OBJECTIVES: &[Objective] = &[
-    Objective { name: "ball_distance_m", sense: Sense::Maximise },
-    Objective { name: "chest_vmax_mps", sense: Sense::Minimise },
+    Objective {
+        name: "ball_distance_m",
+        sense: Sense::Maximise,
+    },
+    Objective {
+        name: "chest_vmax_mps",
+        sense: Sense::Minimise,
+    },
 ];
 
 /// The chest speed at which the robot falls, the paper's V_limit [m/s]: see
@@ -55,8 +61,10 @@ pub struct MotionReport {
 impl KickTask {
     /// The task on the built-in `kick.toml`.
     pub fn builtin() -> KickTask {
-        let motion = Motion::from_toml_str(KICK_TOML, "built-in kick.toml").expect("the built-in kick.toml parses");
-        Self::from_motion(&motion, "built-in kick.toml").expect("the built-in kick.toml is a valid kick base")
+        let motion = Motion::from_toml_str(KICK_TOML, "built-in kick.toml")
+            .expect("the built-in kick.toml parses");
+        Self::from_motion(&motion, "built-in kick.toml")
+            .expect("the built-in kick.toml is a valid kick base")
     }
 
     /// The task on a base motion file (4 keyframes).
@@ -69,9 +77,16 @@ impl KickTask {
     pub fn from_motion(motion: &Motion, source: &str) -> Result<KickTask, TaskError> {
         let traj = simulate::plan_motion(motion).map_err(|e| TaskError::infeasible(source, e))?;
         let (robot, _) = simulate::hoap1();
-        let genome = KickGenome::new(robot, motion, &traj)
-            .map_err(|message| TaskError::BadBase { source_name: source.into(), message })?;
-        Ok(KickTask { source: source.into(), genome, settings: SimSettings::new(SceneParams::kick()) })
+        let genome =
+            KickGenome::new(robot, motion, &traj).map_err(|message| TaskError::BadBase {
+                source_name: source.into(),
+                message,
+            })?;
+        Ok(KickTask {
+            source: source.into(),
+            genome,
+            settings: SimSettings::new(SceneParams::kick()),
+        })
     }
 
     pub fn gene_count(&self) -> usize {
@@ -159,9 +174,18 @@ pub fn evaluate_motion_with(
         max_zmp_error_m: 0.0,
         duration_s: traj.duration(),
     };
-    let evaluation =
-        simulate::finish(status, objectives, metrics, o.steps + sim.roll_steps, thread_cpu_seconds() - cpu0);
-    MotionReport { evaluation, trajectory: Some(traj), trace: sim.outcome.trace }
+    let evaluation = simulate::finish(
+        status,
+        objectives,
+        metrics,
+        o.steps + sim.roll_steps,
+        thread_cpu_seconds() - cpu0,
+    );
+    MotionReport {
+        evaluation,
+        trajectory: Some(traj),
+        trace: sim.outcome.trace,
+    }
 }
 
 /// The kick's objectives (r, Vmax) and fitness (eq. 3).
@@ -174,5 +198,9 @@ pub fn score_kick(sim: &Simulated) -> (Vec<f64>, f64) {
 /// The first frame's root pose and joints, and the joint vectors of the later frames.
 pub fn split(traj: &Trajectory) -> (nalgebra::Isometry3<f64>, JointVector, Vec<JointVector>) {
     let first = &traj.frames[0];
-    (first.waist, first.q, traj.frames[1..].iter().map(|f| f.q).collect())
+    (
+        first.waist,
+        first.q,
+        traj.frames[1..].iter().map(|f| f.q).collect(),
+    )
 }

@@ -55,9 +55,12 @@ pub fn simulate(
     let mut ball_distance_m = 0.0;
     let mut roll_steps = 0;
     let mut outcome = outcome;
-    if let (Props::Ball(ball), Some(end), None, None) =
-        (settings.scene.props, outcome.ball, outcome.fell, outcome.error)
-    {
+    if let (Props::Ball(ball), Some(end), None, None) = (
+        settings.scene.props,
+        outcome.ball,
+        outcome.fell,
+        outcome.error,
+    ) {
         match simulation::roll_to_rest(&settings.scene.floor, &ball, &RollParams::default(), &end) {
             Ok((rest, steps)) => {
                 ball_distance_m = (rest - end.start).xy().norm();
@@ -70,7 +73,12 @@ pub fn simulate(
         Some(b) if outcome.error.is_none() => waist_box_distance(&sim, b),
         _ => 0.0,
     };
-    Ok(Simulated { outcome, ball_distance_m, roll_steps, waist_box_distance_m })
+    Ok(Simulated {
+        outcome,
+        ball_distance_m,
+        roll_steps,
+        waist_box_distance_m,
+    })
 }
 
 /// Smallest distance between the root link's colliders and the box collider [m].
@@ -79,7 +87,9 @@ fn waist_box_distance(sim: &Simulation, box_collider: ColliderHandle) -> f64 {
     let mut best = f64::INFINITY;
     for &c in &sim.robot.colliders[sim.plan.root] {
         let w = &sim.world.colliders[c];
-        if let Ok(d) = rapier3d::parry::query::distance(w.position(), w.shape(), b.position(), b.shape()) {
+        if let Ok(d) =
+            rapier3d::parry::query::distance(w.position(), w.shape(), b.position(), b.shape())
+        {
             best = best.min(f64::from(d.distance));
         }
     }
@@ -87,7 +97,13 @@ fn waist_box_distance(sim: &Simulation, box_collider: ColliderHandle) -> f64 {
 }
 
 /// Builds an evaluation, downgrading any non-finite number to `Error(NonFinite)`.
-pub fn finish(status: Status, objectives: Vec<f64>, metrics: Metrics, sim_steps: u64, cpu_s: f64) -> Evaluation {
+pub fn finish(
+    status: Status,
+    objectives: Vec<f64>,
+    metrics: Metrics,
+    sim_steps: u64,
+    cpu_s: f64,
+) -> Evaluation {
     let m = &metrics;
     let all_finite = objectives.iter().all(|v| v.is_finite())
         && [
@@ -103,10 +119,20 @@ pub fn finish(status: Status, objectives: Vec<f64>, metrics: Metrics, sim_steps:
         .iter()
         .all(|v| v.is_finite());
     if all_finite {
-        Evaluation { status, objectives, metrics, sim_steps, cpu_s }
+        Evaluation {
+            status,
+            objectives,
+            metrics,
+            sim_steps,
+            cpu_s,
+        }
     } else {
         let n = objectives.len();
-        Evaluation { sim_steps, cpu_s, ..Evaluation::rejected(Status::Error(ErrorKind::NonFinite), n) }
+        Evaluation {
+            sim_steps,
+            cpu_s,
+            ..Evaluation::rejected(Status::Error(ErrorKind::NonFinite), n)
+        }
     }
 }
 
@@ -127,14 +153,20 @@ pub fn ball_start(outcome: &RunOutcome) -> Option<Point3<f64>> {
 }
 
 /// Converts a motion to its joint trajectory with the project's pipeline settings.
-pub fn plan_motion(motion: &crate::pipeline::Motion) -> Result<crate::pipeline::Trajectory, crate::pipeline::Infeasible> {
+pub fn plan_motion(
+    motion: &crate::pipeline::Motion,
+) -> Result<crate::pipeline::Trajectory, crate::pipeline::Infeasible> {
     let (robot, _) = hoap1();
-    crate::pipeline::plan(robot, motion, &crate::pipeline::PipelineSettings::default()).map(|p| p.trajectory)
+    crate::pipeline::plan(robot, motion, &crate::pipeline::PipelineSettings::default())
+        .map(|p| p.trajectory)
 }
 
 /// Checks a genome: the right length, every gene finite and in [0, 1].
 pub fn genome_ok(genes: &[f64], count: usize) -> bool {
-    genes.len() == count && genes.iter().all(|g| g.is_finite() && (0.0..=1.0).contains(g))
+    genes.len() == count
+        && genes
+            .iter()
+            .all(|g| g.is_finite() && (0.0..=1.0).contains(g))
 }
 
 /// Maps a gene in [0, 1] onto [lo, hi].

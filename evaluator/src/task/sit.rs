@@ -30,9 +30,18 @@ use crate::sim::SceneParams;
 use crate::sim::simulation::SimSettings;
 
 pub const OBJECTIVES: &[Objective] = &[
-    Objective { name: "max_tilt_rad", sense: Sense::Minimise },
-    Objective { name: "chest_vmax_mps", sense: Sense::Minimise },
-    Objective { name: "waist_box_distance_m", sense: Sense::Minimise },
+    Objective {
+        name: "max_tilt_rad",
+        sense: Sense::Minimise,
+    },
+    Objective {
+        name: "chest_vmax_mps",
+        sense: Sense::Minimise,
+    },
+    Objective {
+        name: "waist_box_distance_m",
+        sense: Sense::Minimise,
+    },
 ];
 
 /// Genes of the sit task.
@@ -81,7 +90,8 @@ pub struct SitGenome {
 impl SitTask {
     /// The task on the built-in `sit.toml`.
     pub fn builtin() -> SitTask {
-        Self::from_motion_str(SIT_TOML, "built-in sit.toml").expect("the built-in sit.toml is a valid sit base")
+        Self::from_motion_str(SIT_TOML, "built-in sit.toml")
+            .expect("the built-in sit.toml is a valid sit base")
     }
 
     /// The task on a base motion file.
@@ -99,12 +109,22 @@ impl SitTask {
     pub fn from_motion(motion: &Motion, source: &str) -> Result<SitTask, TaskError> {
         let traj = simulate::plan_motion(motion).map_err(|e| TaskError::infeasible(source, e))?;
         let (Some(first), Some(last)) = (traj.frames.first(), traj.frames.last()) else {
-            return Err(TaskError::BadBase { source_name: source.into(), message: "empty trajectory".into() });
+            return Err(TaskError::BadBase {
+                source_name: source.into(),
+                message: "empty trajectory".into(),
+            });
         };
         let mid = &traj.frames[traj.frames.len() / 2];
-        let legs = |q: &JointVector| -> [f64; 3] { std::array::from_fn(|i| 0.5 * (q[RIGHT[i]] + q[LEFT[i]])) };
+        let legs = |q: &JointVector| -> [f64; 3] {
+            std::array::from_fn(|i| 0.5 * (q[RIGHT[i]] + q[LEFT[i]]))
+        };
         let t_last = last.time_s.clamp(2.0 * TIME_RANGE.0, 2.0 * TIME_RANGE.1);
-        let g = SitGenome { middle: legs(&mid.q), last: legs(&last.q), t_middle: t_last / 2.0, t_last };
+        let g = SitGenome {
+            middle: legs(&mid.q),
+            last: legs(&last.q),
+            t_middle: t_last / 2.0,
+            t_last,
+        };
         let mut settings = SimSettings::new(SceneParams::sit());
         settings.hold_s = 1.0;
         Ok(SitTask {
@@ -168,9 +188,20 @@ impl SitTask {
         }
         let g = self.decode(genes);
         let frames = self.frames(&g);
-        let sim = match simulate::simulate(&self.settings, &self.waist_start, &self.q_start, &frames, false) {
+        let sim = match simulate::simulate(
+            &self.settings,
+            &self.waist_start,
+            &self.q_start,
+            &frames,
+            false,
+        ) {
             Ok(s) => s,
-            Err(_) => return Evaluation::rejected(Status::Error(crate::ErrorKind::Failed), OBJECTIVES.len()),
+            Err(_) => {
+                return Evaluation::rejected(
+                    Status::Error(crate::ErrorKind::Failed),
+                    OBJECTIVES.len(),
+                );
+            }
         };
         let o = &sim.outcome;
         let status = simulate::run_status(o);
@@ -190,13 +221,21 @@ impl SitTask {
             ..Metrics::default()
         };
         let objectives = vec![o.max_tilt_rad, o.chest_vmax_mps, r];
-        simulate::finish(status, objectives, metrics, o.steps, thread_cpu_seconds() - cpu0)
+        simulate::finish(
+            status,
+            objectives,
+            metrics,
+            o.steps,
+            thread_cpu_seconds() - cpu0,
+        )
     }
 }
 
 /// Genes of a decoded genome (values outside the ranges are clamped).
 pub fn encode(g: &SitGenome) -> Vec<f64> {
-    let mut genes: Vec<f64> = (0..3).map(|i| to_gene(g.middle[i], ANGLE_RANGES[i])).collect();
+    let mut genes: Vec<f64> = (0..3)
+        .map(|i| to_gene(g.middle[i], ANGLE_RANGES[i]))
+        .collect();
     genes.extend((0..3).map(|i| to_gene(g.last[i], ANGLE_RANGES[i])));
     genes.push(to_gene(g.t_middle, TIME_RANGE));
     genes.push(to_gene(g.t_last - g.t_middle, TIME_RANGE));
@@ -214,6 +253,12 @@ pub fn score_sit(sim: &super::simulate::Simulated) -> (Vec<f64>, f64) {
 impl SitTask {
     /// Simulates and scores a pose-keyframe motion in the sit scene.
     pub fn evaluate_motion(&self, motion: &Motion, record: bool) -> super::kick::MotionReport {
-        super::kick::evaluate_motion_with(&self.settings, motion, record, OBJECTIVES.len(), score_sit)
+        super::kick::evaluate_motion_with(
+            &self.settings,
+            motion,
+            record,
+            OBJECTIVES.len(),
+            score_sit,
+        )
     }
 }
