@@ -1,1 +1,296 @@
 //! The iceoryx2 worker loop of the hoap-evaluator binary: join a run, announce, wait for jobs, evaluate, answer.
+//!
+//! Start-up order matters (REFERENCE §5): the node first, then one
+//! `node.wait(0)` so iceoryx2's SIGINT/SIGTERM handler is installed, then the
+//! wake-up listener *before* the request subscriber, then the reply
+//! publisher, the ready notifier and finally the [`Hello`]. The loop sleeps in
+//! `Listener::timed_wait` (no WaitSet: 0.10 can miss a wake-up there) with a
+//! short tick and drains every request on each wake, so a missed or merged
+//! notification costs at most one tick.
+//!
+//! The worker exits on its own when the coordinator's node is dead or gone
+//! (checked every [`COORDINATOR_CHECK`]) and on SIGINT/SIGTERM.
+
+pub mod fault;
+pub mod wire;
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use hoap_protocol::{
+    COORDINATOR_NODE_NAME, Hello, RefusalCode, Reply, Request, WIRE_VERSION, announce_service,
+    ready_event, replies_service, requests_service, run_config, wake_event,
+};
+use iceoryx2::node::NodeView;
+use iceoryx2::prelude::*;
+
+use crate::task::TaskSpec;
+pub use fault::{FaultKind, Faults};
+
+/// How long the worker sleeps at most between two looks at its requests.
+pub const TICK: Duration = Duration::from_millis(200);
+
+/// How often the worker checks that the coordinator's node is alive.
+pub const COORDINATOR_CHECK: Duration = Duration::from_millis(500);
+
+/// What the worker needs to join a run.
+#[derive(Debug, Clone)]
+pub struct WorkerArgs {
+    pub run_id: String,
+    pub evaluator_id: u32,
+    /// The task file written by the coordinator (see [`wire::write_task_file`]).
+    pub task_file: PathBuf,
+    /// iceoryx2's root directory for the run (the coordinator's choice).
+    pub iceoryx2_root: PathBuf,
+    pub faults: Faults,
+}
+
+/// Why the worker stopped normally.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Exit {
+    /// The coordinator's node is dead or gone.
+    CoordinatorGone,
+    /// SIGINT or SIGTERM.
+    Signal,
+}
+
+/// Why the worker could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum WorkerError {
+    /// Bad input: the arguments or the task file.
+    #[error(transparent)]
+    TaskFile(#[from] wire::TaskFileError),
+    #[error("{0}")]
+    BadArgument(String),
+    /// The run's services could not be joined or used.
+    #[error("iceoryx2: {0}")]
+    Ipc(String),
+}
+
+impl WorkerError {
+    /// Whether the error is the caller's input's fault (exit code 2).
+    pub fn is_input(&self) -> bool {
+        matches!(self, WorkerError::TaskFile(_) | WorkerError::BadArgument(_))
+    }
+}
+
+fn ipc<E: std::fmt::Debug>(what: &str) -> impl FnOnce(E) -> WorkerError + '_ {
+    move |e| WorkerError::Ipc(format!("{what}: {e:?}"))
+}
+
+fn service_name(name: &str) -> Result<ServiceName, WorkerError> {
+    ServiceName::new(name).map_err(ipc("service name"))
+}
+
+/// Joins the run and serves jobs until the coordinator goes away or a signal arrives.
+pub fn run(args: &WorkerArgs) -> Result<Exit, WorkerError> {
+    let task = wire::read_task_file(&args.task_file)?;
+    let task_hash = task.hash();
+    let id = args.evaluator_id;
+    let config = run_config(&args.run_id, &args.iceoryx2_root)
+        .map_err(|e| WorkerError::BadArgument(e.to_string()))?;
+    let node_name = NodeName::new(&format!("hoap-evaluator-{id}")).map_err(ipc("node name"))?;
+    let node = NodeBuilder::new()
+        .name(&node_name)
+        .config(&config)
+        .create::<ipc_threadsafe::Service>()
+        .map_err(ipc("create node"))?;
+    // The first wait installs iceoryx2's SIGINT/SIGTERM handler.
+    if node.wait(Duration::ZERO).is_err() {
+        return Ok(Exit::Signal);
+    }
+
+    let wake = node
+        .service_builder(&service_name(&wake_event(&args.run_id, id))?)
+        .event()
+        .open()
+        .map_err(ipc("open wake event"))?;
+    let listener = wake
+        .listener_builder()
+        .create()
+        .map_err(ipc("create listener"))?;
+    let requests = node
+        .service_builder(&service_name(&requests_service(&args.run_id, id))?)
+        .publish_subscribe::<Request>()
+        .open()
+        .map_err(ipc("open requests"))?;
+    let subscriber = requests
+        .subscriber_builder()
+        .create()
+        .map_err(ipc("create subscriber"))?;
+    let replies = node
+        .service_builder(&service_name(&replies_service(&args.run_id, id))?)
+        .publish_subscribe::<Reply>()
+        .open()
+        .map_err(ipc("open replies"))?;
+    let publisher = replies
+        .publisher_builder()
+        .create()
+        .map_err(ipc("create publisher"))?;
+    let ready = node
+        .service_builder(&service_name(&ready_event(&args.run_id))?)
+        .event()
+        .open()
+        .map_err(ipc("open ready event"))?;
+    let notifier = ready
+        .notifier_builder()
+        .create()
+        .map_err(ipc("create notifier"))?;
+    let announce = node
+        .service_builder(&service_name(&announce_service(&args.run_id))?)
+        .publish_subscribe::<Hello>()
+        .open()
+        .map_err(ipc("open announce"))?;
+    let hello_publisher = announce
+        .publisher_builder()
+        .create()
+        .map_err(ipc("create announcer"))?;
+    let hello = Hello {
+        wire_version: args.faults.wire_version.unwrap_or(WIRE_VERSION),
+        evaluator_id: id,
+        pid: std::process::id(),
+        _reserved: 0,
+        task_hash,
+    };
+    hello_publisher
+        .send_copy(hello)
+        .map_err(ipc("send hello"))?;
+    notifier.notify().map_err(ipc("notify"))?;
+    tracing::debug!(
+        "evaluator {id}: joined run {} with task {} ({task_hash:016x})",
+        args.run_id,
+        task.name()
+    );
+
+    let mut last_check = Instant::now();
+    loop {
+        match listener.timed_wait(|_| {}, TICK) {
+            Ok(_) => {}
+            Err(iceoryx2::port::listener::ListenerWaitError::InterruptSignal) => {
+                return Ok(Exit::Signal);
+            }
+            Err(e) => return Err(WorkerError::Ipc(format!("wait: {e:?}"))),
+        }
+        if node.wait(Duration::ZERO).is_err() {
+            return Ok(Exit::Signal);
+        }
+        while let Some(sample) = subscriber.receive().map_err(ipc("receive"))? {
+            let request = *sample;
+            drop(sample);
+            let reply = answer(&request, &task, task_hash, id, &args.faults);
+            publisher.send_copy(reply).map_err(ipc("send reply"))?;
+            notifier.notify().map_err(ipc("notify"))?;
+        }
+        if last_check.elapsed() >= COORDINATOR_CHECK {
+            last_check = Instant::now();
+            if !coordinator_alive(&config) {
+                tracing::info!(
+                    "evaluator {id}: the coordinator of run {} is gone, exiting",
+                    args.run_id
+                );
+                return Ok(Exit::CoordinatorGone);
+            }
+        }
+    }
+}
+
+/// Whether the run's coordinator node exists and is alive.
+fn coordinator_alive(config: &Config) -> bool {
+    let mut alive = false;
+    let listed = Node::<ipc_threadsafe::Service>::list(config, |state| {
+        if let NodeState::Alive(view) = &state
+            && view
+                .details()
+                .as_ref()
+                .is_some_and(|d| d.name().as_str() == COORDINATOR_NODE_NAME)
+        {
+            alive = true;
+            return CallbackProgression::Stop;
+        }
+        CallbackProgression::Continue
+    });
+    // Failing to list is not proof of death; the parent-death signal covers that case.
+    alive || listed.is_err()
+}
+
+/// The reply to one request: a refusal for the wrong task or a malformed
+/// request, else the evaluation.
+pub fn answer(
+    request: &Request,
+    task: &TaskSpec,
+    task_hash: u64,
+    id: u32,
+    faults: &Faults,
+) -> Reply {
+    if request.task_hash != task_hash {
+        tracing::error!(
+            "evaluator {id}: refused job {}: its task hash {:016x} is not the hash {task_hash:016x} of the task this evaluator holds",
+            request.job_id,
+            request.task_hash
+        );
+        return wire::refusal(
+            request.job_id,
+            request.task_hash,
+            id,
+            RefusalCode::WrongTask,
+        );
+    }
+    let Some(genes) = request.genes() else {
+        tracing::error!(
+            "evaluator {id}: refused job {}: gene count {} out of range",
+            request.job_id,
+            request.gene_count
+        );
+        return wire::refusal(
+            request.job_id,
+            request.task_hash,
+            id,
+            RefusalCode::BadGeneCount,
+        );
+    };
+    if faults.is_poison(genes) {
+        tracing::error!(
+            "evaluator {id}: fault injection: poison job {}, aborting",
+            request.job_id
+        );
+        std::process::abort();
+    }
+    let fault = faults.take_once();
+    if fault == Some(FaultKind::Hang) {
+        tracing::warn!(
+            "evaluator {id}: fault injection: hanging on job {}",
+            request.job_id
+        );
+        loop {
+            std::thread::sleep(Duration::from_secs(3600));
+        }
+    }
+    let start = Instant::now();
+    let evaluation = task.evaluate(genes);
+    let elapsed = start.elapsed().as_secs_f64();
+    let mut reply = match wire::reply_for(request.job_id, task_hash, id, &evaluation, elapsed) {
+        Some(r) => r,
+        None => {
+            tracing::error!(
+                "evaluator {id}: job {}: the task returned too many objectives",
+                request.job_id
+            );
+            let failed =
+                crate::Evaluation::rejected(crate::Status::Error(crate::ErrorKind::Failed), 0);
+            wire::reply_for(request.job_id, task_hash, id, &failed, elapsed).expect("no objectives")
+        }
+    };
+    match fault {
+        Some(FaultKind::BadJobId) => reply.job_id ^= 0x5555_0000_0000_0000,
+        Some(FaultKind::BadStatus) => reply.status = 77,
+        Some(FaultKind::BadHash) => reply.task_hash ^= 1,
+        _ => {}
+    }
+    if fault.is_some() {
+        tracing::warn!(
+            "evaluator {id}: fault injection: {fault:?} on job {}",
+            request.job_id
+        );
+    }
+    reply
+}

@@ -3,6 +3,8 @@
 //! threads backend implement it, and must give identical results for the same
 //! batch (evaluation is a pure function of (task, genes)).
 
+pub mod pool;
+
 use hoap_evaluator::Evaluation;
 
 /// Counters a backend keeps over its lifetime.

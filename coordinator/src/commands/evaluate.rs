@@ -5,5 +5,7 @@ use crate::cli::EvaluateArgs;
 use crate::error::Failure;
 
 pub fn run(_args: &EvaluateArgs, _ctx: Context) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!("`hoap-evo evaluate` is not implemented yet")))
+    Err(Failure::Internal(anyhow::anyhow!(
+        "`hoap-evo evaluate` is not implemented yet"
+    )))
 }

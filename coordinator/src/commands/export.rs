@@ -5,5 +5,7 @@ use crate::cli::ExportArgs;
 use crate::error::Failure;
 
 pub fn run(_args: &ExportArgs, _ctx: Context) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!("`hoap-evo export` is not implemented yet")))
+    Err(Failure::Internal(anyhow::anyhow!(
+        "`hoap-evo export` is not implemented yet"
+    )))
 }

@@ -5,5 +5,7 @@ use crate::cli::ResumeArgs;
 use crate::error::Failure;
 
 pub fn run(_args: &ResumeArgs, _ctx: Context) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!("`hoap-evo resume` is not implemented yet")))
+    Err(Failure::Internal(anyhow::anyhow!(
+        "`hoap-evo resume` is not implemented yet"
+    )))
 }

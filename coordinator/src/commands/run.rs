@@ -5,5 +5,7 @@ use crate::cli::RunArgs;
 use crate::error::Failure;
 
 pub fn run(_args: &RunArgs, _ctx: Context) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!("`hoap-evo run` is not implemented yet")))
+    Err(Failure::Internal(anyhow::anyhow!(
+        "`hoap-evo run` is not implemented yet"
+    )))
 }

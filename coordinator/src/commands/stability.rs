@@ -5,5 +5,7 @@ use crate::cli::StabilityArgs;
 use crate::error::Failure;
 
 pub fn run(_args: &StabilityArgs, _ctx: Context) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!("`hoap-evo stability` is not implemented yet")))
+    Err(Failure::Internal(anyhow::anyhow!(
+        "`hoap-evo stability` is not implemented yet"
+    )))
 }

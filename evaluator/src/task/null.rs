@@ -6,7 +6,10 @@ use serde::{Deserialize, Serialize};
 use super::{Objective, Sense};
 use crate::evaluation::{Evaluation, Metrics, Status};
 
-pub const OBJECTIVES: &[Objective] = &[Objective { name: "sum", sense: Sense::Minimise }];
+pub const OBJECTIVES: &[Objective] = &[Objective {
+    name: "sum",
+    sense: Sense::Minimise,
+}];
 
 /// A task that does no work but an optional busy-wait of `spin_us` microseconds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

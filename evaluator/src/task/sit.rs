@@ -5,7 +5,10 @@ use serde::{Deserialize, Serialize};
 use super::{Objective, Sense};
 use crate::evaluation::{ErrorKind, Evaluation, Status};
 
-pub const OBJECTIVES: &[Objective] = &[Objective { name: "placeholder", sense: Sense::Maximise }];
+pub const OBJECTIVES: &[Objective] = &[Objective {
+    name: "placeholder",
+    sense: Sense::Maximise,
+}];
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SitTask {}

@@ -8,8 +8,14 @@ use super::{Objective, Sense};
 use crate::evaluation::{Evaluation, LethalReason, Metrics, Status};
 
 pub const OBJECTIVES: &[Objective] = &[
-    Objective { name: "f1", sense: Sense::Minimise },
-    Objective { name: "f2", sense: Sense::Minimise },
+    Objective {
+        name: "f1",
+        sense: Sense::Minimise,
+    },
+    Objective {
+        name: "f2",
+        sense: Sense::Minimise,
+    },
 ];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -58,7 +64,9 @@ impl ZdtTask {
     pub fn evaluate(&self, genes: &[f64]) -> Evaluation {
         let valid = genes.len() == self.genes
             && genes.len() >= 2
-            && genes.iter().all(|g| g.is_finite() && (0.0..=1.0).contains(g));
+            && genes
+                .iter()
+                .all(|g| g.is_finite() && (0.0..=1.0).contains(g));
         if !valid {
             return Evaluation::rejected(Status::Lethal(LethalReason::BadGenome), 2);
         }
@@ -78,7 +86,10 @@ mod tests {
 
     #[test]
     fn zdt1_on_its_front() {
-        let task = ZdtTask { problem: Zdt::Zdt1, genes: 30 };
+        let task = ZdtTask {
+            problem: Zdt::Zdt1,
+            genes: 30,
+        };
         let mut x = vec![0.0; 30];
         x[0] = 0.25;
         let [f1, f2] = task.objectives(&x);
@@ -88,7 +99,10 @@ mod tests {
 
     #[test]
     fn bad_genome_is_lethal_not_a_panic() {
-        let task = ZdtTask { problem: Zdt::Zdt2, genes: 30 };
+        let task = ZdtTask {
+            problem: Zdt::Zdt2,
+            genes: 30,
+        };
         let e = task.evaluate(&[0.5; 3]);
         assert_eq!(e.status, Status::Lethal(LethalReason::BadGenome));
         let mut x = vec![0.5; 30];

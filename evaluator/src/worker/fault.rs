@@ -1,0 +1,66 @@
+//! Fault injection for the pool's tests: ways an evaluator can misbehave on
+//! purpose. Off unless the hidden `--fault-*` flags of `hoap-evaluator` are
+//! given; never used in a real run.
+
+use std::path::PathBuf;
+
+/// A misbehaviour that happens once per run: the first evaluator to create
+/// the marker file (atomically, `create_new`) misbehaves on the job at hand;
+/// every other evaluator, and that one afterwards, behaves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FaultKind {
+    /// Never answer (sleep forever).
+    Hang,
+    /// Answer with a job id that was never sent.
+    BadJobId,
+    /// Answer with a malformed status code.
+    BadStatus,
+    /// Answer with a task hash that is not the request's.
+    BadHash,
+}
+
+impl std::str::FromStr for FaultKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Ok(match s {
+            "hang" => FaultKind::Hang,
+            "bad-job-id" => FaultKind::BadJobId,
+            "bad-status" => FaultKind::BadStatus,
+            "bad-hash" => FaultKind::BadHash,
+            _ => {
+                return Err(format!(
+                    "unknown fault {s:?} (hang, bad-job-id, bad-status, bad-hash)"
+                ));
+            }
+        })
+    }
+}
+
+/// All fault-injection knobs of one evaluator.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Faults {
+    /// A once-per-run misbehaviour and its marker file.
+    pub once: Option<(FaultKind, PathBuf)>,
+    /// A job whose first gene equals this value kills the evaluator (abort), every time.
+    pub poison_gene: Option<f64>,
+    /// Announce this wire version instead of the real one.
+    pub wire_version: Option<u32>,
+}
+
+impl Faults {
+    /// The once-per-run fault to commit now, if this evaluator wins the marker.
+    pub fn take_once(&self) -> Option<FaultKind> {
+        let (kind, marker) = self.once.as_ref()?;
+        std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(marker)
+            .ok()?;
+        Some(*kind)
+    }
+
+    /// Whether `genes` is the poison job.
+    pub fn is_poison(&self, genes: &[f64]) -> bool {
+        matches!((self.poison_gene, genes.first()), (Some(p), Some(g)) if p == *g)
+    }
+}
