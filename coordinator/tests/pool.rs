@@ -5,8 +5,12 @@
 use std::path::PathBuf;
 
 use hoap_coordinator::backend::Backend;
-use hoap_coordinator::backend::pool::{PoolConfig, ProcessPool, run_dir};
+use std::time::{Duration, Instant};
+
+use hoap_coordinator::backend::pool::{PoolConfig, PoolError, ProcessPool, TimeoutPolicy, run_dir};
+use hoap_evaluator::task::null::NullTask;
 use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+use hoap_evaluator::{ErrorKind, Status};
 use hoap_evaluator::{Evaluation, TaskSpec};
 
 /// target/<profile>/hoap-evaluator: this test binary lives in target/<profile>/deps/.
@@ -33,10 +37,14 @@ fn runtime_dir(test: &str) -> PathBuf {
 }
 
 fn config(test: &str, evaluators: usize) -> PoolConfig {
+    config_in(runtime_dir(test), evaluators)
+}
+
+fn config_in(base: PathBuf, evaluators: usize) -> PoolConfig {
     PoolConfig {
         evaluators,
         evaluator_bin: Some(evaluator_bin()),
-        runtime_dir: Some(runtime_dir(test)),
+        runtime_dir: Some(base),
         ..PoolConfig::default()
     }
 }
@@ -154,4 +162,330 @@ fn pool_results_equal_in_process_results_and_nothing_is_left() {
     drop(pool);
     assert_clean(&pids, &run_id, &dir);
     let _ = std::fs::remove_dir_all(runtime_dir("equal"));
+}
+
+fn null(spin_us: u64) -> TaskSpec {
+    TaskSpec::Null(NullTask { genes: 4, spin_us })
+}
+
+fn kill9(pid: u32) {
+    // SAFETY: signalling a child of a pool in this process.
+    unsafe {
+        libc::kill(pid as i32, libc::SIGKILL);
+    }
+}
+
+#[test]
+fn two_sigkills_mid_batch_lose_nothing_and_change_no_result() {
+    // 60 jobs of 20 ms on 2 evaluators: at least 0.6 s of work, the kills land inside it.
+    let task = null(20_000);
+    let batch = genomes(60, 4, 2);
+    let mut pool = ProcessPool::start(task.clone(), config("kill", 2)).unwrap();
+    let pids = pool.evaluator_pids();
+    let killer = std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_millis(100));
+        kill9(pids[0]);
+        std::thread::sleep(Duration::from_millis(150));
+        kill9(pids[1]);
+        pids
+    });
+    let faulty = pool.evaluate_batch(&batch).unwrap();
+    let killed = killer.join().unwrap();
+    let stats = pool.stats();
+    assert_eq!(stats.lost_evaluations, 0);
+    assert_eq!(stats.evaluator_restarts, 2, "{stats:?}");
+    assert!(stats.retried_evaluations >= 2, "{stats:?}");
+    assert_same(&faulty, &in_process(&task, &batch));
+    // And the same as a fault-free run of the pool.
+    let clean = pool.evaluate_batch(&batch).unwrap();
+    assert_same(&faulty, &clean);
+    let survivors = pool.evaluator_pids();
+    assert!(survivors.iter().all(|p| !killed.contains(p)));
+    let (run_id, dir) = (pool.run_id().to_string(), pool.run_dir().to_path_buf());
+    drop(pool);
+    assert_clean(&[killed, survivors].concat(), &run_id, &dir);
+    let _ = std::fs::remove_dir_all(runtime_dir("kill"));
+}
+
+#[test]
+fn a_hung_evaluator_is_timed_out_and_its_job_retried() {
+    let base = runtime_dir("hang");
+    std::fs::create_dir_all(&base).unwrap();
+    let marker = base.join("hang.marker");
+    let mut cfg = config("hang", 2);
+    cfg.job_timeout = TimeoutPolicy {
+        fixed: Some(Duration::from_millis(1500)),
+        ..TimeoutPolicy::default()
+    };
+    cfg.evaluator_args = vec![
+        "--fault-once".into(),
+        "hang".into(),
+        "--fault-marker".into(),
+        marker.display().to_string(),
+    ];
+    let task = null(0);
+    let batch = genomes(40, 4, 3);
+    let mut pool = ProcessPool::start(task.clone(), cfg).unwrap();
+    let started = Instant::now();
+    let results = pool.evaluate_batch(&batch).unwrap();
+    assert!(
+        started.elapsed() >= Duration::from_millis(1500),
+        "the hang must have cost a timeout"
+    );
+    assert!(marker.exists(), "no evaluator hung");
+    let stats = pool.stats();
+    assert_eq!(
+        (stats.lost_evaluations, stats.evaluator_restarts),
+        (0, 1),
+        "{stats:?}"
+    );
+    assert!(stats.retried_evaluations >= 1);
+    assert_same(&results, &in_process(&task, &batch));
+    drop(pool);
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn garbage_answers_are_refused_and_their_jobs_retried() {
+    for kind in ["bad-job-id", "bad-status", "bad-hash"] {
+        let tag = format!("g{}", &kind[4..6]);
+        let base = runtime_dir(&tag);
+        std::fs::create_dir_all(&base).unwrap();
+        let marker = base.join("marker");
+        let mut cfg = config(&tag, 2);
+        cfg.evaluator_args = vec![
+            "--fault-once".into(),
+            kind.into(),
+            "--fault-marker".into(),
+            marker.display().to_string(),
+        ];
+        let task = zdt();
+        let batch = genomes(50, 30, 4);
+        let mut pool = ProcessPool::start(task.clone(), cfg).unwrap();
+        let results = pool.evaluate_batch(&batch).unwrap();
+        assert!(marker.exists(), "{kind}: no evaluator misbehaved");
+        let stats = pool.stats();
+        assert_eq!(
+            (stats.lost_evaluations, stats.evaluator_restarts),
+            (0, 1),
+            "{kind}: {stats:?}"
+        );
+        assert!(stats.retried_evaluations >= 1, "{kind}");
+        assert_same(&results, &in_process(&task, &batch));
+        drop(pool);
+        let _ = std::fs::remove_dir_all(&base);
+    }
+}
+
+#[test]
+fn a_job_that_kills_every_evaluator_is_marked_failed() {
+    let mut cfg = config("poison", 2);
+    cfg.max_tries = 3;
+    cfg.evaluator_args = vec!["--fault-poison-gene".into(), "0.75".into()];
+    let task = null(0);
+    let mut batch = genomes(30, 4, 5);
+    batch[5][0] = 0.75;
+    let mut pool = ProcessPool::start(task.clone(), cfg).unwrap();
+    let results = pool.evaluate_batch(&batch).unwrap();
+    let stats = pool.stats();
+    assert_eq!(stats.lost_evaluations, 1, "{stats:?}");
+    assert_eq!(stats.evaluator_restarts, 3, "{stats:?}");
+    assert_eq!(results[5].status, Status::Error(ErrorKind::Failed));
+    let expected = in_process(&task, &batch);
+    for i in (0..30).filter(|&i| i != 5) {
+        assert_eq!(
+            result_bits(&results[i]),
+            result_bits(&expected[i]),
+            "job {i}"
+        );
+    }
+    // The pool goes on working afterwards.
+    let again = pool.evaluate_batch(&batch[6..]).unwrap();
+    assert_same(&again, &expected[6..]);
+    drop(pool);
+    let _ = std::fs::remove_dir_all(runtime_dir("poison"));
+}
+
+#[test]
+fn a_wire_version_mismatch_is_refused_and_cleaned_up() {
+    let mut cfg = config("wire", 1);
+    cfg.evaluator_args = vec!["--fault-wire-version".into(), "999".into()];
+    match ProcessPool::start(null(0), cfg) {
+        Err(PoolError::WireVersion { found: 999, .. }) => {}
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("a mismatched evaluator was accepted"),
+    }
+    let left: Vec<_> = std::fs::read_dir(runtime_dir("wire"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert!(left.is_empty(), "run files left: {left:?}");
+    let _ = std::fs::remove_dir_all(runtime_dir("wire"));
+}
+
+/// Nodes visible under a run's iceoryx2 configuration, by name.
+fn node_names(run_id: &str, dir: &std::path::Path) -> Vec<String> {
+    use iceoryx2::node::NodeView;
+    use iceoryx2::prelude::*;
+    let config = hoap_protocol::run_config(run_id, &dir.join("iox")).unwrap();
+    let mut names = Vec::new();
+    Node::<ipc_threadsafe::Service>::list(&config, |state| {
+        if let NodeState::Alive(view) = &state
+            && let Some(d) = view.details()
+        {
+            names.push(d.name().as_str().to_string());
+        }
+        CallbackProgression::Continue
+    })
+    .unwrap();
+    names.sort();
+    names
+}
+
+#[test]
+fn two_pools_at_once_never_meet() {
+    // Same base directory on purpose: starting the second must not clean the live first.
+    let task_a = zdt();
+    let task_b = TaskSpec::Zdt(ZdtTask {
+        problem: Zdt::Zdt2,
+        genes: 12,
+    });
+    let mut a = ProcessPool::start(task_a.clone(), config("two", 2)).unwrap();
+    let mut b = ProcessPool::start(task_b.clone(), config("two", 2)).unwrap();
+    assert_ne!(a.run_id(), b.run_id());
+    let expected = vec!["hoap-coordinator", "hoap-evaluator-0", "hoap-evaluator-1"];
+    assert_eq!(node_names(a.run_id(), a.run_dir()), expected);
+    assert_eq!(node_names(b.run_id(), b.run_dir()), expected);
+    let batch_a = genomes(200, 30, 6);
+    let batch_b = genomes(200, 12, 7);
+    // Interleave the two runs' batches.
+    for round in 0..3 {
+        let ra = a
+            .evaluate_batch(&batch_a[round * 50..round * 50 + 100])
+            .unwrap();
+        let rb = b
+            .evaluate_batch(&batch_b[round * 50..round * 50 + 100])
+            .unwrap();
+        assert_same(
+            &ra,
+            &in_process(&task_a, &batch_a[round * 50..round * 50 + 100]),
+        );
+        assert_same(
+            &rb,
+            &in_process(&task_b, &batch_b[round * 50..round * 50 + 100]),
+        );
+    }
+    // Concurrently from two threads, too.
+    let (ta, tb) = (task_a.clone(), task_b.clone());
+    let (ba, bb) = (batch_a.clone(), batch_b.clone());
+    let ha = std::thread::spawn(move || {
+        let r = a.evaluate_batch(&ba).unwrap();
+        assert_same(&r, &in_process(&ta, &ba));
+        a
+    });
+    let hb = std::thread::spawn(move || {
+        let r = b.evaluate_batch(&bb).unwrap();
+        assert_same(&r, &in_process(&tb, &bb));
+        b
+    });
+    let (a, b) = (ha.join().unwrap(), hb.join().unwrap());
+    for pool in [&a, &b] {
+        assert_eq!(pool.stats().retried_evaluations, 0);
+    }
+    drop((a, b));
+    let _ = std::fs::remove_dir_all(runtime_dir("two"));
+}
+
+/// Not a test on its own: the body of the child process of
+/// `a_sigkilled_coordinator_leaves_no_evaluator_behind`, which runs this test
+/// binary with HOAP_POOL_VICTIM set. Prints the run id and evaluator pids, then waits to be killed.
+#[test]
+fn victim_pool_process() {
+    let Ok(base) = std::env::var("HOAP_POOL_VICTIM") else {
+        return;
+    };
+    let mut cfg = config_in(PathBuf::from(base), 2);
+    cfg.parent_death_signal = std::env::var("HOAP_POOL_VICTIM_PDEATHSIG").as_deref() == Ok("1");
+    let mut pool = ProcessPool::start(null(0), cfg).unwrap();
+    pool.evaluate_batch(&genomes(10, 4, 8)).unwrap();
+    let pids: Vec<String> = pool.evaluator_pids().iter().map(u32::to_string).collect();
+    println!("VICTIM {} {}", pool.run_id(), pids.join(" "));
+    use std::io::Write;
+    std::io::stdout().flush().unwrap();
+    std::thread::sleep(Duration::from_secs(60));
+}
+
+fn sigkill_coordinator(tag: &str, parent_death_signal: bool) {
+    use std::io::BufRead;
+    let base = runtime_dir(tag);
+    let mut victim = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "victim_pool_process",
+            "--nocapture",
+            "--test-threads",
+            "1",
+        ])
+        .env("HOAP_POOL_VICTIM", &base)
+        .env(
+            "HOAP_POOL_VICTIM_PDEATHSIG",
+            if parent_death_signal { "1" } else { "0" },
+        )
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stdout = victim.stdout.take().unwrap();
+    let line = std::io::BufReader::new(stdout)
+        .lines()
+        .map(Result::unwrap)
+        .find_map(|l| l.find("VICTIM ").map(|at| l[at..].to_string()))
+        .expect("the victim did not start its pool");
+    let mut words = line.split_whitespace().skip(1);
+    let run_id = words.next().unwrap().to_string();
+    let pids: Vec<u32> = words.map(|w| w.parse().unwrap()).collect();
+    assert_eq!(pids.len(), 2);
+    victim.kill().unwrap(); // SIGKILL
+    victim.wait().unwrap();
+    let killed_at = Instant::now();
+    while pids.iter().any(|&p| process_exists(p)) {
+        assert!(
+            killed_at.elapsed() < Duration::from_secs(5),
+            "evaluators outlived their coordinator by 5 s"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    eprintln!(
+        "{tag}: evaluators gone {:?} after the coordinator's SIGKILL",
+        killed_at.elapsed()
+    );
+    // The crashed run's files are still there; the next pool on the same base removes them.
+    let crashed_dir = base.join(&run_id);
+    assert!(crashed_dir.exists());
+    let mut next = ProcessPool::start(null(0), config(tag, 1)).unwrap();
+    assert!(
+        !crashed_dir.exists(),
+        "the crashed run's directory was not cleaned"
+    );
+    assert!(
+        run_dir::shm_files(&run_id).is_empty(),
+        "the crashed run's shared memory was not cleaned"
+    );
+    let batch = genomes(10, 4, 9);
+    assert_same(
+        &next.evaluate_batch(&batch).unwrap(),
+        &in_process(&null(0), &batch),
+    );
+    drop(next);
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn a_sigkilled_coordinator_leaves_no_evaluator_behind() {
+    sigkill_coordinator("vsig", true);
+}
+
+#[test]
+fn evaluators_notice_a_dead_coordinator_without_the_parent_death_signal() {
+    sigkill_coordinator("vnod", false);
 }

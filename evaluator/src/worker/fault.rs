@@ -41,7 +41,7 @@ impl std::str::FromStr for FaultKind {
 pub struct Faults {
     /// A once-per-run misbehaviour and its marker file.
     pub once: Option<(FaultKind, PathBuf)>,
-    /// A job whose first gene equals this value kills the evaluator (abort), every time.
+    /// A job whose first gene equals this value kills the evaluator (SIGKILL), every time.
     pub poison_gene: Option<f64>,
     /// Announce this wire version instead of the real one.
     pub wire_version: Option<u32>,
