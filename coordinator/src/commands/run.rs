@@ -5,10 +5,13 @@ use std::path::PathBuf;
 
 use anyhow::anyhow;
 use hoap_evaluator::TaskSpec;
+use hoap_evaluator::task::kick::KickTask;
+use hoap_evaluator::task::sit::SitTask;
 use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
 
 use super::Context;
 use crate::backend::Backend;
+use crate::backend::pool::{PoolConfig, ProcessPool};
 use crate::backend::threads::ThreadsBackend;
 use crate::cli::RunArgs;
 use crate::error::{Failure, ResultExt};
@@ -39,10 +42,9 @@ pub fn run(args: &RunArgs, ctx: Context) -> Result<(), Failure> {
     report(result, ctx)
 }
 
-/// The task a configuration names.
-///
-/// TO WIRE (lead): kick and sit are built by the sim helper's functions from
-/// `config.kick.motion` / `config.sit.motion`; until they land this refuses.
+/// The task a configuration names: ZDT from its gene count; kick and sit
+/// from their base motion (the built-in one unless `[kick] motion` /
+/// `[sit] motion` names a file, relative to the working directory).
 pub fn build_task(config: &RunConfig) -> Result<TaskSpec, Failure> {
     let zdt = |problem| {
         Ok(TaskSpec::Zdt(ZdtTask {
@@ -54,27 +56,34 @@ pub fn build_task(config: &RunConfig) -> Result<TaskSpec, Failure> {
         TaskKind::Zdt1 => zdt(Zdt::Zdt1),
         TaskKind::Zdt2 => zdt(Zdt::Zdt2),
         TaskKind::Zdt3 => zdt(Zdt::Zdt3),
-        TaskKind::Kick | TaskKind::Sit => Err(Failure::Input(anyhow!(
-            "task {} needs the simulation (not built yet)",
-            config.task.name()
-        ))),
+        TaskKind::Kick => Ok(TaskSpec::Kick(match &config.kick.motion {
+            None => KickTask::builtin(),
+            Some(path) => KickTask::from_motion_file(path).input()?,
+        })),
+        TaskKind::Sit => Ok(TaskSpec::Sit(match &config.sit.motion {
+            None => SitTask::builtin(),
+            Some(path) => SitTask::from_motion_file(path).input()?,
+        })),
     }
 }
 
-/// The evaluation backend a configuration asks for, holding `task`.
-///
-/// TO WIRE (lead): `processes` is the pool helper's `ProcessPool` with
-/// `evaluators` processes, e.g. `ProcessPool::start(task.clone(), PoolConfig {
-/// evaluators: workers, ..PoolConfig::default() })`; until it lands this refuses.
+/// The evaluation backend a configuration asks for, holding `task`: the
+/// iceoryx2 pool of `evaluators` processes, or as many rayon threads.
 pub fn make_backend(config: &RunConfig, task: &TaskSpec) -> Result<Box<dyn Backend>, Failure> {
     let workers = config.evaluators.unwrap_or_else(available_cores);
     match config.backend {
         BackendKind::Threads => Ok(Box::new(
             ThreadsBackend::new(task.clone(), workers).internal()?,
         )),
-        BackendKind::Processes => Err(Failure::Input(anyhow!(
-            "backend processes is not built yet; use --backend threads"
-        ))),
+        BackendKind::Processes => {
+            let pool_config = PoolConfig {
+                evaluators: workers,
+                ..PoolConfig::default()
+            };
+            let pool = ProcessPool::start(task.clone(), pool_config)
+                .map_err(|e| Failure::Internal(anyhow!("cannot start the evaluator pool: {e}")))?;
+            Ok(Box::new(pool))
+        }
     }
 }
 

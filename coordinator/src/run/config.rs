@@ -13,7 +13,6 @@ use crate::search::ga::GaConfig;
 use crate::search::island::MigrationConfig;
 use crate::search::moga::MogaConfig;
 use crate::search::operators::{CrossoverConfig, MutationConfig};
-use crate::search::problem::DEFAULT_KICK_V_LIMIT_MPS;
 
 /// Default islands, individuals per island and generations. A kick
 /// evaluation costs about 0.5-1 s of CPU, so 2 x 8 x (8 + 1) = 144
@@ -62,8 +61,9 @@ pub enum BackendKind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct KickOptions {
-    /// Base motion (4 keyframes) the genome is ranged around and seeded from.
-    pub motion: PathBuf,
+    /// Base motion (4 keyframes) the genome is ranged around and seeded from;
+    /// absent: the built-in models/motions/kick.toml.
+    pub motion: Option<PathBuf>,
     /// Chest-speed limit V_limit [m/s]: MOGA maximises V_limit - V_max, and
     /// it bounds the hypervolume.
     pub v_limit_mps: f64,
@@ -72,8 +72,8 @@ pub struct KickOptions {
 impl Default for KickOptions {
     fn default() -> Self {
         KickOptions {
-            motion: PathBuf::from("models/motions/kick.toml"),
-            v_limit_mps: DEFAULT_KICK_V_LIMIT_MPS,
+            motion: None,
+            v_limit_mps: hoap_evaluator::task::kick::V_LIMIT_MPS,
         }
     }
 }
@@ -82,14 +82,14 @@ impl Default for KickOptions {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SitOptions {
-    pub motion: PathBuf,
+    /// Standing-to-squat motion the genome is seeded from; absent: the
+    /// built-in models/motions/sit.toml.
+    pub motion: Option<PathBuf>,
 }
 
 impl Default for SitOptions {
     fn default() -> Self {
-        SitOptions {
-            motion: PathBuf::from("models/motions/sit.toml"),
-        }
+        SitOptions { motion: None }
     }
 }
 

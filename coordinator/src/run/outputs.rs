@@ -164,16 +164,17 @@ pub fn front_csv(file: &FrontFile) -> String {
     s
 }
 
-/// The best genome as a motion file (TOML), for tasks that decode to motions.
-///
-/// TO WIRE (lead, when the sim branch lands): for `TaskSpec::Kick(t)` return
-/// `Some(t.decode_motion(genes).map(|m| <Motion TOML writer>(&m)))`, and the
-/// same for sit. Until then no task decodes to a motion and no
-/// best.motion.toml is written.
+/// The best genome as a motion file (`best.motion.toml`), for the tasks whose
+/// genome decodes to a keyframe motion (kick). `None` for the others; an
+/// error if the best genome does not decode (it cannot: it was simulated).
 pub fn best_motion_toml(task: &TaskSpec, genes: &[f64]) -> Option<Result<String, String>> {
-    let _ = genes;
     match task {
-        TaskSpec::Kick(_) | TaskSpec::Sit(_) | TaskSpec::Zdt(_) | TaskSpec::Null(_) => None,
+        TaskSpec::Kick(kick) => Some(
+            kick.decode_motion(genes)
+                .map(|motion| motion.to_toml_string())
+                .map_err(|reason| format!("the best genome does not decode: {reason:?}")),
+        ),
+        TaskSpec::Sit(_) | TaskSpec::Zdt(_) | TaskSpec::Null(_) => None,
     }
 }
 
