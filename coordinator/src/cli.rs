@@ -6,7 +6,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 /// Evolve whole-body motions of the Fujitsu HOAP-1 humanoid.
 #[derive(Debug, Parser)]
-#[command(name = "hoap-evo", version, about, propagate_version = true)]
+#[command(name = "hoap-evo", version, propagate_version = true)]
 pub struct Cli {
     /// More log output (-v info, -vv debug, -vvv trace); RUST_LOG overrides.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
@@ -110,8 +110,10 @@ pub struct RunArgs {
     /// Run configuration (TOML); every field has a default.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
+    /// Task to optimise [default: kick].
     #[arg(long, value_enum)]
     pub task: Option<TaskName>,
+    /// Search algorithm [default: moga].
     #[arg(long, value_enum)]
     pub algorithm: Option<AlgorithmName>,
     /// Number of islands.
@@ -120,13 +122,16 @@ pub struct RunArgs {
     /// Individuals per island.
     #[arg(long)]
     pub population: Option<usize>,
+    /// Generations after the initial one.
     #[arg(long)]
     pub generations: Option<usize>,
     /// Evaluator processes (default: the available cores).
     #[arg(long)]
     pub evaluators: Option<usize>,
+    /// Where evaluations run [default: processes].
     #[arg(long, value_enum)]
     pub backend: Option<BackendName>,
+    /// Seed of all the run's randomness.
     #[arg(long)]
     pub seed: Option<u64>,
     /// Run directory (default: runs/<task>-<algorithm>-<timestamp>).
