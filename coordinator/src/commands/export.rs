@@ -28,6 +28,8 @@ struct ExportSummary {
     iterations: usize,
     max_zmp_error_m: Option<f64>,
     min_support_margin_m: Option<f64>,
+    /// CoM projection vs desired ZMP in the first/last frame (see the pipeline's balance docs).
+    rest_zmp_offset_m: Option<f64>,
     out: Option<String>,
 }
 
@@ -51,6 +53,7 @@ pub fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
                     iterations: 0,
                     max_zmp_error_m: None,
                     min_support_margin_m: None,
+                    rest_zmp_offset_m: None,
                     out: None,
                 })?;
             }
@@ -76,6 +79,7 @@ pub fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
             iterations: report.iterations,
             max_zmp_error_m: Some(report.max_zmp_error_m),
             min_support_margin_m: Some(report.min_support_margin_m),
+            rest_zmp_offset_m: Some(report.rest_zmp_offset_m),
             out: Some(args.out.display().to_string()),
         })?;
     } else {

@@ -18,6 +18,15 @@
 //! frame's accumulated correction is clamped to 0.2 m as a divergence guard
 //! (choreonoid's WaistBalancer clamps at 1 m); an iteration that makes the
 //! error grow past 1 m is reported as not converged.
+//!
+//! A limit of the method, reported as `PlanReport::rest_zmp_offset_m`: a
+//! motion whose desired ZMP starts moving at t = 0 needs its centre of mass to
+//! move first (the cart-table's preview). The solution starts with the centre
+//! of mass a few millimetres off the desired ZMP (about 5 mm for the kick) and
+//! a velocity of a fraction of a mm/s; under the rest padding the computed ZMP
+//! still tracks within the tolerance, but a robot truly at rest in the first
+//! frame has its ZMP at that offset until it moves (well inside the support
+//! polygon: its margin there is over 40 mm). Likewise at the end.
 
 use hoap_models::{Robot, Side, leg_joints};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};

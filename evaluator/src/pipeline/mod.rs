@@ -59,6 +59,10 @@ pub struct PlanReport {
     pub max_zmp_error_m: f64,
     /// Smallest signed margin of the computed ZMP inside the support polygon [m].
     pub min_support_margin_m: f64,
+    /// Distance of the centre of mass's ground projection from the desired
+    /// ZMP in the first and last frame (the larger): where a robot at rest
+    /// before and after the motion really has its ZMP (see `balance`) [m].
+    pub rest_zmp_offset_m: f64,
 }
 
 /// A converted motion: its trajectory and how the conversion went.
@@ -116,6 +120,11 @@ pub fn plan_with(
             iterations: balanced.iterations,
             max_zmp_error_m: balanced.max_error_m,
             min_support_margin_m: min_margin,
+            rest_zmp_offset_m: [&refs[0], &refs[refs.len() - 1]]
+                .iter()
+                .zip([&balanced.samples[0], &balanced.samples[refs.len() - 1]])
+                .map(|(r, s)| (s.com[0] - r.zmp_desired[0]).hypot(s.com[1] - r.zmp_desired[1]))
+                .fold(0.0, f64::max),
         },
     })
 }

@@ -154,3 +154,45 @@ fn unreachable_waist_height_is_ik_unreachable() {
     .unwrap_err();
     assert_eq!(e.reason, crate::LethalReason::IkUnreachable, "{e}");
 }
+
+#[test]
+fn kick_sweeps_the_right_toe_through_the_ball_area() {
+    // The sim's ball sits 0.05-0.10 m ahead of the right toe, on the floor:
+    // the toe must get 0.10 m ahead of where it stood while low.
+    let robot = Robot::hoap1();
+    let motion = Motion::load(motions_dir().join("kick.toml")).unwrap();
+    let plan = plan(&robot, &motion, &PipelineSettings::default()).unwrap();
+    let toe_local = nalgebra::Point3::new(
+        robot.sole.center_offset_x + robot.sole.half_length,
+        0.0,
+        0.0,
+    );
+    let toe = |f: &Frame| {
+        robot.sole_pose(Side::Right, &robot.forward_kinematics(&f.waist, &f.q)) * toe_local
+    };
+    let start = toe(&plan.trajectory.frames[0]);
+    let (mut best_x, mut height_there) = (f64::NEG_INFINITY, 0.0);
+    for f in &plan.trajectory.frames {
+        let p = toe(f);
+        assert!(
+            p.z > -1e-6,
+            "t={:.3}: the toe goes into the floor",
+            f.time_s
+        );
+        if p.x > best_x {
+            best_x = p.x;
+            height_there = p.z;
+        }
+    }
+    assert!(
+        best_x - start.x >= 0.099,
+        "the toe only gets {:.3} m ahead",
+        best_x - start.x
+    );
+    assert!(
+        height_there < 0.04,
+        "the toe passes {height_there:.3} m above the floor"
+    );
+    let end = toe(plan.trajectory.frames.last().unwrap());
+    assert!((end - start).norm() < 1e-6, "the foot returns to its spot");
+}
