@@ -541,3 +541,148 @@ fn land(
     let s_side = smooth_step(u / (1.0 - SWING_LAG));
     soles[i] = foot_path(&a.soles[i], &b.soles[i], smooth_step(u), s_side);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::motion::three_keyframe_motion;
+    use crate::pipeline::pose::Pose;
+    use std::f64::consts::FRAC_PI_2;
+
+    fn left_support_pose() -> Pose {
+        let mut p = Pose::upright();
+        p.support = SupportType::Left;
+        p.swing = Swing {
+            r_m: 0.02,
+            theta_rad: 0.3,
+            h_m: 0.03,
+            roll_rad: 0.0,
+            pitch_rad: 0.0,
+            yaw_rad: 0.0,
+        };
+        p
+    }
+
+    #[test]
+    fn landing_is_relative_to_the_offset_origin() {
+        let left = Isometry3::translation(0.1, 0.039, 0.0);
+        let stance = landing_pose(
+            &left,
+            Side::Right,
+            &Landing {
+                r_m: 0.0,
+                theta_rad: 0.0,
+                phi_rad: 0.0,
+            },
+        );
+        assert!((stance.translation.vector - Vector3::new(0.1, -0.039, 0.0)).norm() < 1e-12);
+        let forward = landing_pose(
+            &left,
+            Side::Right,
+            &Landing {
+                r_m: 0.03,
+                theta_rad: FRAC_PI_2,
+                phi_rad: 0.2,
+            },
+        );
+        assert!((forward.translation.vector - Vector3::new(0.13, -0.039, 0.0)).norm() < 1e-12);
+        // Toes outward: the right foot turns clockwise.
+        assert!((yaw_of(&forward) + 0.2).abs() < 1e-12);
+        let outward = landing_pose(
+            &left,
+            Side::Right,
+            &Landing {
+                r_m: 0.03,
+                theta_rad: 0.0,
+                phi_rad: 0.0,
+            },
+        );
+        assert!((outward.translation.y + 0.069).abs() < 1e-12);
+    }
+
+    #[test]
+    fn phases_shift_the_zmp_before_lifting_and_after_landing() {
+        let robot = Robot::hoap1();
+        let motion = three_keyframe_motion(left_support_pose());
+        let keys = key_states(&robot, &motion).unwrap();
+        assert_eq!(
+            transition(&keys[0], &keys[1]),
+            Transition::Lift(Side::Right)
+        );
+        assert_eq!(
+            transition(&keys[1], &keys[2]),
+            Transition::Land(Side::Right)
+        );
+        let refs = frame_refs(&keys, &arm_splines(&motion), 0.002);
+        assert_eq!(refs.len(), 1501);
+        let left_centre = sole_centre(&robot.sole, &keys[0].soles[1]);
+        let at = |t: f64| &refs[(t / 0.002).round() as usize];
+        assert!(
+            (at(0.0).zmp_desired[1]).abs() < 1e-12,
+            "starts between the feet"
+        );
+        // Shift during [0, 0.75] s with both feet down, then lift.
+        assert_eq!(at(0.7).down, [true, true]);
+        assert!((at(0.75).zmp_desired[1] - left_centre[1]).abs() < 1e-12);
+        assert_eq!(at(0.8).down, [false, true]);
+        assert!((at(1.5).soles[0].translation.z - 0.03).abs() < 0.01);
+        // Land during [1.5, 2.25] s, then shift back.
+        assert_eq!(at(2.2).down, [false, true]);
+        assert_eq!(at(2.26).down, [true, true]);
+        assert!((at(2.25).zmp_desired[1] - left_centre[1]).abs() < 1e-12);
+        assert!(at(3.0).zmp_desired[1].abs() < 1e-12);
+        assert_eq!(at(3.0).soles, keys[0].soles);
+        // The swing foot rises before it moves sideways.
+        let lift = at(0.75 + 0.1);
+        assert!(lift.soles[0].translation.z > 0.0);
+        assert!((lift.soles[0].translation.x - keys[0].soles[0].translation.x).abs() < 1e-4);
+    }
+
+    #[test]
+    fn swing_attitude_is_restricted_near_the_floor() {
+        let robot = Robot::hoap1();
+        let support = initial_soles()[1];
+        let s = Swing {
+            r_m: 0.0,
+            theta_rad: 0.0,
+            h_m: 0.012,
+            roll_rad: 0.0,
+            pitch_rad: 0.6,
+            yaw_rad: 0.0,
+        };
+        let full = swing_pose(&robot, &support, Side::Right, &s, 0.215, 1.0);
+        assert!(
+            lowest_corner(&robot, &full) < FLOOR_CLEARANCE_M,
+            "the test pose must need restricting"
+        );
+        let restricted = restrict_swing(&robot, &support, Side::Right, &s, 0.215, 0.0).unwrap();
+        assert!(lowest_corner(&robot, &restricted) >= FLOOR_CLEARANCE_M - 1e-12);
+        let flat = Swing {
+            h_m: 0.0,
+            pitch_rad: 0.0,
+            ..s
+        };
+        let e = restrict_swing(&robot, &support, Side::Right, &flat, 0.215, 1.0).unwrap_err();
+        assert_eq!(e.reason, LethalReason::FeetInterpenetrate);
+    }
+
+    #[test]
+    fn a_landing_onto_the_other_foot_is_infeasible() {
+        let robot = Robot::hoap1();
+        let mut m = three_keyframe_motion(left_support_pose());
+        m.keyframes[2].pose.landing = Landing {
+            r_m: 0.0,
+            theta_rad: 0.0,
+            phi_rad: -0.5,
+        };
+        let e = key_states(&robot, &m).unwrap_err();
+        assert_eq!(e.reason, LethalReason::FeetInterpenetrate);
+        assert_eq!(e.time_s, 3.0);
+        let mut m = three_keyframe_motion(left_support_pose());
+        m.keyframes[0].pose = left_support_pose();
+        assert_eq!(
+            key_states(&robot, &m).unwrap_err().reason,
+            LethalReason::StartNotStanding
+        );
+    }
+}
