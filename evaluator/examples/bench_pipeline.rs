@@ -21,6 +21,7 @@ fn main() {
     let settings = PipelineSettings::default();
     let mut balancer = Balancer::default();
     let mut times = Vec::with_capacity(repeats);
+    let cpu_before = process_cpu_s();
     let mut report = None;
     for _ in 0..repeats {
         let t = Instant::now();
@@ -29,6 +30,7 @@ fn main() {
         times.push(t.elapsed().as_secs_f64());
         report = Some((plan.report, plan.trajectory.frames.len()));
     }
+    let cpu_per_plan = (process_cpu_s() - cpu_before) / repeats as f64;
     times.sort_by(f64::total_cmp);
     let (report, frames) = report.expect("at least one repeat");
     println!(
@@ -44,4 +46,29 @@ fn main() {
         times[repeats - 1] * 1e3,
         times[repeats / 2] * 1e6 / frames as f64
     );
+    if cpu_per_plan.is_finite() {
+        println!(
+            "plan: mean CPU time {:.2} ms (process user+system time / repeats; wall times include waiting on a busy machine)",
+            cpu_per_plan * 1e3
+        );
+    }
+}
+
+/// User + system CPU time of this process from /proc (Linux; NaN elsewhere), 10 ms ticks.
+fn process_cpu_s() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let Some(rest) = stat.rsplit(')').next() else {
+        return f64::NAN;
+    };
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| {
+        fields
+            .get(i)
+            .and_then(|f| f.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    (ticks(11) + ticks(12)) / 100.0
 }

@@ -1,8 +1,16 @@
 //! The pose-to-motion pipeline of the paper (sections 3.2 to 3.5): poses
-//! (`pose`), motion files (`motion`), footholds and support polygons
-//! (`support`), interpolation (`spline`, solved by `thomas`), the multibody
-//! ZMP (`zmp`), Nishiwaki's waist correction (`balance`), the sampled output
+//! (`pose`), motion files (`motion`), keyframe footholds and the phase scheme
+//! between keyframes (`schedule`), support polygons (`support`),
+//! interpolation (`spline`, solved by `thomas`), the multibody ZMP (`zmp`),
+//! Nishiwaki's waist correction (`balance`), the sampled output
 //! (`trajectory`), feasibility reasons (`feasibility`) and CSV export (`export`).
+//!
+//! [`plan`] runs it: keyframe states (landings, swing targets, desired ZMP)
+//! -> a reference per 2 ms frame (feet, waist height and attitude, arms,
+//! desired ZMP) -> feet checks -> the balance (waist x, y; legs by IK every
+//! frame) -> joint limit and support polygon checks -> [`Plan`]. Everything
+//! that makes a motion infeasible is an [`Infeasible`] with a
+//! [`crate::LethalReason`], found before any simulation.
 
 pub mod balance;
 pub mod export;
