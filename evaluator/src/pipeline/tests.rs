@@ -88,6 +88,12 @@ fn shipped_motions_are_balanced_and_feasible() {
         let plan = plan(&robot, &motion, &settings).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!((plan.trajectory.duration() - motion.duration()).abs() < 1e-9);
         assert_plan_invariants(&robot, &plan, name);
+        // See `balance`: the centre of mass at rest in the first and last frame.
+        assert!(
+            plan.report.rest_zmp_offset_m < 0.01,
+            "{name}: {:?}",
+            plan.report
+        );
         println!("{name}: {:?}", plan.report);
     }
 }
@@ -123,7 +129,16 @@ fn random_three_keyframe_motions_are_mostly_feasible() {
                 e.0 += 1;
                 *iterations.entry(p.iterations).or_default() += 1;
             }
-            Err(err) => *reasons.entry(format!("{:?}", err.reason)).or_default() += 1,
+            Err(err) => {
+                let joint = err
+                    .detail
+                    .split(' ')
+                    .next()
+                    .filter(|_| err.reason == crate::LethalReason::JointLimit);
+                *reasons
+                    .entry(format!("{:?} {}", err.reason, joint.unwrap_or("")))
+                    .or_default() += 1
+            }
         }
     }
     let feasible = results.iter().filter(|(_, r)| r.is_ok()).count();
