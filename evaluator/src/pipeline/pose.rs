@@ -308,7 +308,8 @@ impl Pose {
         }
     }
 
-    /// Decodes `GENE_COUNT` genes in [0, 1] (values outside are clamped).
+    /// Decodes `GENE_COUNT` genes in [0, 1] (values outside are clamped; a
+    /// non-finite gene stays non-finite and `plan` rejects the pose as `BadGenome`).
     /// Gene 0 picks the support type: [0, 1/3) both, [1/3, 2/3) left, else right.
     /// Gene k > 0 maps linearly onto `RANGES[k - 1].gene`.
     ///

@@ -319,7 +319,9 @@ fn key_state(
     })
 }
 
-/// The keyframe states of a motion, in order. Checks keyframe times.
+/// The keyframe states of a motion, in order. Checks keyframe times and that
+/// every pose parameter is finite (`BadGenome` otherwise; ranges are the
+/// motion file's and the genome's business, see `motion` and `pose`).
 pub fn key_states(robot: &Robot, motion: &Motion) -> Result<Vec<KeyState>, Infeasible> {
     let mut out: Vec<KeyState> = Vec::with_capacity(motion.keyframes.len());
     for (k, key) in motion.keyframes.iter().enumerate() {
@@ -333,6 +335,22 @@ pub fn key_states(robot: &Robot, motion: &Motion) -> Result<Vec<KeyState>, Infea
                 LethalReason::KeyframeTimes,
                 t,
                 format!("keyframe {k} at {t} s: times must start at 0 and strictly increase"),
+            ));
+        }
+        if let Some((i, _)) = key
+            .pose
+            .params()
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !v.is_finite())
+        {
+            return Err(Infeasible::new(
+                LethalReason::BadGenome,
+                t,
+                format!(
+                    "keyframe {k}: {} is not a finite number",
+                    super::pose::RANGES[i].name
+                ),
             ));
         }
         let state = key_state(robot, out.last(), t, &key.pose)?;

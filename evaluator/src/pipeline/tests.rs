@@ -211,3 +211,28 @@ fn kick_sweeps_the_right_toe_through_the_ball_area() {
     let end = toe(plan.trajectory.frames.last().unwrap());
     assert!((end - start).norm() < 1e-6, "the foot returns to its spot");
 }
+
+#[test]
+fn degenerate_inputs_are_rejected_or_planned_without_panicking() {
+    let robot = Robot::hoap1();
+    let settings = PipelineSettings::default();
+    // One keyframe: a single static frame.
+    let one = Motion {
+        keyframes: vec![Keyframe {
+            time_s: 0.0,
+            pose: pose::Pose::upright(),
+        }],
+    };
+    let p = plan(&robot, &one, &settings).unwrap();
+    assert_eq!(p.trajectory.frames.len(), 1);
+    assert!(p.report.max_zmp_error_m <= settings.zmp_tolerance_m);
+    // Non-finite genes give a non-finite pose, which is infeasible, not a panic.
+    for k in [1, 5, 12, 18] {
+        let mut genes = vec![0.5; GENE_COUNT];
+        genes[0] = 0.5;
+        genes[k] = f64::NAN;
+        let e = plan(&robot, &random_three_keyframe_motion(&genes), &settings).unwrap_err();
+        assert_eq!(e.reason, crate::LethalReason::BadGenome, "gene {k}");
+    }
+    assert!(plan(&robot, &Motion { keyframes: vec![] }, &settings).is_err());
+}
