@@ -77,7 +77,17 @@ fn zero_pose_stands_five_seconds_without_slipping() {
     let d = (zmp - Point3::new(com.x, com.y, 0.0).xy()).norm();
     assert!(d < 0.003, "CoP {zmp:?} vs CoM {com:?}");
     assert!(last.zmp_margin_m.unwrap() > 0.01);
-    assert!(out.max_tilt_rad < 0.02);
+    let (i, worst) = out
+        .trace
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.reading.tilt_rad.total_cmp(&b.1.reading.tilt_rad))
+        .unwrap();
+    assert!(
+        out.max_tilt_rad < 0.02,
+        "tilt {} at step {i}",
+        worst.reading.tilt_rad
+    );
     eprintln!(
         "standing: force {} N (m g {mg}), CoP-CoM {d} m, margin {:?}",
         last.foot_force_n, last.zmp_margin_m

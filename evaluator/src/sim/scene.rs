@@ -34,8 +34,19 @@ pub mod groups {
 pub struct StepParams {
     /// Step length [s]: HOAP-1's control period.
     pub dt: f64,
-    /// Solver iterations (substeps) per step: 4 stands and kicks; 2 also kicked.
+    /// Solver iterations per step. In rapier 0.36 these are substeps, and every
+    /// substep rebuilds the multibody's mass matrix (J^T M J over 26 DOFs) and
+    /// its LU factorisation: a perf profile of a kick with 4 of them put 77% of
+    /// the time there (quadform 33%, update_mass_matrix 27%, LU solve 16%).
+    /// REFERENCE.md §4 found 4 (and 2) to stand and kick.
     pub solver_iterations: usize,
+    /// Projected Gauss-Seidel iterations inside each substep: nearly free.
+    /// One substep with 4 PGS iterations costs a third of 4 substeps (0.36 s
+    /// against 1.1 s of CPU per 4.4 s kick here) and gives the same kick
+    /// (seed kick r 0.31 m against 0.29 m, Vmax 0.132 against 0.134 m/s, with
+    /// the servo gains of that time), stands without creep (with the servo
+    /// gains of `servo`), and passes every test; so it is the default.
+    pub pgs_iterations: usize,
     /// Solve friction in the bias pass too: without it the standing feet creep
     /// about 0.8 mm/s.
     pub friction_in_bias_pass: bool,
@@ -45,7 +56,8 @@ impl Default for StepParams {
     fn default() -> Self {
         StepParams {
             dt: 0.002,
-            solver_iterations: 4,
+            solver_iterations: 1,
+            pgs_iterations: 4,
             friction_in_bias_pass: true,
         }
     }
@@ -57,6 +69,7 @@ impl StepParams {
         IntegrationParameters {
             dt: self.dt as Real,
             num_solver_iterations: self.solver_iterations,
+            num_internal_pgs_iterations: self.pgs_iterations,
             friction_in_bias_pass: self.friction_in_bias_pass,
             ..IntegrationParameters::default()
         }
@@ -213,8 +226,8 @@ impl SceneParams {
                 self.step.dt
             ));
         }
-        if self.step.solver_iterations == 0 {
-            return Err("step.solver_iterations must be >= 1".into());
+        if self.step.solver_iterations == 0 || self.step.pgs_iterations == 0 {
+            return Err("step.solver_iterations and step.pgs_iterations must be >= 1".into());
         }
         non_negative("floor.friction", self.floor.friction)?;
         positive("floor.half_size_m", self.floor.half_size_m)?;

@@ -6,16 +6,16 @@
 //! The numbers are model parameters, not HOAP-1 datasheet values:
 //! - `max_torque_nm` 9 N·m and `max_speed_rps` 5 rad/s are the servo limits
 //!   the Webots HOAP-2 model uses on every joint (REFERENCE.md §1);
-//! - `stiffness` 500 N·m/rad, in the range REFERENCE.md §4 found to stand and
-//!   kick in rapier3d 0.36 with force-based motors (300–1000). At 500 a joint
-//!   deflects 1 mrad per 0.5 N·m of load.
-//! - `damping` 40 N·m·s/rad. Measured here (zero pose standing 5 s, 4 solver
-//!   iterations): with damping 5 and 10 (stiffness / 100 and / 50) the standing
-//!   robot rocks in a slow limit cycle (knees ±4 mrad, feet creeping mm; at 300
-//!   it fell over backwards); 20 still creeps 0.07 mm/s; 40 settles within
-//!   0.5 s to a still stance (feet 0.12 mm from where they were placed, then
-//!   no creep). The command's velocity is fed forward, so the damping brakes
-//!   only the speed error and does not slow the tracking of fast motions.
+//! - `stiffness` 1000 N·m/rad and `damping` 20 N·m·s/rad, measured here with
+//!   the default step (one substep of 4 PGS iterations, see `scene::StepParams`)
+//!   on the zero pose standing 5 s: stiffness 500 with damping 5 or 10
+//!   (stiffness / 100, REFERENCE.md §4's rule) rocks in a slow limit cycle
+//!   (knees ±4 mrad, feet creeping millimetres; with 4 substeps 300 fell over);
+//!   more damping stops that but, in rapier's soft-constraint motor, softens the
+//!   static stiffness too (500 / 40 leaned the standing chest 0.02 rad); 1000 / 20
+//!   settles at once, the chest within 0.002 rad of upright and the feet within
+//!   0.015 mm of where they were placed. The command's velocity is fed forward,
+//!   so the damping brakes only the speed error.
 
 use serde::{Deserialize, Serialize};
 
@@ -35,8 +35,8 @@ pub struct ServoParams {
 impl Default for ServoParams {
     fn default() -> Self {
         ServoParams {
-            stiffness: 500.0,
-            damping: 40.0,
+            stiffness: 1000.0,
+            damping: 20.0,
             max_torque_nm: 9.0,
             max_speed_rps: 5.0,
         }
