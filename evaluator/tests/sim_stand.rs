@@ -93,3 +93,23 @@ fn zero_pose_stands_five_seconds_without_slipping() {
         last.foot_force_n, last.zmp_margin_m
     );
 }
+
+#[test]
+fn a_non_finite_command_becomes_an_error_not_a_panic() {
+    use hoap_evaluator::task::simulate;
+    let robot = Robot::hoap1();
+    let pose = robot.standing_pose();
+    let mut bad = pose.q;
+    bad[3] = f64::NAN;
+    let frames = vec![bad; 50];
+    let s = simulate::simulate(
+        &SimSettings::new(SceneParams::kick()),
+        &pose.waist,
+        &pose.q,
+        &frames,
+        false,
+    )
+    .unwrap();
+    assert!(s.outcome.error.is_some(), "{:?}", s.outcome.error);
+    assert!(s.ball_distance_m.is_finite() && s.outcome.chest_vmax_mps.is_finite());
+}

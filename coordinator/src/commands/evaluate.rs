@@ -35,6 +35,8 @@ pub struct EvaluateReport {
     pub max_tilt_rad: f64,
     pub min_zmp_margin_m: f64,
     pub waist_box_distance_m: f64,
+    /// The pipeline's largest |desired - computed| ZMP [m].
+    pub max_zmp_error_m: f64,
     pub duration_s: f64,
     pub objectives: Vec<f64>,
     pub sim_steps: u64,
@@ -70,6 +72,7 @@ pub fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         max_tilt_rad: e.metrics.max_tilt_rad,
         min_zmp_margin_m: e.metrics.min_zmp_margin_m,
         waist_box_distance_m: e.metrics.waist_box_distance_m,
+        max_zmp_error_m: e.metrics.max_zmp_error_m,
         duration_s: e.metrics.duration_s,
         objectives: e.objectives.clone(),
         sim_steps: e.sim_steps,

@@ -134,7 +134,13 @@ impl Default for BallParams {
     }
 }
 
-/// The sit task's box, behind the robot.
+/// The sit task's box, behind the robot, centred on y = 0.
+///
+/// Its top is 0.10 m high and its front face 0.06 m behind the ankle axes (0.024
+/// m behind the heels): with hips and knees at 90° (the paper's final pose) the
+/// thighs are horizontal 0.14 m up and the waist sits right above the box, and
+/// the deep squat of `sit.toml` keeps the waist's lowest collider about 0.06 m
+/// above it, so the search has to lower the waist backwards onto it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BoxParams {
     /// Half extents in x (depth) and y (width) [m]; the box stands on the floor.

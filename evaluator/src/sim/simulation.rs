@@ -162,8 +162,12 @@ impl Simulation {
         })
     }
 
-    /// Commands `targets`, steps the world once and reads the sensors.
+    /// Commands `targets`, steps the world once and reads the sensors. A
+    /// non-finite target is an error before anything moves.
     pub fn step(&mut self, targets: &[f64]) -> Result<Reading, ErrorKind> {
+        if targets.iter().any(|t| !t.is_finite()) {
+            return Err(ErrorKind::NonFinite);
+        }
         let dt = self.settings.scene.step.dt;
         self.robot.command(&mut self.world, targets, dt);
         self.world.step();

@@ -140,8 +140,8 @@ pub fn evaluate_motion_with(
     score: fn(&Simulated) -> (Vec<f64>, f64),
 ) -> MotionReport {
     let cpu0 = thread_cpu_seconds();
-    let traj = match simulate::plan_motion(motion) {
-        Ok(t) => t,
+    let (traj, plan_report) = match simulate::plan_motion_full(motion) {
+        Ok(p) => (p.trajectory, p.report),
         Err(e) => {
             return MotionReport {
                 evaluation: Evaluation::rejected(Status::Lethal(e.reason), objective_count),
@@ -171,7 +171,7 @@ pub fn evaluate_motion_with(
         max_tilt_rad: o.max_tilt_rad,
         min_zmp_margin_m: o.min_zmp_margin_m,
         waist_box_distance_m: sim.waist_box_distance_m,
-        max_zmp_error_m: 0.0,
+        max_zmp_error_m: plan_report.max_zmp_error_m,
         duration_s: traj.duration(),
     };
     let evaluation = simulate::finish(

@@ -42,7 +42,41 @@ pub struct Simulated {
 /// Simulates `frames` (one joint vector per step) from the robot at
 /// (`root`, `q0`), then holds the last frame for `settings.hold_s`; rolls the
 /// ball to rest if the scene has one and the robot did not fall.
+///
+/// A panic inside the physics engine (which in practice comes from a state
+/// gone non-finite) is caught and reported as `ErrorKind::Exploded`, never
+/// passed on: the world is thrown away.
 pub fn simulate(
+    settings: &SimSettings,
+    root: &Isometry3<f64>,
+    q0: &JointVector,
+    frames: &[JointVector],
+    record: bool,
+) -> Result<Simulated, PlanError> {
+    let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        simulate_unguarded(settings, root, q0, frames, record)
+    }));
+    caught.unwrap_or_else(|_| {
+        Ok(Simulated {
+            outcome: simulation::RunOutcome {
+                fell: None,
+                error: Some(ErrorKind::Exploded),
+                steps: 0,
+                chest_vmax_mps: 0.0,
+                max_tilt_rad: 0.0,
+                min_zmp_margin_m: 0.0,
+                ball: None,
+                final_root: Isometry3::identity(),
+                trace: Vec::new(),
+            },
+            ball_distance_m: 0.0,
+            roll_steps: 0,
+            waist_box_distance_m: 0.0,
+        })
+    })
+}
+
+fn simulate_unguarded(
     settings: &SimSettings,
     root: &Isometry3<f64>,
     q0: &JointVector,
@@ -150,6 +184,14 @@ pub fn run_status(outcome: &RunOutcome) -> Status {
 /// The ball's start in the world (for traces and reports).
 pub fn ball_start(outcome: &RunOutcome) -> Option<Point3<f64>> {
     outcome.ball.map(|b| b.start)
+}
+
+/// Converts a motion with the project's pipeline settings: trajectory and report.
+pub fn plan_motion_full(
+    motion: &crate::pipeline::Motion,
+) -> Result<crate::pipeline::Plan, crate::pipeline::Infeasible> {
+    let (robot, _) = hoap1();
+    crate::pipeline::plan(robot, motion, &crate::pipeline::PipelineSettings::default())
 }
 
 /// Converts a motion to its joint trajectory with the project's pipeline settings.
