@@ -77,9 +77,39 @@ fn zero_pose_stands_five_seconds_without_slipping() {
     let d = (zmp - Point3::new(com.x, com.y, 0.0).xy()).norm();
     assert!(d < 0.003, "CoP {zmp:?} vs CoM {com:?}");
     assert!(last.zmp_margin_m.unwrap() > 0.01);
-    assert!(out.max_tilt_rad < 0.02);
+    let (i, worst) = out
+        .trace
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.reading.tilt_rad.total_cmp(&b.1.reading.tilt_rad))
+        .unwrap();
+    assert!(
+        out.max_tilt_rad < 0.02,
+        "tilt {} at step {i}",
+        worst.reading.tilt_rad
+    );
     eprintln!(
         "standing: force {} N (m g {mg}), CoP-CoM {d} m, margin {:?}",
         last.foot_force_n, last.zmp_margin_m
     );
+}
+
+#[test]
+fn a_non_finite_command_becomes_an_error_not_a_panic() {
+    use hoap_evaluator::task::simulate;
+    let robot = Robot::hoap1();
+    let pose = robot.standing_pose();
+    let mut bad = pose.q;
+    bad[3] = f64::NAN;
+    let frames = vec![bad; 50];
+    let s = simulate::simulate(
+        &SimSettings::new(SceneParams::kick()),
+        &pose.waist,
+        &pose.q,
+        &frames,
+        false,
+    )
+    .unwrap();
+    assert!(s.outcome.error.is_some(), "{:?}", s.outcome.error);
+    assert!(s.ball_distance_m.is_finite() && s.outcome.chest_vmax_mps.is_finite());
 }
