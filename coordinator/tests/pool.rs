@@ -489,3 +489,64 @@ fn a_sigkilled_coordinator_leaves_no_evaluator_behind() {
 fn evaluators_notice_a_dead_coordinator_without_the_parent_death_signal() {
     sigkill_coordinator("vnod", false);
 }
+
+/// Not a test on its own: the child process of `ctrl_c_interrupts_a_batch_and_cleans_up`.
+#[test]
+fn interrupted_pool_process() {
+    let Ok(base) = std::env::var("HOAP_POOL_INTERRUPT") else {
+        return;
+    };
+    let mut pool = ProcessPool::start(null(20_000), config_in(PathBuf::from(base), 2)).unwrap();
+    let pids = pool.evaluator_pids();
+    let (run_id, dir) = (pool.run_id().to_string(), pool.run_dir().to_path_buf());
+    println!("READY");
+    use std::io::Write;
+    std::io::stdout().flush().unwrap();
+    // 20 s of work: the parent's SIGINT arrives long before the end.
+    match pool.evaluate_batch(&genomes(1000, 4, 10)) {
+        Err(hoap_coordinator::backend::BackendError::Interrupted) => {}
+        other => panic!("expected an interruption, got {:?}", other.map(|r| r.len())),
+    }
+    assert!(hoap_coordinator::interrupt::requested());
+    drop(pool);
+    assert_clean(&pids, &run_id, &dir);
+    println!("INTERRUPTED CLEAN");
+}
+
+#[test]
+fn ctrl_c_interrupts_a_batch_and_cleans_up() {
+    use std::io::BufRead;
+    let base = runtime_dir("intr");
+    let mut child = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "interrupted_pool_process",
+            "--nocapture",
+            "--test-threads",
+            "1",
+        ])
+        .env("HOAP_POOL_INTERRUPT", &base)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = std::io::BufReader::new(child.stdout.take().unwrap())
+        .lines()
+        .map(Result::unwrap);
+    assert!(
+        lines.by_ref().any(|l| l.contains("READY")),
+        "the child did not start its pool"
+    );
+    std::thread::sleep(Duration::from_millis(300));
+    // SAFETY: signalling our own child, not yet reaped.
+    unsafe {
+        libc::kill(child.id() as i32, libc::SIGINT);
+    }
+    let rest: Vec<String> = lines.collect();
+    let status = child.wait().unwrap();
+    assert!(status.success(), "child failed: {rest:?}");
+    assert!(
+        rest.iter().any(|l| l.contains("INTERRUPTED CLEAN")),
+        "{rest:?}"
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}

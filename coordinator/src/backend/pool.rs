@@ -33,7 +33,7 @@ pub mod run_dir;
 pub mod slot;
 pub mod timeout;
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -505,18 +505,22 @@ impl ProcessPool {
             genomes.len()
         ];
         let mut queue: VecDeque<usize> = (0..genomes.len()).collect();
-        let mut by_id: HashMap<u64, usize> = HashMap::new();
         let mut remaining = genomes.len();
         let mut last_liveness = Instant::now();
+        self.check_interrupt()?;
         while remaining > 0 {
-            self.check_interrupt()?;
+            if crate::interrupt::requested() {
+                return Err(PoolError::Interrupted);
+            }
             self.drain_announcements()?;
-            remaining -= self.drain_replies(&mut jobs, &mut by_id, &mut queue)?;
+            remaining -= self.drain_replies(&mut jobs, &mut queue)?;
             if last_liveness.elapsed() >= LIVENESS_TICK {
                 last_liveness = Instant::now();
-                remaining -= self.check_liveness(&mut jobs, &mut by_id, &mut queue)?;
+                // iceoryx2's handler swallows SIGINT/SIGTERM outside a wait; its flag is read here.
+                self.check_interrupt()?;
+                remaining -= self.check_liveness(&mut jobs, &mut queue)?;
             }
-            self.fill(genomes, &jobs, &mut by_id, &mut queue)?;
+            self.fill(genomes, &jobs, &mut queue)?;
             if remaining == 0 {
                 break;
             }
@@ -539,7 +543,6 @@ impl ProcessPool {
         &mut self,
         genomes: &[Vec<f64>],
         jobs: &[Job],
-        by_id: &mut HashMap<u64, usize>,
         queue: &mut VecDeque<usize>,
     ) -> Result<(), PoolError> {
         let limit = self.config.in_flight;
@@ -565,7 +568,6 @@ impl ProcessPool {
                     Request::new(job_id, self.task_hash, &genomes[job]).expect("checked length");
                 let slot = &mut self.slots[i];
                 slot.send(request, job)?;
-                by_id.insert(job_id, job);
                 sent = true;
                 if suspect {
                     slot.solo = true;
@@ -582,7 +584,6 @@ impl ProcessPool {
     fn drain_replies(
         &mut self,
         jobs: &mut [Job],
-        by_id: &mut HashMap<u64, usize>,
         queue: &mut VecDeque<usize>,
     ) -> Result<usize, PoolError> {
         let mut done = 0;
@@ -625,7 +626,6 @@ impl ProcessPool {
                     }
                 };
                 let flight = slot.in_flight.remove(pos);
-                by_id.remove(&flight.job_id);
                 slot.last_progress = Instant::now();
                 if slot.in_flight.is_empty() {
                     slot.solo = false;
@@ -639,7 +639,7 @@ impl ProcessPool {
             }
         }
         for (i, fault) in faulty.into_iter().rev() {
-            done += self.retire(i, fault, jobs, by_id, queue)?;
+            done += self.retire(i, fault, jobs, queue)?;
         }
         Ok(done)
     }
@@ -648,7 +648,6 @@ impl ProcessPool {
     fn check_liveness(
         &mut self,
         jobs: &mut [Job],
-        by_id: &mut HashMap<u64, usize>,
         queue: &mut VecDeque<usize>,
     ) -> Result<usize, PoolError> {
         let timeout = self.timeout.current();
@@ -666,7 +665,7 @@ impl ProcessPool {
         }
         let mut given_up = 0;
         for (i, fault) in faulty.into_iter().rev() {
-            given_up += self.retire(i, fault, jobs, by_id, queue)?;
+            given_up += self.retire(i, fault, jobs, queue)?;
         }
         Ok(given_up)
     }
@@ -678,7 +677,6 @@ impl ProcessPool {
         i: usize,
         fault: Fault,
         jobs: &mut [Job],
-        by_id: &mut HashMap<u64, usize>,
         queue: &mut VecDeque<usize>,
     ) -> Result<usize, PoolError> {
         let mut slot = self.slots.remove(i);
@@ -701,7 +699,6 @@ impl ProcessPool {
         slot.kill();
         let mut failed = 0;
         for flight in slot.in_flight.drain(..).rev() {
-            by_id.remove(&flight.job_id);
             let job = &mut jobs[flight.job];
             if job.result.is_some() {
                 continue;

@@ -199,13 +199,19 @@ fn spawn(evaluator_id: u32, spec: &SpawnSpec) -> Result<Child, PoolError> {
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::inherit());
-    if spec.parent_death_signal {
-        use std::os::unix::process::CommandExt;
-        let parent = std::process::id() as libc::pid_t;
-        // SAFETY: the closure runs between fork and exec and only calls
-        // async-signal-safe functions (prctl, getppid).
-        unsafe {
-            command.pre_exec(move || {
+    use std::os::unix::process::CommandExt;
+    let parent = std::process::id() as libc::pid_t;
+    let death_signal = spec.parent_death_signal;
+    // SAFETY: the closure runs between fork and exec and only calls
+    // async-signal-safe functions (setpgid, prctl, getppid).
+    unsafe {
+        command.pre_exec(move || {
+            // Its own process group: a terminal's Ctrl-C reaches the coordinator
+            // only, which then stops its evaluators in order.
+            if libc::setpgid(0, 0) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            if death_signal {
                 // Die with the coordinator (strictly: with the thread that spawned us).
                 if libc::prctl(
                     libc::PR_SET_PDEATHSIG,
@@ -220,9 +226,9 @@ fn spawn(evaluator_id: u32, spec: &SpawnSpec) -> Result<Child, PoolError> {
                 if libc::getppid() != parent {
                     return Err(std::io::Error::other("the coordinator died during spawn"));
                 }
-                Ok(())
-            });
-        }
+            }
+            Ok(())
+        });
     }
     command.spawn().map_err(|e| PoolError::Spawn {
         bin: spec.bin.display().to_string(),

@@ -1,0 +1,262 @@
+//! Benchmark of the evaluation backends: the iceoryx2 process pool against
+//! in-process rayon threads. Driven by scripts/bench_dispatch.sh and
+//! scripts/bench_throughput.sh; measures, asserts nothing.
+//!
+//! `bench_pool dispatch [--evaluators E] [--in-flight K] [--jobs N] [--reps R] [--round-trips M]`
+//!   Null task (no work): per-job dispatch cost with many jobs in flight
+//!   (batch wall time / jobs, median and p99 over R batches of N jobs), and the
+//!   latency of a one-job batch (median and p99 over M round trips).
+//!
+//! `bench_pool throughput [--task-file FILE | --spin-us S] [--jobs-per-evaluator J] [--max-evaluators E]`
+//!   A real evaluation (default: the null task busy-waiting S = 500000 µs, about
+//!   one kick; or any task file written by `hoap_evaluator::worker::wire`):
+//!   evaluations per second with 1..=E evaluators (and threads), the parallel
+//!   efficiency rate(E) / (E x rate(1)), and the dispatch overhead as a
+//!   fraction of the evaluation time.
+//!
+//! The threads baseline is a dedicated rayon pool mapping `TaskSpec::evaluate`
+//! over the batch, as the threads backend does.
+
+use std::time::Instant;
+
+use hoap_coordinator::backend::Backend;
+use hoap_coordinator::backend::pool::{PoolConfig, ProcessPool};
+use hoap_evaluator::task::null::NullTask;
+use hoap_evaluator::{Evaluation, TaskSpec};
+use rayon::prelude::*;
+
+struct Threads {
+    task: TaskSpec,
+    pool: rayon::ThreadPool,
+}
+
+impl Threads {
+    fn new(task: TaskSpec, threads: usize) -> Threads {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("rayon pool");
+        Threads { task, pool }
+    }
+
+    fn evaluate(&self, genomes: &[Vec<f64>]) -> Vec<Evaluation> {
+        let task = &self.task;
+        self.pool
+            .install(|| genomes.par_iter().map(|g| task.evaluate(g)).collect())
+    }
+}
+
+fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
+    match args.iter().position(|a| a == name) {
+        Some(i) => match args.get(i + 1).and_then(|v| v.parse().ok()) {
+            Some(v) => v,
+            None => {
+                eprintln!("bench_pool: {name} needs a value");
+                std::process::exit(2);
+            }
+        },
+        None => default,
+    }
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    let i = ((sorted.len() as f64 - 1.0) * p).round() as usize;
+    sorted[i.min(sorted.len() - 1)]
+}
+
+fn stats_us(mut samples: Vec<f64>) -> (f64, f64) {
+    samples.sort_by(f64::total_cmp);
+    (
+        percentile(&samples, 0.5) * 1e6,
+        percentile(&samples, 0.99) * 1e6,
+    )
+}
+
+fn genomes(count: usize, genes: usize) -> Vec<Vec<f64>> {
+    (0..count)
+        .map(|i| {
+            (0..genes)
+                .map(|g| ((i * 31 + g * 7) % 101) as f64 / 100.0)
+                .collect()
+        })
+        .collect()
+}
+
+fn pool(task: &TaskSpec, evaluators: usize, in_flight: usize) -> ProcessPool {
+    let config = PoolConfig {
+        evaluators,
+        in_flight,
+        ..PoolConfig::default()
+    };
+    match ProcessPool::start(task.clone(), config) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("bench_pool: cannot start the pool: {e}");
+            std::process::exit(1);
+        }
+    }
+}
+
+fn dispatch(args: &[String]) {
+    let evaluators: usize = arg(args, "--evaluators", 2);
+    let in_flight: usize = arg(args, "--in-flight", 4);
+    let jobs: usize = arg(args, "--jobs", 20_000);
+    let reps: usize = arg(args, "--reps", 15);
+    let round_trips: usize = arg(args, "--round-trips", 5_000);
+    let task = TaskSpec::Null(NullTask {
+        genes: 8,
+        spin_us: 0,
+    });
+    let batch = genomes(jobs, 8);
+    let one = genomes(1, 8);
+    println!(
+        "dispatch: null task, {jobs} jobs per batch x {reps} batches, {round_trips} single-job round trips"
+    );
+
+    let mut p = pool(&task, evaluators, in_flight);
+    p.evaluate_batch(&batch[..1000]).unwrap(); // warm-up
+    let per_job: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            p.evaluate_batch(&batch).unwrap();
+            t.elapsed().as_secs_f64() / jobs as f64
+        })
+        .collect();
+    let rtt: Vec<f64> = (0..round_trips)
+        .map(|_| {
+            let t = Instant::now();
+            p.evaluate_batch(&one).unwrap();
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    drop(p);
+    let (pm, pp) = stats_us(per_job);
+    let (rm, rp) = stats_us(rtt);
+
+    let threads = Threads::new(task.clone(), evaluators);
+    threads.evaluate(&batch[..1000]);
+    let t_per_job: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            threads.evaluate(&batch);
+            t.elapsed().as_secs_f64() / jobs as f64
+        })
+        .collect();
+    let t_rtt: Vec<f64> = (0..round_trips)
+        .map(|_| {
+            let t = Instant::now();
+            threads.evaluate(&one);
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    let (tm, tp) = stats_us(t_per_job);
+    let (trm, trp) = stats_us(t_rtt);
+
+    println!("{:<44} {:>12} {:>12}", "", "median [us]", "p99 [us]");
+    println!(
+        "{:<44} {pm:>12.2} {pp:>12.2}",
+        format!("pool ({evaluators} evaluators, {in_flight} in flight): per job")
+    );
+    println!("{:<44} {rm:>12.2} {rp:>12.2}", "pool: one-job round trip");
+    println!(
+        "{:<44} {tm:>12.2} {tp:>12.2}",
+        format!("threads ({evaluators}): per job")
+    );
+    println!(
+        "{:<44} {trm:>12.2} {trp:>12.2}",
+        "threads: one-job round trip"
+    );
+    println!(
+        "target: pool per-job dispatch < 50 us median: {} ({pm:.2} us)",
+        if pm < 50.0 { "met" } else { "NOT met" }
+    );
+}
+
+fn throughput(args: &[String]) {
+    let task = match args.iter().position(|a| a == "--task-file") {
+        Some(i) => {
+            let path = std::path::PathBuf::from(args.get(i + 1).cloned().unwrap_or_default());
+            match hoap_evaluator::worker::wire::read_task_file(&path) {
+                Ok(t) => t,
+                Err(e) => {
+                    eprintln!("bench_pool: {e}");
+                    std::process::exit(2);
+                }
+            }
+        }
+        None => TaskSpec::Null(NullTask {
+            genes: 8,
+            spin_us: arg(args, "--spin-us", 500_000),
+        }),
+    };
+    let per_evaluator: usize = arg(args, "--jobs-per-evaluator", 6);
+    let max_evaluators: usize = arg(args, "--max-evaluators", 2);
+    let in_flight: usize = arg(args, "--in-flight", 2);
+    let genes = task.gene_count();
+    println!(
+        "throughput: task {} ({genes} genes), {per_evaluator} jobs per evaluator",
+        task.name()
+    );
+
+    // One evaluation, in process, for the reference time.
+    let sample = genomes(1, genes);
+    let t = Instant::now();
+    task.evaluate(&sample[0]);
+    let eval_s = t.elapsed().as_secs_f64();
+    println!("one evaluation in process: {:.4} s", eval_s);
+
+    let mut pool_rate = Vec::new();
+    let mut thread_rate = Vec::new();
+    println!(
+        "{:<12} {:>14} {:>14} {:>14} {:>14}",
+        "evaluators", "pool [eval/s]", "pool eff.", "threads [e/s]", "threads eff."
+    );
+    for e in 1..=max_evaluators {
+        let batch = genomes(per_evaluator * e, genes);
+        let mut p = pool(&task, e, in_flight);
+        p.evaluate_batch(&batch[..e]).unwrap(); // warm-up
+        let t = Instant::now();
+        p.evaluate_batch(&batch).unwrap();
+        let pr = batch.len() as f64 / t.elapsed().as_secs_f64();
+        drop(p);
+        let threads = Threads::new(task.clone(), e);
+        threads.evaluate(&batch[..e]);
+        let t = Instant::now();
+        threads.evaluate(&batch);
+        let tr = batch.len() as f64 / t.elapsed().as_secs_f64();
+        pool_rate.push(pr);
+        thread_rate.push(tr);
+        let pe = pr / (e as f64 * pool_rate[0]);
+        let te = tr / (e as f64 * thread_rate[0]);
+        println!(
+            "{e:<12} {pr:>14.3} {:>13.1}% {tr:>14.3} {:>13.1}%",
+            pe * 100.0,
+            te * 100.0
+        );
+    }
+    let e = max_evaluators as f64;
+    let eff = pool_rate[max_evaluators - 1] / (e * pool_rate[0]);
+    let overhead = (1.0 / pool_rate[0] - eval_s) / eval_s;
+    println!(
+        "pool dispatch overhead with 1 evaluator: {:.3}% of the evaluation time (target < 0.5%)",
+        overhead * 100.0
+    );
+    println!(
+        "target: parallel efficiency with {max_evaluators} evaluators >= 95%: {} ({:.1}%)",
+        if eff >= 0.95 { "met" } else { "NOT met" },
+        eff * 100.0
+    );
+}
+
+fn main() {
+    iceoryx2::prelude::set_log_level(iceoryx2::prelude::LogLevel::Error);
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.first().map(String::as_str) {
+        Some("dispatch") => dispatch(&args[1..]),
+        Some("throughput") => throughput(&args[1..]),
+        _ => {
+            eprintln!("usage: bench_pool dispatch|throughput [options] (see the source's header)");
+            std::process::exit(2);
+        }
+    }
+}

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# bench_throughput.sh: throughput of a real evaluation with 1..E evaluators,
+# iceoryx2 process pool vs in-process rayon threads, the parallel efficiency
+# rate(E) / (E x rate(1)) and the pool's dispatch overhead as a fraction of
+# the evaluation time. Targets: efficiency >= 95% with 2 evaluators on 2
+# cores; overhead < 0.5% of the evaluation time.
+#
+# The task: a task file (hoap_evaluator::worker::wire format, e.g. the kick's)
+# given as TASK_FILE, else the null task busy-waiting SPIN_US microseconds per
+# evaluation (default 500000 = 0.5 s, about one kick simulation).
+#
+# usage: scripts/bench_throughput.sh [max_evaluators=2]
+# env:   TASK_FILE, SPIN_US (500000), JOBS_PER_EVALUATOR (6), CARGO_TARGET_DIR
+# Needs the cores to itself: anything else running lowers the efficiency.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+E=${1:-2}
+TARGET=${CARGO_TARGET_DIR:-target}
+cargo build --release -q -p hoap-evaluator -p hoap-coordinator --bin hoap-evaluator --example bench_pool
+ARGS=(throughput --max-evaluators "$E" --jobs-per-evaluator "${JOBS_PER_EVALUATOR:-6}")
+if [[ -n "${TASK_FILE:-}" ]]; then
+    ARGS+=(--task-file "$TASK_FILE")
+else
+    ARGS+=(--spin-us "${SPIN_US:-500000}")
+fi
+"$TARGET/release/examples/bench_pool" "${ARGS[@]}"
