@@ -289,6 +289,7 @@ fn a_job_that_kills_every_evaluator_is_marked_failed() {
     let results = pool.evaluate_batch(&batch).unwrap();
     let stats = pool.stats();
     assert_eq!(stats.lost_evaluations, 1, "{stats:?}");
+    assert_eq!(stats.evaluations, 29, "{stats:?}");
     assert_eq!(stats.evaluator_restarts, 3, "{stats:?}");
     assert_eq!(results[5].status, Status::Error(ErrorKind::Failed));
     let expected = in_process(&task, &batch);

@@ -24,13 +24,13 @@
 //! The task reaches evaluators as a task file in the run directory (path on
 //! their command line); every request carries the task's hash.
 //!
-//! Children are started with `PR_SET_PDEATHSIG` (SIGKILL) and also watch the
-//! coordinator's node, so they do not outlive it. Linux's parent-death signal
-//! follows the *thread* that spawned the child: keep the pool on a
-//! long-lived thread.
+//! Children are started (from the pool's own [`spawner`] thread) with
+//! `PR_SET_PDEATHSIG` (SIGKILL) in their own process group, and they also
+//! watch the coordinator's node, so they do not outlive it.
 
 pub mod run_dir;
 pub mod slot;
+pub mod spawner;
 pub mod timeout;
 
 use std::collections::VecDeque;
@@ -163,6 +163,8 @@ struct Shared {
 struct Job {
     /// Failed attempts so far.
     tries: u32,
+    /// Given up: its result is `Error(Failed)`.
+    lost: bool,
     result: Option<Evaluation>,
 }
 
@@ -182,6 +184,7 @@ pub struct ProcessPool {
     objective_count: usize,
     config: PoolConfig,
     bin: PathBuf,
+    spawner: spawner::Spawner,
     run: RunDir,
     shared: Option<Shared>,
     slots: Vec<Slot>,
@@ -254,6 +257,7 @@ impl ProcessPool {
         for stale in run_dir::clean_stale_runs(&base) {
             tracing::info!("pool: removed the files of crashed run {stale}");
         }
+        let spawner = spawner::Spawner::new()?;
         let run = RunDir::create(&base)?;
         let mut pool = ProcessPool {
             task_hash: task.hash(),
@@ -262,6 +266,7 @@ impl ProcessPool {
             timeout: timeout::JobTimeout::new(config.job_timeout),
             config,
             bin,
+            spawner,
             run,
             shared: None,
             slots: Vec::new(),
@@ -361,6 +366,7 @@ impl ProcessPool {
         let task_file = self.run.task_file();
         let root = self.run.iceoryx2_root();
         let spec = SpawnSpec {
+            spawner: &self.spawner,
             bin: &self.bin,
             run_id: &self.run.run_id,
             task_file: &task_file,
@@ -500,6 +506,7 @@ impl ProcessPool {
         let mut jobs: Vec<Job> = vec![
             Job {
                 tries: 0,
+                lost: false,
                 result: None
             };
             genomes.len()
@@ -526,7 +533,7 @@ impl ProcessPool {
             }
             self.wait(self.wait_time())?;
         }
-        self.stats.evaluations += genomes.len() as u64;
+        self.stats.evaluations += jobs.iter().filter(|j| !j.lost).count() as u64;
         Ok(jobs
             .into_iter()
             .map(|j| j.result.expect("every job is answered"))
@@ -714,6 +721,7 @@ impl ProcessPool {
                     Status::Error(ErrorKind::Failed),
                     self.objective_count,
                 ));
+                job.lost = true;
                 self.stats.lost_evaluations += 1;
                 failed += 1;
             } else {

@@ -13,6 +13,7 @@ use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 
 use super::PoolError;
+use super::spawner::Spawner;
 
 pub type Ipc = ipc_threadsafe::Service;
 
@@ -51,6 +52,7 @@ pub struct Slot {
 
 /// What a slot needs to know to start its process.
 pub struct SpawnSpec<'a> {
+    pub spawner: &'a Spawner,
     pub bin: &'a Path,
     pub run_id: &'a str,
     pub task_file: &'a Path,
@@ -212,7 +214,7 @@ fn spawn(evaluator_id: u32, spec: &SpawnSpec) -> Result<Child, PoolError> {
                 return Err(std::io::Error::last_os_error());
             }
             if death_signal {
-                // Die with the coordinator (strictly: with the thread that spawned us).
+                // Die with the coordinator (strictly: with the spawning thread, see `spawner`).
                 if libc::prctl(
                     libc::PR_SET_PDEATHSIG,
                     libc::SIGKILL as libc::c_ulong,
@@ -230,7 +232,7 @@ fn spawn(evaluator_id: u32, spec: &SpawnSpec) -> Result<Child, PoolError> {
             Ok(())
         });
     }
-    command.spawn().map_err(|e| PoolError::Spawn {
+    spec.spawner.spawn(command).map_err(|e| PoolError::Spawn {
         bin: spec.bin.display().to_string(),
         message: e.to_string(),
     })
