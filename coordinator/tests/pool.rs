@@ -40,7 +40,16 @@ fn config(test: &str, evaluators: usize) -> PoolConfig {
     config_in(runtime_dir(test), evaluators)
 }
 
+/// The pool's log lines in the test output (shown for failing tests).
+fn init_logs() {
+    let _ = tracing_subscriber::fmt()
+        .with_test_writer()
+        .with_env_filter("warn,hoap_coordinator=debug")
+        .try_init();
+}
+
 fn config_in(base: PathBuf, evaluators: usize) -> PoolConfig {
+    init_logs();
     PoolConfig {
         evaluators,
         evaluator_bin: Some(evaluator_bin()),

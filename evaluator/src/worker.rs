@@ -180,6 +180,11 @@ pub fn run(args: &WorkerArgs) -> Result<Exit, WorkerError> {
             let reply = answer(&request, &task, task_hash, id, &args.faults);
             publisher.send_copy(reply).map_err(ipc("send reply"))?;
             notifier.notify().map_err(ipc("notify"))?;
+            // After a real evaluation, look for a stop request before the next
+            // one (a null job is too short to be worth the system call).
+            if reply.eval_time_s > 1e-3 && node.wait(Duration::ZERO).is_err() {
+                return Ok(Exit::Signal);
+            }
         }
         if last_check.elapsed() >= COORDINATOR_CHECK {
             last_check = Instant::now();

@@ -485,7 +485,11 @@ impl ProcessPool {
         }
         self.closed = true;
         for slot in &mut self.slots {
-            slot.stop(STOP_GRACE);
+            slot.terminate();
+        }
+        let deadline = Instant::now() + STOP_GRACE;
+        for slot in &mut self.slots {
+            slot.reap_by(deadline);
         }
         self.slots.clear();
         if let Some(shared) = self.shared.take() {
@@ -531,18 +535,13 @@ impl ProcessPool {
             if remaining == 0 {
                 break;
             }
-            self.wait(self.wait_time())?;
+            self.wait(LIVENESS_TICK)?;
         }
         self.stats.evaluations += jobs.iter().filter(|j| !j.lost).count() as u64;
         Ok(jobs
             .into_iter()
             .map(|j| j.result.expect("every job is answered"))
             .collect())
-    }
-
-    /// How long to sleep: until the next liveness tick at most.
-    fn wait_time(&self) -> Duration {
-        LIVENESS_TICK
     }
 
     /// Sends queued jobs to ready evaluators with room; a suspect job goes alone.

@@ -162,16 +162,18 @@ impl Slot {
         let _ = self.child.wait();
     }
 
-    /// Asks the process to exit (SIGTERM), waits up to `grace`, then kills it.
-    pub fn stop(&mut self, grace: Duration) {
-        if self.exited().is_some() {
-            return;
+    /// Asks the process to exit (SIGTERM); see [`Slot::reap_by`].
+    pub fn terminate(&mut self) {
+        if self.exited().is_none() {
+            // SAFETY: signalling our own child by pid; it is not reaped yet, so the pid is still ours.
+            unsafe {
+                libc::kill(self.child.id() as i32, libc::SIGTERM);
+            }
         }
-        // SAFETY: signalling our own child by pid; it is not reaped yet, so the pid is still ours.
-        unsafe {
-            libc::kill(self.child.id() as i32, libc::SIGTERM);
-        }
-        let deadline = Instant::now() + grace;
+    }
+
+    /// Waits for the process to exit until `deadline`, then kills it.
+    pub fn reap_by(&mut self, deadline: Instant) {
         while Instant::now() < deadline {
             if self.exited().is_some() {
                 return;
