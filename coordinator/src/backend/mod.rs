@@ -4,6 +4,7 @@
 //! batch (evaluation is a pure function of (task, genes)).
 
 pub mod pool;
+pub mod threads;
 
 use hoap_evaluator::Evaluation;
 

@@ -1,0 +1,214 @@
+//! The search core on ZDT1-3 (30 genes) with the threads backend: NSGA-II
+//! reaches the hypervolumes at reference (1, 1); MOGA's figures are
+//! printed beside them (`cargo test --release -p hoap-coordinator --test
+//! search_zdt -- --nocapture`); the same seed gives the same front.
+
+use hoap_coordinator::backend::threads::ThreadsBackend;
+use hoap_coordinator::search::engine::{InitConfig, front_hypervolume};
+use hoap_coordinator::search::ga::GaConfig;
+use hoap_coordinator::search::island::MigrationConfig;
+use hoap_coordinator::search::moga::MogaConfig;
+use hoap_coordinator::search::operators::{CrossoverConfig, MutationConfig};
+use hoap_coordinator::search::{AlgorithmKind, Problem, Search, SearchConfig};
+use hoap_evaluator::TaskSpec;
+use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+
+fn config(
+    algorithm: AlgorithmKind,
+    islands: usize,
+    population: usize,
+    generations: usize,
+    seed: u64,
+) -> SearchConfig {
+    SearchConfig {
+        algorithm,
+        islands,
+        population,
+        generations,
+        seed,
+        crossover: CrossoverConfig::default(),
+        mutation: MutationConfig::default(),
+        migration: MigrationConfig::default(),
+        ga: GaConfig::default(),
+        moga: MogaConfig::default(),
+        init: InitConfig::default(),
+        archive_capacity: 200,
+    }
+}
+
+/// Runs to the end; returns (hypervolume of the final population, of the archive, the search).
+fn run(problem: Zdt, config: SearchConfig) -> (f64, f64, Search) {
+    let task = TaskSpec::Zdt(ZdtTask { problem, genes: 30 });
+    let p = Problem::from_task(&task, 1.0).unwrap();
+    let mut backend = ThreadsBackend::new(task, 2).unwrap();
+    let mut search = Search::new(config, p, None).unwrap();
+    while !search.is_finished() {
+        search.step(&mut backend).unwrap();
+    }
+    let all: Vec<_> = search.islands().iter().flatten().cloned().collect();
+    let population_hv = front_hypervolume(&all);
+    let archive_hv = front_hypervolume(&search.archive().members);
+    (population_hv, archive_hv, search)
+}
+
+fn nsga2_reaches(problem: Zdt, target: f64) {
+    let (pop_hv, archive_hv, search) = run(problem, config(AlgorithmKind::Nsga2, 1, 100, 250, 1));
+    let evaluations = search.state().evaluations;
+    println!(
+        "NSGA-II {problem:?}: population hv {pop_hv:.4}, archive hv {archive_hv:.4}, {evaluations} evaluations"
+    );
+    assert_eq!(evaluations, 100 * 251);
+    assert!(
+        pop_hv >= target,
+        "NSGA-II on {problem:?}: hypervolume {pop_hv} < {target}"
+    );
+}
+
+#[test]
+fn nsga2_zdt1() {
+    nsga2_reaches(Zdt::Zdt1, 0.655);
+}
+
+#[test]
+fn nsga2_zdt2() {
+    nsga2_reaches(Zdt::Zdt2, 0.322);
+}
+
+#[test]
+fn nsga2_zdt3() {
+    nsga2_reaches(Zdt::Zdt3, 1.025);
+}
+
+/// MOGA (population 100, 250 generations, roulette, no elitism: Fonseca and
+/// Fleming's generational scheme) is reported, not held to NSGA-II's targets;
+/// it must still get within 15 % of the true front's hypervolume.
+#[test]
+fn moga_figures() {
+    for (problem, true_hv) in [
+        (Zdt::Zdt1, 2.0 / 3.0),
+        (Zdt::Zdt2, 1.0 / 3.0),
+        (Zdt::Zdt3, 1.04442),
+    ] {
+        let (initial, _, _) = run(problem, config(AlgorithmKind::Moga, 1, 100, 0, 1));
+        let (pop_hv, archive_hv, _) = run(problem, config(AlgorithmKind::Moga, 1, 100, 250, 1));
+        println!(
+            "MOGA {problem:?}: population hv {pop_hv:.4}, archive hv {archive_hv:.4} (true front {true_hv:.4}, initial {initial:.4})"
+        );
+        assert!(
+            archive_hv >= 0.85 * true_hv,
+            "MOGA on {problem:?}: archive hypervolume {archive_hv}"
+        );
+    }
+}
+
+#[test]
+fn same_seed_same_front_and_islands_migrate() {
+    let c = config(AlgorithmKind::Nsga2, 3, 20, 12, 42);
+    let (_, _, a) = run(Zdt::Zdt1, c.clone());
+    let (_, _, b) = run(Zdt::Zdt1, c.clone());
+    assert_eq!(a.archive().sorted(), b.archive().sorted());
+    assert_eq!(a.state(), b.state());
+    let (_, _, other) = run(Zdt::Zdt1, SearchConfig { seed: 43, ..c });
+    assert_ne!(a.archive().sorted(), other.archive().sorted());
+}
+
+#[test]
+fn ga_on_zdt_is_refused() {
+    let task = TaskSpec::Zdt(ZdtTask {
+        problem: Zdt::Zdt1,
+        genes: 30,
+    });
+    let p = Problem::from_task(&task, 1.0).unwrap();
+    let err = Search::new(config(AlgorithmKind::Ga, 1, 10, 1, 1), p, None)
+        .err()
+        .unwrap();
+    assert!(err.to_string().contains("algorithm"), "{err}");
+}
+
+/// A backend scoring the scalar fitness 1 - |x - 0.3|^2 / n, with genomes
+/// whose first gene is above 0.95 "falling" (infeasible) to exercise
+/// constraint handling.
+struct Sphere;
+
+impl hoap_coordinator::backend::Backend for Sphere {
+    fn evaluate_batch(
+        &mut self,
+        genomes: &[Vec<f64>],
+    ) -> Result<Vec<hoap_evaluator::Evaluation>, hoap_coordinator::backend::BackendError> {
+        use hoap_evaluator::{Evaluation, Metrics, Status};
+        Ok(genomes
+            .iter()
+            .map(|g| {
+                let d: f64 = g.iter().map(|x| (x - 0.3).powi(2)).sum::<f64>() / g.len() as f64;
+                let fell = g[0] > 0.95;
+                Evaluation {
+                    status: if fell {
+                        Status::Fell { at_s: 1.0 }
+                    } else {
+                        Status::Ok
+                    },
+                    objectives: vec![1.0 - d, d],
+                    metrics: Metrics {
+                        fitness: if fell { 0.0 } else { 1.0 - d },
+                        ..Metrics::default()
+                    },
+                    sim_steps: 0,
+                    cpu_s: 0.0,
+                }
+            })
+            .collect())
+    }
+
+    fn stats(&self) -> hoap_coordinator::backend::BackendStats {
+        Default::default()
+    }
+}
+
+#[test]
+fn elitist_ga_improves_monotonically_on_a_scalar_fitness() {
+    use hoap_coordinator::search::problem::ObjectiveInfo;
+    use hoap_evaluator::task::Sense;
+    let problem = Problem {
+        task: "sphere".into(),
+        gene_count: 10,
+        objectives: vec![
+            ObjectiveInfo {
+                name: "fitness".into(),
+                sense: Sense::Maximise,
+                reference: 0.0,
+            },
+            ObjectiveInfo {
+                name: "d".into(),
+                sense: Sense::Minimise,
+                reference: 1.0,
+            },
+        ],
+        has_scalar_fitness: true,
+        has_motion_metrics: false,
+        has_hypervolume: false,
+    };
+    let mut c = config(AlgorithmKind::Ga, 2, 20, 40, 3);
+    c.crossover.operator = hoap_coordinator::search::operators::CrossoverKind::Blx;
+    c.mutation.operator = hoap_coordinator::search::operators::MutationKind::Gaussian;
+    let mut search = Search::new(c, problem, None).unwrap();
+    let mut backend = Sphere;
+    let mut bests = Vec::new();
+    while !search.is_finished() {
+        let r = search.step(&mut backend).unwrap();
+        bests.push(
+            r.islands
+                .iter()
+                .filter_map(|s| s.best_fitness)
+                .fold(f64::MIN, f64::max),
+        );
+    }
+    assert!(
+        bests.windows(2).all(|w| w[1] >= w[0]),
+        "elitism lost the best: {bests:?}"
+    );
+    let (first, last) = (bests[0], *bests.last().unwrap());
+    println!("GA sphere: best fitness {first:.4} -> {last:.4}");
+    assert!(last > 0.999 && last > first, "{first} -> {last}");
+    // Elites are not re-evaluated: 2 x 20 initial + 40 x 2 x 19 offspring.
+    assert_eq!(search.state().evaluations, 40 + 40 * 38);
+}
