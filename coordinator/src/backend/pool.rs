@@ -24,16 +24,16 @@
 //! The task reaches evaluators as a task file in the run directory (path on
 //! their command line); every request carries the task's hash.
 //!
-//! Children are started with `PR_SET_PDEATHSIG` (SIGKILL) and also watch the
-//! coordinator's node, so they do not outlive it. Linux's parent-death signal
-//! follows the *thread* that spawned the child: keep the pool on a
-//! long-lived thread.
+//! Children are started (from the pool's own [`spawner`] thread) with
+//! `PR_SET_PDEATHSIG` (SIGKILL) in their own process group, and they also
+//! watch the coordinator's node, so they do not outlive it.
 
 pub mod run_dir;
 pub mod slot;
+pub mod spawner;
 pub mod timeout;
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -163,6 +163,8 @@ struct Shared {
 struct Job {
     /// Failed attempts so far.
     tries: u32,
+    /// Given up: its result is `Error(Failed)`.
+    lost: bool,
     result: Option<Evaluation>,
 }
 
@@ -182,6 +184,7 @@ pub struct ProcessPool {
     objective_count: usize,
     config: PoolConfig,
     bin: PathBuf,
+    spawner: spawner::Spawner,
     run: RunDir,
     shared: Option<Shared>,
     slots: Vec<Slot>,
@@ -254,6 +257,7 @@ impl ProcessPool {
         for stale in run_dir::clean_stale_runs(&base) {
             tracing::info!("pool: removed the files of crashed run {stale}");
         }
+        let spawner = spawner::Spawner::new()?;
         let run = RunDir::create(&base)?;
         let mut pool = ProcessPool {
             task_hash: task.hash(),
@@ -262,6 +266,7 @@ impl ProcessPool {
             timeout: timeout::JobTimeout::new(config.job_timeout),
             config,
             bin,
+            spawner,
             run,
             shared: None,
             slots: Vec::new(),
@@ -361,6 +366,7 @@ impl ProcessPool {
         let task_file = self.run.task_file();
         let root = self.run.iceoryx2_root();
         let spec = SpawnSpec {
+            spawner: &self.spawner,
             bin: &self.bin,
             run_id: &self.run.run_id,
             task_file: &task_file,
@@ -479,7 +485,11 @@ impl ProcessPool {
         }
         self.closed = true;
         for slot in &mut self.slots {
-            slot.stop(STOP_GRACE);
+            slot.terminate();
+        }
+        let deadline = Instant::now() + STOP_GRACE;
+        for slot in &mut self.slots {
+            slot.reap_by(deadline);
         }
         self.slots.clear();
         if let Some(shared) = self.shared.take() {
@@ -500,38 +510,38 @@ impl ProcessPool {
         let mut jobs: Vec<Job> = vec![
             Job {
                 tries: 0,
+                lost: false,
                 result: None
             };
             genomes.len()
         ];
         let mut queue: VecDeque<usize> = (0..genomes.len()).collect();
-        let mut by_id: HashMap<u64, usize> = HashMap::new();
         let mut remaining = genomes.len();
         let mut last_liveness = Instant::now();
+        self.check_interrupt()?;
         while remaining > 0 {
-            self.check_interrupt()?;
+            if crate::interrupt::requested() {
+                return Err(PoolError::Interrupted);
+            }
             self.drain_announcements()?;
-            remaining -= self.drain_replies(&mut jobs, &mut by_id, &mut queue)?;
+            remaining -= self.drain_replies(&mut jobs, &mut queue)?;
             if last_liveness.elapsed() >= LIVENESS_TICK {
                 last_liveness = Instant::now();
-                remaining -= self.check_liveness(&mut jobs, &mut by_id, &mut queue)?;
+                // iceoryx2's handler swallows SIGINT/SIGTERM outside a wait; its flag is read here.
+                self.check_interrupt()?;
+                remaining -= self.check_liveness(&mut jobs, &mut queue)?;
             }
-            self.fill(genomes, &jobs, &mut by_id, &mut queue)?;
+            self.fill(genomes, &jobs, &mut queue)?;
             if remaining == 0 {
                 break;
             }
-            self.wait(self.wait_time())?;
+            self.wait(LIVENESS_TICK)?;
         }
-        self.stats.evaluations += genomes.len() as u64;
+        self.stats.evaluations += jobs.iter().filter(|j| !j.lost).count() as u64;
         Ok(jobs
             .into_iter()
             .map(|j| j.result.expect("every job is answered"))
             .collect())
-    }
-
-    /// How long to sleep: until the next liveness tick at most.
-    fn wait_time(&self) -> Duration {
-        LIVENESS_TICK
     }
 
     /// Sends queued jobs to ready evaluators with room; a suspect job goes alone.
@@ -539,7 +549,6 @@ impl ProcessPool {
         &mut self,
         genomes: &[Vec<f64>],
         jobs: &[Job],
-        by_id: &mut HashMap<u64, usize>,
         queue: &mut VecDeque<usize>,
     ) -> Result<(), PoolError> {
         let limit = self.config.in_flight;
@@ -565,7 +574,6 @@ impl ProcessPool {
                     Request::new(job_id, self.task_hash, &genomes[job]).expect("checked length");
                 let slot = &mut self.slots[i];
                 slot.send(request, job)?;
-                by_id.insert(job_id, job);
                 sent = true;
                 if suspect {
                     slot.solo = true;
@@ -582,7 +590,6 @@ impl ProcessPool {
     fn drain_replies(
         &mut self,
         jobs: &mut [Job],
-        by_id: &mut HashMap<u64, usize>,
         queue: &mut VecDeque<usize>,
     ) -> Result<usize, PoolError> {
         let mut done = 0;
@@ -625,7 +632,6 @@ impl ProcessPool {
                     }
                 };
                 let flight = slot.in_flight.remove(pos);
-                by_id.remove(&flight.job_id);
                 slot.last_progress = Instant::now();
                 if slot.in_flight.is_empty() {
                     slot.solo = false;
@@ -639,7 +645,7 @@ impl ProcessPool {
             }
         }
         for (i, fault) in faulty.into_iter().rev() {
-            done += self.retire(i, fault, jobs, by_id, queue)?;
+            done += self.retire(i, fault, jobs, queue)?;
         }
         Ok(done)
     }
@@ -648,7 +654,6 @@ impl ProcessPool {
     fn check_liveness(
         &mut self,
         jobs: &mut [Job],
-        by_id: &mut HashMap<u64, usize>,
         queue: &mut VecDeque<usize>,
     ) -> Result<usize, PoolError> {
         let timeout = self.timeout.current();
@@ -666,7 +671,7 @@ impl ProcessPool {
         }
         let mut given_up = 0;
         for (i, fault) in faulty.into_iter().rev() {
-            given_up += self.retire(i, fault, jobs, by_id, queue)?;
+            given_up += self.retire(i, fault, jobs, queue)?;
         }
         Ok(given_up)
     }
@@ -678,7 +683,6 @@ impl ProcessPool {
         i: usize,
         fault: Fault,
         jobs: &mut [Job],
-        by_id: &mut HashMap<u64, usize>,
         queue: &mut VecDeque<usize>,
     ) -> Result<usize, PoolError> {
         let mut slot = self.slots.remove(i);
@@ -701,7 +705,6 @@ impl ProcessPool {
         slot.kill();
         let mut failed = 0;
         for flight in slot.in_flight.drain(..).rev() {
-            by_id.remove(&flight.job_id);
             let job = &mut jobs[flight.job];
             if job.result.is_some() {
                 continue;
@@ -717,6 +720,7 @@ impl ProcessPool {
                     Status::Error(ErrorKind::Failed),
                     self.objective_count,
                 ));
+                job.lost = true;
                 self.stats.lost_evaluations += 1;
                 failed += 1;
             } else {

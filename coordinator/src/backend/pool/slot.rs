@@ -13,6 +13,7 @@ use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 
 use super::PoolError;
+use super::spawner::Spawner;
 
 pub type Ipc = ipc_threadsafe::Service;
 
@@ -51,6 +52,7 @@ pub struct Slot {
 
 /// What a slot needs to know to start its process.
 pub struct SpawnSpec<'a> {
+    pub spawner: &'a Spawner,
     pub bin: &'a Path,
     pub run_id: &'a str,
     pub task_file: &'a Path,
@@ -160,16 +162,18 @@ impl Slot {
         let _ = self.child.wait();
     }
 
-    /// Asks the process to exit (SIGTERM), waits up to `grace`, then kills it.
-    pub fn stop(&mut self, grace: Duration) {
-        if self.exited().is_some() {
-            return;
+    /// Asks the process to exit (SIGTERM); see [`Slot::reap_by`].
+    pub fn terminate(&mut self) {
+        if self.exited().is_none() {
+            // SAFETY: signalling our own child by pid; it is not reaped yet, so the pid is still ours.
+            unsafe {
+                libc::kill(self.child.id() as i32, libc::SIGTERM);
+            }
         }
-        // SAFETY: signalling our own child by pid; it is not reaped yet, so the pid is still ours.
-        unsafe {
-            libc::kill(self.child.id() as i32, libc::SIGTERM);
-        }
-        let deadline = Instant::now() + grace;
+    }
+
+    /// Waits for the process to exit until `deadline`, then kills it.
+    pub fn reap_by(&mut self, deadline: Instant) {
         while Instant::now() < deadline {
             if self.exited().is_some() {
                 return;
@@ -199,14 +203,20 @@ fn spawn(evaluator_id: u32, spec: &SpawnSpec) -> Result<Child, PoolError> {
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::inherit());
-    if spec.parent_death_signal {
-        use std::os::unix::process::CommandExt;
-        let parent = std::process::id() as libc::pid_t;
-        // SAFETY: the closure runs between fork and exec and only calls
-        // async-signal-safe functions (prctl, getppid).
-        unsafe {
-            command.pre_exec(move || {
-                // Die with the coordinator (strictly: with the thread that spawned us).
+    use std::os::unix::process::CommandExt;
+    let parent = std::process::id() as libc::pid_t;
+    let death_signal = spec.parent_death_signal;
+    // SAFETY: the closure runs between fork and exec and only calls
+    // async-signal-safe functions (setpgid, prctl, getppid).
+    unsafe {
+        command.pre_exec(move || {
+            // Its own process group: a terminal's Ctrl-C reaches the coordinator
+            // only, which then stops its evaluators in order.
+            if libc::setpgid(0, 0) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            if death_signal {
+                // Die with the coordinator (strictly: with the spawning thread, see `spawner`).
                 if libc::prctl(
                     libc::PR_SET_PDEATHSIG,
                     libc::SIGKILL as libc::c_ulong,
@@ -220,11 +230,11 @@ fn spawn(evaluator_id: u32, spec: &SpawnSpec) -> Result<Child, PoolError> {
                 if libc::getppid() != parent {
                     return Err(std::io::Error::other("the coordinator died during spawn"));
                 }
-                Ok(())
-            });
-        }
+            }
+            Ok(())
+        });
     }
-    command.spawn().map_err(|e| PoolError::Spawn {
+    spec.spawner.spawn(command).map_err(|e| PoolError::Spawn {
         bin: spec.bin.display().to_string(),
         message: e.to_string(),
     })
