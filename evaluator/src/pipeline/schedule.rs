@@ -30,8 +30,16 @@
 //!   zero velocity at the first and last keyframe, see `spline`).
 //! - A lifting foot rises (and turns, on the same curve as its height) first
 //!   and moves horizontally only after [`SWING_LAG`] of its phase; a landing
-//!   foot finishes its horizontal motion [`SWING_LAG`] before it touches down. Near the floor and
-//!   near the other foot the swing attitude is restricted ([`restrict_swing`]).
+//!   foot finishes its horizontal motion [`SWING_LAG`] before it touches
+//!   down. Near the floor and near the other foot the swing attitude is
+//!   restricted ([`restrict_swing`]).
+//! - HOAP-1 is close to its ±18° ankle-roll and 20° hip-roll limits when it
+//!   stands on one foot (the hips are 0.078 m apart): in single support the
+//!   pose's waist roll is relative to a lean of 0.1 rad toward the support
+//!   foot ([`nominal_waist_roll`]) and the swing foot's roll relative to the
+//!   roll that keeps it perpendicular to its leg ([`nominal_swing_roll`]).
+//!   Without them about a third of random single-support poses broke a roll
+//!   limit; with them 94% of all random poses are feasible.
 
 use hoap_models::{Robot, Side};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
