@@ -26,6 +26,25 @@ pub enum LethalReason {
     StartNotStanding = 8,
 }
 
+impl LethalReason {
+    /// Every reason, in code order.
+    pub const ALL: [LethalReason; 8] = [
+        LethalReason::IkUnreachable,
+        LethalReason::JointLimit,
+        LethalReason::FeetInterpenetrate,
+        LethalReason::ZmpOutsideSupport,
+        LethalReason::KeyframeTimes,
+        LethalReason::BadGenome,
+        LethalReason::ZmpNotConverged,
+        LethalReason::StartNotStanding,
+    ];
+
+    /// The reason whose `#[repr(u32)]` code is `code`.
+    pub fn from_code(code: u32) -> Option<Self> {
+        Self::ALL.into_iter().find(|r| *r as u32 == code)
+    }
+}
+
 /// What went wrong inside an evaluation that is nobody's fault but the evaluator's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[repr(u32)]
@@ -36,6 +55,16 @@ pub enum ErrorKind {
     Exploded = 2,
     /// The evaluator could not run the job at all (lost, crashed repeatedly, refused).
     Failed = 3,
+}
+
+impl ErrorKind {
+    /// Every kind, in code order.
+    pub const ALL: [ErrorKind; 3] = [ErrorKind::NonFinite, ErrorKind::Exploded, ErrorKind::Failed];
+
+    /// The kind whose `#[repr(u32)]` code is `code`.
+    pub fn from_code(code: u32) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| *k as u32 == code)
+    }
 }
 
 /// The verdict of one evaluation.
@@ -104,5 +133,23 @@ impl Evaluation {
             sim_steps: 0,
             cpu_s: 0.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_round_trip() {
+        for (i, r) in LethalReason::ALL.into_iter().enumerate() {
+            assert_eq!(r as u32, i as u32 + 1, "codes are dense from 1");
+            assert_eq!(LethalReason::from_code(r as u32), Some(r));
+        }
+        for k in ErrorKind::ALL {
+            assert_eq!(ErrorKind::from_code(k as u32), Some(k));
+        }
+        assert_eq!(LethalReason::from_code(0), None);
+        assert_eq!(ErrorKind::from_code(99), None);
     }
 }

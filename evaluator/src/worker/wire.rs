@@ -57,28 +57,6 @@ pub fn metrics_from_wire(w: &[f64; METRIC_COUNT]) -> Metrics {
     }
 }
 
-fn lethal_from_code(code: u32) -> Option<LethalReason> {
-    use LethalReason::*;
-    [
-        IkUnreachable,
-        JointLimit,
-        FeetInterpenetrate,
-        ZmpOutsideSupport,
-        KeyframeTimes,
-        BadGenome,
-        ZmpNotConverged,
-    ]
-    .into_iter()
-    .find(|r| *r as u32 == code)
-}
-
-fn error_from_code(code: u32) -> Option<ErrorKind> {
-    use ErrorKind::*;
-    [NonFinite, Exploded, Failed]
-        .into_iter()
-        .find(|k| *k as u32 == code)
-}
-
 /// The status as (status code, reason, fell-at time).
 pub fn status_to_wire(status: &Status) -> (StatusCode, u32, f64) {
     match *status {
@@ -164,11 +142,13 @@ pub fn evaluation_from_reply(
     };
     let status = match code {
         StatusCode::Ok => Status::Ok,
-        StatusCode::Lethal => Status::Lethal(lethal_from_code(reply.reason).ok_or_else(unknown)?),
+        StatusCode::Lethal => {
+            Status::Lethal(LethalReason::from_code(reply.reason).ok_or_else(unknown)?)
+        }
         StatusCode::Fell => Status::Fell {
             at_s: reply.fell_at_s,
         },
-        StatusCode::Error => Status::Error(error_from_code(reply.reason).ok_or_else(unknown)?),
+        StatusCode::Error => Status::Error(ErrorKind::from_code(reply.reason).ok_or_else(unknown)?),
         StatusCode::Refused => {
             let why = RefusalCode::from_u32(reply.reason).ok_or_else(unknown)?;
             return Err(ReplyError::Refused(format!("{why:?}")));
