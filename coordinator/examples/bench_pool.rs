@@ -7,43 +7,29 @@
 //!   (batch wall time / jobs, median and p99 over R batches of N jobs), and the
 //!   latency of a one-job batch (median and p99 over M round trips).
 //!
-//! `bench_pool throughput [--task-file FILE | --spin-us S] [--jobs-per-evaluator J] [--max-evaluators E]`
-//!   A real evaluation (default: the null task busy-waiting S = 500000 µs, about
-//!   one kick; or any task file written by `hoap_evaluator::worker::wire`):
+//! `bench_pool throughput [--task kick|sit|null] [--spin-us S] [--task-file FILE] [--jobs-per-evaluator J] [--max-evaluators E]`
+//!   A real evaluation: the built-in kick or sit on its seed genome, the null
+//!   task busy-waiting S microseconds (default 500000, about one kick), or any
+//!   task file written by `hoap_evaluator::worker::wire`:
 //!   evaluations per second with 1..=E evaluators (and threads), the parallel
 //!   efficiency rate(E) / (E x rate(1)), and the dispatch overhead as a
 //!   fraction of the evaluation time.
 //!
-//! The threads baseline is a dedicated rayon pool mapping `TaskSpec::evaluate`
-//! over the batch, as the threads backend does.
+//! The baseline is the threads backend (`backend::threads`).
 
 use std::time::Instant;
 
 use hoap_coordinator::backend::Backend;
 use hoap_coordinator::backend::pool::{PoolConfig, ProcessPool};
+use hoap_coordinator::backend::threads::ThreadsBackend;
+use hoap_evaluator::TaskSpec;
+use hoap_evaluator::task::kick::KickTask;
 use hoap_evaluator::task::null::NullTask;
-use hoap_evaluator::{Evaluation, TaskSpec};
-use rayon::prelude::*;
+use hoap_evaluator::task::sit::SitTask;
 
-struct Threads {
-    task: TaskSpec,
-    pool: rayon::ThreadPool,
-}
-
-impl Threads {
-    fn new(task: TaskSpec, threads: usize) -> Threads {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .expect("rayon pool");
-        Threads { task, pool }
-    }
-
-    fn evaluate(&self, genomes: &[Vec<f64>]) -> Vec<Evaluation> {
-        let task = &self.task;
-        self.pool
-            .install(|| genomes.par_iter().map(|g| task.evaluate(g)).collect())
-    }
+/// The threads backend with `threads` workers.
+fn threads_backend(task: &TaskSpec, threads: usize) -> ThreadsBackend {
+    ThreadsBackend::new(task.clone(), threads).expect("rayon pool")
 }
 
 fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
@@ -133,19 +119,19 @@ fn dispatch(args: &[String]) {
     let (pm, pp) = stats_us(per_job);
     let (rm, rp) = stats_us(rtt);
 
-    let threads = Threads::new(task.clone(), evaluators);
-    threads.evaluate(&batch[..1000]);
+    let mut threads = threads_backend(&task, evaluators);
+    threads.evaluate_batch(&batch[..1000]).unwrap();
     let t_per_job: Vec<f64> = (0..reps)
         .map(|_| {
             let t = Instant::now();
-            threads.evaluate(&batch);
+            threads.evaluate_batch(&batch).unwrap();
             t.elapsed().as_secs_f64() / jobs as f64
         })
         .collect();
     let t_rtt: Vec<f64> = (0..round_trips)
         .map(|_| {
             let t = Instant::now();
-            threads.evaluate(&one);
+            threads.evaluate_batch(&one).unwrap();
             t.elapsed().as_secs_f64()
         })
         .collect();
@@ -184,10 +170,18 @@ fn throughput(args: &[String]) {
                 }
             }
         }
-        None => TaskSpec::Null(NullTask {
-            genes: 8,
-            spin_us: arg(args, "--spin-us", 500_000),
-        }),
+        None => match arg(args, "--task", String::from("null")).as_str() {
+            "kick" => TaskSpec::Kick(KickTask::builtin()),
+            "sit" => TaskSpec::Sit(SitTask::builtin()),
+            "null" => TaskSpec::Null(NullTask {
+                genes: 8,
+                spin_us: arg(args, "--spin-us", 500_000),
+            }),
+            other => {
+                eprintln!("bench_pool: unknown --task {other} (kick, sit, null)");
+                std::process::exit(2);
+            }
+        },
     };
     let per_evaluator: usize = arg(args, "--jobs-per-evaluator", 6);
     let max_evaluators: usize = arg(args, "--max-evaluators", 2);
@@ -198,48 +192,69 @@ fn throughput(args: &[String]) {
         task.name()
     );
 
+    // The genomes: the task's seed genome (its base motion) when it has one,
+    // so that every evaluation simulates the full motion; else spread genes.
+    let make = |n: usize| match task.seed_genome() {
+        Some(seed) => vec![seed; n],
+        None => genomes(n, genes),
+    };
     // One evaluation, in process, for the reference time.
-    let sample = genomes(1, genes);
+    let sample = make(1);
     let t = Instant::now();
-    task.evaluate(&sample[0]);
+    let first = task.evaluate(&sample[0]);
     let eval_s = t.elapsed().as_secs_f64();
-    println!("one evaluation in process: {:.4} s", eval_s);
+    println!("one evaluation in process: {eval_s:.4} s");
+    println!(
+        "reference evaluation: {:?}, {} simulation steps",
+        first.status, first.sim_steps
+    );
 
     let mut pool_rate = Vec::new();
     let mut thread_rate = Vec::new();
+    let mut overheads = Vec::new();
     println!(
-        "{:<12} {:>14} {:>14} {:>14} {:>14}",
-        "evaluators", "pool [eval/s]", "pool eff.", "threads [e/s]", "threads eff."
+        "{:<12} {:>14} {:>14} {:>14} {:>14} {:>14}",
+        "evaluators",
+        "pool [eval/s]",
+        "pool eff.",
+        "threads [e/s]",
+        "threads eff.",
+        "pool overhead"
     );
     for e in 1..=max_evaluators {
-        let batch = genomes(per_evaluator * e, genes);
+        let batch = make(per_evaluator * e);
         let mut p = pool(&task, e, in_flight);
         p.evaluate_batch(&batch[..e]).unwrap(); // warm-up
         let t = Instant::now();
-        p.evaluate_batch(&batch).unwrap();
-        let pr = batch.len() as f64 / t.elapsed().as_secs_f64();
+        let results = p.evaluate_batch(&batch).unwrap();
+        let wall = t.elapsed().as_secs_f64();
+        let pr = batch.len() as f64 / wall;
         drop(p);
-        let threads = Threads::new(task.clone(), e);
-        threads.evaluate(&batch[..e]);
+        // Evaluator time not spent evaluating, over the time spent evaluating
+        // (each evaluator measures its own evaluations: cpu_s).
+        let busy: f64 = results.iter().map(|r| r.cpu_s).sum();
+        overheads.push((e as f64 * wall - busy) / busy);
+        let mut threads = threads_backend(&task, e);
+        threads.evaluate_batch(&batch[..e]).unwrap();
         let t = Instant::now();
-        threads.evaluate(&batch);
+        threads.evaluate_batch(&batch).unwrap();
         let tr = batch.len() as f64 / t.elapsed().as_secs_f64();
         pool_rate.push(pr);
         thread_rate.push(tr);
         let pe = pr / (e as f64 * pool_rate[0]);
         let te = tr / (e as f64 * thread_rate[0]);
         println!(
-            "{e:<12} {pr:>14.3} {:>13.1}% {tr:>14.3} {:>13.1}%",
+            "{e:<12} {pr:>14.3} {:>13.1}% {tr:>14.3} {:>13.1}% {:>13.3}%",
             pe * 100.0,
-            te * 100.0
+            te * 100.0,
+            overheads[e - 1] * 100.0
         );
     }
     let e = max_evaluators as f64;
     let eff = pool_rate[max_evaluators - 1] / (e * pool_rate[0]);
-    let overhead = (1.0 / pool_rate[0] - eval_s) / eval_s;
     println!(
         "pool dispatch overhead with 1 evaluator: {:.3}% of the evaluation time (target < 0.5%)",
-        overhead * 100.0
+        overheads[0] * 100.0
     );
     println!(
         "target: parallel efficiency with {max_evaluators} evaluators >= 95%: {} ({:.1}%)",
