@@ -5,12 +5,13 @@
 # the evaluation time. Targets: efficiency >= 95% with 2 evaluators on 2
 # cores; overhead < 0.5% of the evaluation time.
 #
-# The task: a task file (hoap_evaluator::worker::wire format, e.g. the kick's)
-# given as TASK_FILE, else the null task busy-waiting SPIN_US microseconds per
-# evaluation (default 500000 = 0.5 s, about one kick simulation).
+# The task: TASK=kick or TASK=sit (the built-in motion's seed genome, so every
+# job simulates the whole motion), TASK=null (default) busy-waiting SPIN_US
+# microseconds per evaluation (default 500000 = 0.5 s), or any task file
+# (hoap_evaluator::worker::wire format) given as TASK_FILE.
 #
 # usage: scripts/bench_throughput.sh [max_evaluators=2]
-# env:   TASK_FILE, SPIN_US (500000), JOBS_PER_EVALUATOR (6), CARGO_TARGET_DIR
+# env:   TASK (null), SPIN_US (500000), TASK_FILE, JOBS_PER_EVALUATOR (6), CARGO_TARGET_DIR
 # Needs the cores to itself: anything else running lowers the efficiency.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,6 +22,6 @@ ARGS=(throughput --max-evaluators "$E" --jobs-per-evaluator "${JOBS_PER_EVALUATO
 if [[ -n "${TASK_FILE:-}" ]]; then
     ARGS+=(--task-file "$TASK_FILE")
 else
-    ARGS+=(--spin-us "${SPIN_US:-500000}")
+    ARGS+=(--task "${TASK:-null}" --spin-us "${SPIN_US:-500000}")
 fi
 "$TARGET/release/examples/bench_pool" "${ARGS[@]}"

@@ -560,3 +560,34 @@ fn ctrl_c_interrupts_a_batch_and_cleans_up() {
     );
     let _ = std::fs::remove_dir_all(&base);
 }
+
+#[test]
+fn any_number_of_jobs_in_flight_gives_the_same_results() {
+    let task = zdt();
+    let batch = genomes(120, 30, 11);
+    let expected = in_process(&task, &batch);
+    for (evaluators, in_flight) in [(1, 1), (3, 1), (2, 8)] {
+        let mut cfg = config("flight", evaluators);
+        cfg.in_flight = in_flight;
+        let mut pool = ProcessPool::start(task.clone(), cfg).unwrap();
+        assert_same(&pool.evaluate_batch(&batch).unwrap(), &expected);
+    }
+    let _ = std::fs::remove_dir_all(runtime_dir("flight"));
+}
+
+#[test]
+fn a_runtime_dir_too_long_for_iceoryx2_is_a_clear_error() {
+    let base = runtime_dir("long").join("a-directory-name-long-enough-to-break-unix-socket-paths");
+    match ProcessPool::start(null(0), config_in(base.clone(), 1)) {
+        Err(PoolError::Config(message)) => assert!(message.contains("too long"), "{message}"),
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("accepted a root directory iceoryx2 cannot use"),
+    }
+    let left: Vec<_> = std::fs::read_dir(&base)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert!(left.is_empty(), "run files left: {left:?}");
+    let _ = std::fs::remove_dir_all(runtime_dir("long"));
+}
