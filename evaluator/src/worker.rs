@@ -104,7 +104,14 @@ pub fn run(args: &WorkerArgs) -> Result<Exit, WorkerError> {
         .service_builder(&service_name(&wake_event(&args.run_id, id))?)
         .event()
         .open()
-        .map_err(ipc("open wake event"))?;
+        .map_err(|e| {
+            WorkerError::Ipc(format!(
+                "run {} has no evaluator {id} ({e:?}): is its coordinator running, and is \
+                 --iceoryx2-root {} the coordinator's?",
+                args.run_id,
+                args.iceoryx2_root.display()
+            ))
+        })?;
     let listener = wake
         .listener_builder()
         .create()

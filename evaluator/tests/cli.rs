@@ -88,5 +88,28 @@ fn a_missing_or_bad_task_file_exits_with_code_2() {
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("bad run id"), "{err}");
+
+    // A well-formed command line for a run that does not exist: a clear error, exit 1.
+    let root = dir.join("iox");
+    std::fs::create_dir_all(&root).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_hoap-evaluator"))
+        .args(["--run-id", "nosuchrun", "--evaluator-id", "3", "--task"])
+        .arg(&task)
+        .arg("--iceoryx2-root")
+        .arg(&root)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("run nosuchrun has no evaluator 3"), "{err}");
+    for entry in std::fs::read_dir("/dev/shm").unwrap().flatten() {
+        if entry
+            .file_name()
+            .to_string_lossy()
+            .starts_with("hoap_nosuchrun_")
+        {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
