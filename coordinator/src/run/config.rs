@@ -79,18 +79,12 @@ impl Default for KickOptions {
 }
 
 /// `[sit]`: options of the sitting task.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SitOptions {
     /// Standing-to-squat motion the genome is seeded from; absent: the
     /// built-in models/motions/sit.toml.
     pub motion: Option<PathBuf>,
-}
-
-impl Default for SitOptions {
-    fn default() -> Self {
-        SitOptions { motion: None }
-    }
 }
 
 /// `[zdt]`: options of the ZDT benchmarks.
