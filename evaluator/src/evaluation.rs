@@ -110,6 +110,72 @@ pub struct Metrics {
     pub duration_s: f64,
 }
 
+impl Metrics {
+    /// Number of metrics.
+    pub const COUNT: usize = 8;
+
+    /// The metrics' names, in the order of [`Metrics::values`].
+    pub const NAMES: [&'static str; Metrics::COUNT] = [
+        "fitness",
+        "ball_distance_m",
+        "chest_vmax_mps",
+        "max_tilt_rad",
+        "min_zmp_margin_m",
+        "waist_box_distance_m",
+        "max_zmp_error_m",
+        "duration_s",
+    ];
+
+    /// The metrics as a fixed-order array (the order of [`Metrics::NAMES`]).
+    pub fn values(&self) -> [f64; Metrics::COUNT] {
+        // Exhaustive destructuring: a new field fails to compile here.
+        let Metrics {
+            fitness,
+            ball_distance_m,
+            chest_vmax_mps,
+            max_tilt_rad,
+            min_zmp_margin_m,
+            waist_box_distance_m,
+            max_zmp_error_m,
+            duration_s,
+        } = *self;
+        [
+            fitness,
+            ball_distance_m,
+            chest_vmax_mps,
+            max_tilt_rad,
+            min_zmp_margin_m,
+            waist_box_distance_m,
+            max_zmp_error_m,
+            duration_s,
+        ]
+    }
+
+    /// The inverse of [`Metrics::values`].
+    pub fn from_values(v: [f64; Metrics::COUNT]) -> Metrics {
+        let [
+            fitness,
+            ball_distance_m,
+            chest_vmax_mps,
+            max_tilt_rad,
+            min_zmp_margin_m,
+            waist_box_distance_m,
+            max_zmp_error_m,
+            duration_s,
+        ] = v;
+        Metrics {
+            fitness,
+            ball_distance_m,
+            chest_vmax_mps,
+            max_tilt_rad,
+            min_zmp_margin_m,
+            waist_box_distance_m,
+            max_zmp_error_m,
+            duration_s,
+        }
+    }
+}
+
 /// Everything an evaluation returns. `status`, `objectives` and `metrics` are a
 /// pure function of (task, genes); `sim_steps` too; `cpu_s` is a measured cost
 /// and is never part of a run's results.
@@ -151,5 +217,14 @@ mod tests {
         }
         assert_eq!(LethalReason::from_code(0), None);
         assert_eq!(ErrorKind::from_code(99), None);
+    }
+
+    #[test]
+    fn metrics_values_round_trip() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
+        let m = Metrics::from_values(v);
+        assert_eq!(m.values(), v);
+        assert_eq!(m.ball_distance_m, 2.0);
+        assert_eq!(Metrics::NAMES[1], "ball_distance_m");
     }
 }

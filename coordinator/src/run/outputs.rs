@@ -133,7 +133,9 @@ pub fn front_csv(file: &FrontFile) -> String {
     for o in &file.objectives {
         let _ = write!(s, ",{o}");
     }
-    s.push_str(",fitness,ball_distance_m,chest_vmax_mps,max_tilt_rad,min_zmp_margin_m,waist_box_distance_m,max_zmp_error_m,duration_s");
+    for name in Metrics::NAMES {
+        let _ = write!(s, ",{name}");
+    }
     for g in 0..genes {
         let _ = write!(s, ",g{g}");
     }
@@ -143,17 +145,7 @@ pub fn front_csv(file: &FrontFile) -> String {
         for v in &e.objectives {
             let _ = write!(s, ",{v}");
         }
-        let m = &e.metrics;
-        for v in [
-            m.fitness,
-            m.ball_distance_m,
-            m.chest_vmax_mps,
-            m.max_tilt_rad,
-            m.min_zmp_margin_m,
-            m.waist_box_distance_m,
-            m.max_zmp_error_m,
-            m.duration_s,
-        ] {
+        for v in e.metrics.values() {
             let _ = write!(s, ",{v}");
         }
         for v in &e.genes {

@@ -18,43 +18,17 @@ use hoap_protocol::{MAX_OBJECTIVES, METRIC_COUNT, RefusalCode, Reply, StatusCode
 use crate::evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};
 use crate::task::TaskSpec;
 
+// The wire holds exactly the metrics there are.
+const _: () = assert!(METRIC_COUNT == Metrics::COUNT);
+
 /// Metrics as the fixed-order array of a [`Reply`].
 pub fn metrics_to_wire(m: &Metrics) -> [f64; METRIC_COUNT] {
-    // Exhaustive destructuring: a new Metrics field fails to compile here.
-    let Metrics {
-        fitness,
-        ball_distance_m,
-        chest_vmax_mps,
-        max_tilt_rad,
-        min_zmp_margin_m,
-        waist_box_distance_m,
-        max_zmp_error_m,
-        duration_s,
-    } = *m;
-    [
-        fitness,
-        ball_distance_m,
-        chest_vmax_mps,
-        max_tilt_rad,
-        min_zmp_margin_m,
-        waist_box_distance_m,
-        max_zmp_error_m,
-        duration_s,
-    ]
+    m.values()
 }
 
 /// The inverse of [`metrics_to_wire`].
 pub fn metrics_from_wire(w: &[f64; METRIC_COUNT]) -> Metrics {
-    Metrics {
-        fitness: w[0],
-        ball_distance_m: w[1],
-        chest_vmax_mps: w[2],
-        max_tilt_rad: w[3],
-        min_zmp_margin_m: w[4],
-        waist_box_distance_m: w[5],
-        max_zmp_error_m: w[6],
-        duration_s: w[7],
-    }
+    Metrics::from_values(*w)
 }
 
 /// The status as (status code, reason, fell-at time).
