@@ -19,6 +19,7 @@ fn main() {
     let spec = TaskSpec::Kick(task);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let (mut stood, mut fell, mut lethal) = (Vec::new(), Vec::new(), 0);
+    let mut reasons = std::collections::BTreeMap::new();
     for _ in 0..n {
         let genes: Vec<f64> = seed
             .iter()
@@ -33,9 +34,13 @@ fn main() {
         match e.status {
             Status::Ok => stood.push((e.metrics.chest_vmax_mps, e.metrics.ball_distance_m)),
             Status::Fell { .. } => fell.push(e.metrics.chest_vmax_mps),
-            _ => lethal += 1,
+            other => {
+                lethal += 1;
+                *reasons.entry(format!("{other:?}")).or_insert(0) += 1;
+            }
         }
     }
+    println!("not simulated: {reasons:?}");
     stood.sort_by(|a, b| a.0.total_cmp(&b.0));
     fell.sort_by(|a, b| a.total_cmp(b));
     let pct = |v: &[f64], p: f64| {

@@ -91,17 +91,13 @@ fn bad_kick_genomes_are_lethal_not_panics() {
         spec.evaluate(&genes).status,
         Status::Lethal(LethalReason::BadGenome)
     );
-    // The kick keyframe K2 (interior keyframe 3) with its right ankle 0.04 m
-    // toward the left foot, past the swing origin: not expressible, lethal.
-    let mut genes = task.seed_genome().unwrap();
-    genes[3 * 8 + 6] = 1.0;
-    let e = spec.evaluate(&genes);
-    assert_eq!(
-        e.status,
-        Status::Lethal(LethalReason::IkUnreachable),
-        "{e:?}"
-    );
-    assert!(e.objectives.iter().all(|v| v.is_finite()));
+    // The corners of gene space decode or are lethal, never panic; numbers stay finite.
+    for g in [0.0, 1.0] {
+        let e = spec.evaluate(&vec![g; 41]);
+        assert!(!matches!(e.status, Status::Error(_)), "{e:?}");
+        assert!(e.objectives.iter().all(|v| v.is_finite()));
+        assert!(e.metrics.fitness.is_finite());
+    }
 }
 
 #[test]

@@ -14,11 +14,13 @@
 //! | 4 | left shoulder pitch [rad] | b ± 1.2 |
 //! | 5, 6, 7 | right ankle position x, y, z, world frame [m] | b ± 0.08, b ± 0.04, b ± 0.04 |
 //!
-//! and gene 40 is the duration of the last segment (so the last keyframe's
-//! time), range [0.3 b, 3 b]. Durations rather than times keep the keyframe
-//! times increasing for every genome. A gene of 0.5 is the base value for every
-//! gene but the durations, so [`KickGenome::seed`] reproduces the base motion
-//! (with its intermediate keyframes).
+//! each cut to what a pose can express (see `gene_ranges`: e.g. the ankle never
+//! crosses the swing origin line toward the left foot, so a base foot on that
+//! line ranges outward only), and gene 40 is the duration of the last segment
+//! (so the last keyframe's time), range [0.3 b, 3 b]. Durations rather than
+//! times keep the keyframe times increasing for every genome.
+//! [`KickGenome::seed`] encodes the base values, so it reproduces the base
+//! motion (with its intermediate keyframes).
 //!
 //! The right ankle position applies where the robot stands on its left foot; it
 //! becomes the pose's swing parameters (r, θ, h) relative to the left ankle as
@@ -73,6 +75,8 @@ pub struct KickGenome {
     pub centres: Vec<[f64; 7]>,
     /// Per interior keyframe: the left ankle of the base trajectory at that time.
     pub left_ankles: Vec<SupportAnkle>,
+    /// Per interior keyframe: the physical range of genes 1..8.
+    pub ranges: Vec<[(f64, f64); 7]>,
 }
 
 /// Right ankle position (world) of swing parameters (r, θ, h) relative to the left ankle.
@@ -138,6 +142,39 @@ fn snap_into_valid(pose: &mut Pose) {
         }
     }
     *pose = Pose::from_params(pose.support, &v);
+}
+
+/// The physical ranges of a keyframe's genes 1..8: the base value ± the half
+/// range, cut to what a pose can express: waist attitude and shoulder pitch
+/// inside their valid ranges (`pipeline::pose::RANGES`), the right ankle not
+/// past the swing origin toward the left foot (θ within ±π/2) and not below
+/// the left ankle (h >= 0).
+fn gene_ranges(c: &[f64; 7], left: &SupportAnkle) -> [(f64, f64); 7] {
+    let valid = |name: &str| {
+        RANGES
+            .iter()
+            .find(|r| r.name == name)
+            .map(|r| r.valid)
+            .expect("pose parameter")
+    };
+    let limits = [
+        valid("waist.pitch_rad"),
+        valid("waist.roll_rad"),
+        valid("arms.r_shoulder_pitch_rad"),
+        valid("arms.l_shoulder_pitch_rad"),
+        (f64::NEG_INFINITY, f64::INFINITY),
+        // The swing origin line (straight left foot heading assumed for y).
+        (
+            f64::NEG_INFINITY,
+            left.position.y - WAIST_WIDTH_M * left.yaw.cos(),
+        ),
+        (left.position.z, f64::INFINITY),
+    ];
+    std::array::from_fn(|j| {
+        let lo = (c[j] - HALF_RANGES[j]).max(limits[j].0).min(c[j]);
+        let hi = (c[j] + HALF_RANGES[j]).min(limits[j].1).max(c[j]);
+        (lo, hi)
+    })
 }
 
 /// The right ankle of a keyframe pose: its swing position in left support,
@@ -225,11 +262,17 @@ impl KickGenome {
             ]);
             left_ankles.push(left);
         }
+        let ranges = centres
+            .iter()
+            .zip(&left_ankles)
+            .map(|(c, left)| gene_ranges(c, left))
+            .collect();
         Ok(KickGenome {
             base: Motion { keyframes: keys },
             durations,
             centres,
             left_ankles,
+            ranges,
         })
     }
 
@@ -243,7 +286,7 @@ impl KickGenome {
         let mut genes = Vec::with_capacity(GENE_COUNT);
         for i in 0..INTERIOR {
             genes.push(to_gene(self.durations[i], self.duration_range(i)));
-            genes.extend([0.5; GENES_PER_KEYFRAME - 1]);
+            genes.extend((0..7).map(|j| to_gene(self.centres[i][j], self.ranges[i][j])));
         }
         genes.push(to_gene(
             self.durations[INTERIOR],
@@ -267,10 +310,7 @@ impl KickGenome {
         for i in 0..INTERIOR {
             let g = &genes[i * GENES_PER_KEYFRAME..(i + 1) * GENES_PER_KEYFRAME];
             t += gene_to(g[0], self.duration_range(i));
-            let c = &self.centres[i];
-            let v: [f64; 7] = std::array::from_fn(|j| {
-                gene_to(g[j + 1], (c[j] - HALF_RANGES[j], c[j] + HALF_RANGES[j]))
-            });
+            let v: [f64; 7] = std::array::from_fn(|j| gene_to(g[j + 1], self.ranges[i][j]));
             let key = &mut keys[i + 1];
             key.time_s = t;
             let p = &mut key.pose;
@@ -286,7 +326,7 @@ impl KickGenome {
                 p.swing.h_m = h;
             }
             snap_into_valid(p);
-            if let Some((range, _)) = p.first_invalid() {
+            if let Some((range, val)) = p.first_invalid() {
                 return Err(if range.name.starts_with("swing") {
                     LethalReason::IkUnreachable
                 } else {
