@@ -326,7 +326,7 @@ impl KickGenome {
                 p.swing.h_m = h;
             }
             snap_into_valid(p);
-            if let Some((range, val)) = p.first_invalid() {
+            if let Some((range, _)) = p.first_invalid() {
                 return Err(if range.name.starts_with("swing") {
                     LethalReason::IkUnreachable
                 } else {
