@@ -69,4 +69,106 @@ fn main() {
         pct(&fell, 0.1),
         pct(&fell, 0.5)
     );
+    // Tempo sweep: the base kick with every segment shortened by a factor f
+    // (duration genes map [0.3 b, 3 b] linearly), arms swung at gene `arm`.
+    println!("tempo sweep of the seed (durations x f):");
+    for f in [1.0, 0.8, 0.6, 0.5, 0.4, 0.35, 0.3] {
+        for arm in [0.5, 1.0] {
+            let mut genes = seed.clone();
+            for i in 0..5 {
+                genes[i * 8] = (f - 0.3) / 2.7;
+                if arm != 0.5 {
+                    genes[i * 8 + 3] = if i % 2 == 0 { arm } else { 1.0 - arm };
+                    genes[i * 8 + 4] = if i % 2 == 0 { 1.0 - arm } else { arm };
+                }
+            }
+            genes[40] = (f - 0.3) / 2.7;
+            let e = spec.evaluate(&genes);
+            println!(
+                "  f {f:.2} arms {arm:.1}: {:?} Vmax {:.3} m/s r {:.3} m",
+                e.status, e.metrics.chest_vmax_mps, e.metrics.ball_distance_m
+            );
+        }
+    }
+    // Fast kicks leaning hard: durations x 0.3-0.5, waist pitch and roll genes
+    // at their ends in every interior keyframe.
+    println!("fast leaning kicks:");
+    for f in [0.5, 0.3] {
+        for (pitch, roll) in [
+            (0.0, 0.5),
+            (1.0, 0.5),
+            (0.5, 0.0),
+            (0.5, 1.0),
+            (1.0, 1.0),
+            (0.0, 0.0),
+        ] {
+            let mut genes = seed.clone();
+            for i in 0..5 {
+                genes[i * 8] = (f - 0.3) / 2.7;
+                genes[i * 8 + 1] = pitch;
+                genes[i * 8 + 2] = roll;
+            }
+            genes[40] = (f - 0.3) / 2.7;
+            let e = spec.evaluate(&genes);
+            println!(
+                "  f {f:.2} pitch {pitch:.1} roll {roll:.1}: {:?} Vmax {:.3} m/s r {:.3} m",
+                e.status, e.metrics.chest_vmax_mps, e.metrics.ball_distance_m
+            );
+        }
+    }
+    // Push test: the robot standing in the kick's first pose gets its whole
+    // body set moving at speed v (forward or backward); the smallest v after
+    // which it falls within 2 s is the chest speed at which it falls.
+    println!("push test (initial speed of the whole robot, then hold the pose 2 s):");
+    let motion = task_motion(&spec);
+    let traj = hoap_evaluator::task::simulate::plan_motion(&motion).unwrap();
+    let (root, q0, _) = hoap_evaluator::task::kick::split(&traj);
+    let (_, plan) = hoap_evaluator::task::simulate::hoap1();
+    let settings = hoap_evaluator::sim::simulation::SimSettings::new(
+        hoap_evaluator::sim::SceneParams::plain(),
+    );
+    for dir in [1.0, -1.0, 0.0] {
+        let mut first_fall = None;
+        for k in 1..=40 {
+            let v = 0.05 * k as f64;
+            let mut sim =
+                hoap_evaluator::sim::Simulation::new(plan, &settings, &root, &q0).unwrap();
+            let first = sim.robot.joints[0];
+            let (mb, _) = sim.world.multibody_joints.get_mut(first).unwrap();
+            let mut gv = mb.generalized_velocity_mut();
+            if dir == 0.0 {
+                gv[1] = v as f32; // sideways (y)
+            } else {
+                gv[0] = (dir * v) as f32;
+            }
+            let frames = vec![q0; 1000];
+            let out = hoap_evaluator::sim::simulation::run(
+                &mut sim,
+                frames.iter().map(|f| &f[..]),
+                false,
+            );
+            if out.fell.is_some() {
+                first_fall = Some((v, out.chest_vmax_mps));
+                break;
+            }
+        }
+        let name = if dir > 0.0 {
+            "forward"
+        } else if dir < 0.0 {
+            "backward"
+        } else {
+            "sideways"
+        };
+        println!(
+            "  {name}: falls from initial speed {:?} m/s (chest Vmax of that run)",
+            first_fall
+        );
+    }
+}
+
+fn task_motion(spec: &TaskSpec) -> hoap_evaluator::pipeline::Motion {
+    match spec {
+        TaskSpec::Kick(t) => t.genome.base.clone(),
+        _ => unreachable!(),
+    }
 }

@@ -33,7 +33,7 @@ pub const OBJECTIVES: &[Objective] = &[
 
 /// The chest speed at which the robot falls, the paper's V_limit [m/s]: see
 /// [`KickTask::v_limit`].
-pub const V_LIMIT_MPS: f64 = 0.6;
+pub const V_LIMIT_MPS: f64 = 0.35;
 
 /// The built-in base motion.
 const KICK_TOML: &str = include_str!("../../../models/motions/kick.toml");
@@ -104,11 +104,14 @@ impl KickTask {
 
     /// The paper's V_limit: the chest speed at which the robot falls.
     ///
-    /// Determined empirically with `examples/v_limit.rs`: random genomes around
-    /// the base (each gene uniform in [0, 1]) were evaluated; among the kicks
-    /// that fell, the chest speed (measured up to the fall) was compared with
-    /// the largest chest speed of the kicks that did not fall. The value is the
-    /// speed separating them, rounded (see that example's output in the README).
+    /// Determined empirically with `examples/v_limit.rs`. No kick of the genome
+    /// space fell in the simulation (98 random genomes around the seed, the
+    /// base kick sped up to 0.3x its tempo, with extreme waist leans: all stood
+    /// or were lethal; the chest speeds of those that stood reached 0.37 m/s),
+    /// so the limit was measured by pushing: the robot standing in the kick's
+    /// first pose was set moving as a whole at speed v and held its pose for
+    /// 2 s. It stands at 0.30 m/s and falls from 0.35 m/s forward and backward
+    /// (0.5 m/s sideways): V_limit = 0.35 m/s.
     pub fn v_limit(&self) -> f64 {
         V_LIMIT_MPS
     }
