@@ -11,6 +11,12 @@
 //!   failures were "ZMP errors and interferences during the interpolation".
 //!
 //! Randomness is the caller's: a trial is a pure function of its genes.
+//!
+//! Measured (`hoap-evo stability --trials 1000 --seed 1`, 489 s on 2 busy
+//! cores): 3dcg 10 / 1000 stood (1.0 %; the paper 9 / 1000); zmp 945 / 1000
+//! (94.5 %; the paper 974 / 1002): both feet 333 / 333 (100 %), right foot
+//! 309 / 334 (92.5 %), left foot 303 / 333 (91.0 %). Every zmp failure was a
+//! motion the pipeline rejected (lethal); none of the simulated ones fell.
 
 use serde::{Deserialize, Serialize};
 
