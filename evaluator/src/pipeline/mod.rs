@@ -1,10 +1,19 @@
 //! The pose-to-motion pipeline of the paper (sections 3.2 to 3.5): poses
-//! (`pose`), motion files (`motion`), footholds and support polygons
-//! (`support`), interpolation (`spline`, solved by `thomas`), the multibody
-//! ZMP (`zmp`), Nishiwaki's waist correction (`balance`), the sampled output
+//! (`pose`), motion files (`motion`), keyframe footholds and the phase scheme
+//! between keyframes (`schedule`), support polygons (`support`),
+//! interpolation (`spline`, solved by `thomas`), the multibody ZMP (`zmp`),
+//! Nishiwaki's waist correction (`balance`), the sampled output
 //! (`trajectory`), feasibility reasons (`feasibility`) and CSV export (`export`).
+//!
+//! [`plan`] runs it: keyframe states (landings, swing targets, desired ZMP)
+//! -> a reference per 2 ms frame (feet, waist height and attitude, arms,
+//! desired ZMP) -> feet checks -> the balance (waist x, y; legs by IK every
+//! frame) -> joint limit and support polygon checks -> [`Plan`]. Everything
+//! that makes a motion infeasible is an [`Infeasible`] with a
+//! [`crate::LethalReason`], found before any simulation.
 
 pub mod balance;
+pub mod export;
 pub mod feasibility;
 pub mod motion;
 pub mod pose;
@@ -58,6 +67,10 @@ pub struct PlanReport {
     pub max_zmp_error_m: f64,
     /// Smallest signed margin of the computed ZMP inside the support polygon [m].
     pub min_support_margin_m: f64,
+    /// Distance of the centre of mass's ground projection from the desired
+    /// ZMP in the first and last frame (the larger): where a robot at rest
+    /// before and after the motion really has its ZMP (see `balance`) [m].
+    pub rest_zmp_offset_m: f64,
 }
 
 /// A converted motion: its trajectory and how the conversion went.
@@ -115,6 +128,11 @@ pub fn plan_with(
             iterations: balanced.iterations,
             max_zmp_error_m: balanced.max_error_m,
             min_support_margin_m: min_margin,
+            rest_zmp_offset_m: [&refs[0], &refs[refs.len() - 1]]
+                .iter()
+                .zip([&balanced.samples[0], &balanced.samples[refs.len() - 1]])
+                .map(|(r, s)| (s.com[0] - r.zmp_desired[0]).hypot(s.com[1] - r.zmp_desired[1]))
+                .fold(0.0, f64::max),
         },
     })
 }

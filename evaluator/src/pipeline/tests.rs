@@ -88,6 +88,12 @@ fn shipped_motions_are_balanced_and_feasible() {
         let plan = plan(&robot, &motion, &settings).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!((plan.trajectory.duration() - motion.duration()).abs() < 1e-9);
         assert_plan_invariants(&robot, &plan, name);
+        // See `balance`: the centre of mass at rest in the first and last frame.
+        assert!(
+            plan.report.rest_zmp_offset_m < 0.01,
+            "{name}: {:?}",
+            plan.report
+        );
         println!("{name}: {:?}", plan.report);
     }
 }
@@ -123,7 +129,16 @@ fn random_three_keyframe_motions_are_mostly_feasible() {
                 e.0 += 1;
                 *iterations.entry(p.iterations).or_default() += 1;
             }
-            Err(err) => *reasons.entry(format!("{:?}", err.reason)).or_default() += 1,
+            Err(err) => {
+                let joint = err
+                    .detail
+                    .split(' ')
+                    .next()
+                    .filter(|_| err.reason == crate::LethalReason::JointLimit);
+                *reasons
+                    .entry(format!("{:?} {}", err.reason, joint.unwrap_or("")))
+                    .or_default() += 1
+            }
         }
     }
     let feasible = results.iter().filter(|(_, r)| r.is_ok()).count();
@@ -153,4 +168,71 @@ fn unreachable_waist_height_is_ik_unreachable() {
     )
     .unwrap_err();
     assert_eq!(e.reason, crate::LethalReason::IkUnreachable, "{e}");
+}
+
+#[test]
+fn kick_sweeps_the_right_toe_through_the_ball_area() {
+    // The sim's ball sits 0.05-0.10 m ahead of the right toe, on the floor:
+    // the toe must get 0.10 m ahead of where it stood while low.
+    let robot = Robot::hoap1();
+    let motion = Motion::load(motions_dir().join("kick.toml")).unwrap();
+    let plan = plan(&robot, &motion, &PipelineSettings::default()).unwrap();
+    let toe_local = nalgebra::Point3::new(
+        robot.sole.center_offset_x + robot.sole.half_length,
+        0.0,
+        0.0,
+    );
+    let toe = |f: &Frame| {
+        robot.sole_pose(Side::Right, &robot.forward_kinematics(&f.waist, &f.q)) * toe_local
+    };
+    let start = toe(&plan.trajectory.frames[0]);
+    let (mut best_x, mut height_there) = (f64::NEG_INFINITY, 0.0);
+    for f in &plan.trajectory.frames {
+        let p = toe(f);
+        assert!(
+            p.z > -1e-6,
+            "t={:.3}: the toe goes into the floor",
+            f.time_s
+        );
+        if p.x > best_x {
+            best_x = p.x;
+            height_there = p.z;
+        }
+    }
+    assert!(
+        best_x - start.x >= 0.099,
+        "the toe only gets {:.3} m ahead",
+        best_x - start.x
+    );
+    assert!(
+        height_there < 0.04,
+        "the toe passes {height_there:.3} m above the floor"
+    );
+    let end = toe(plan.trajectory.frames.last().unwrap());
+    assert!((end - start).norm() < 1e-6, "the foot returns to its spot");
+}
+
+#[test]
+fn degenerate_inputs_are_rejected_or_planned_without_panicking() {
+    let robot = Robot::hoap1();
+    let settings = PipelineSettings::default();
+    // One keyframe: a single static frame.
+    let one = Motion {
+        keyframes: vec![Keyframe {
+            time_s: 0.0,
+            pose: pose::Pose::upright(),
+        }],
+    };
+    let p = plan(&robot, &one, &settings).unwrap();
+    assert_eq!(p.trajectory.frames.len(), 1);
+    assert!(p.report.max_zmp_error_m <= settings.zmp_tolerance_m);
+    // Non-finite genes give a non-finite pose, which is infeasible, not a panic.
+    for k in [1, 5, 12, 18] {
+        let mut genes = vec![0.5; GENE_COUNT];
+        genes[0] = 0.5;
+        genes[k] = f64::NAN;
+        let e = plan(&robot, &random_three_keyframe_motion(&genes), &settings).unwrap_err();
+        assert_eq!(e.reason, crate::LethalReason::BadGenome, "gene {k}");
+    }
+    assert!(plan(&robot, &Motion { keyframes: vec![] }, &settings).is_err());
 }
