@@ -1,6 +1,12 @@
 //! The per-job timeout: how long an evaluator may hold work without
 //! answering before it is declared hung. Several times the median evaluation
 //! time seen so far, never under a floor; a fixed value if configured.
+//!
+//! The floor is generous (30 s) because the times are wall-clock: on a loaded
+//! machine (more runnable processes than cores) a kick evaluation of ~1 s of
+//! CPU takes several seconds, and cheap lethal evaluations pull the median
+//! down, so a tight floor declares busy evaluators hung and, after
+//! `max_tries`, loses their jobs.
 
 use std::time::Duration;
 
@@ -22,7 +28,7 @@ impl Default for TimeoutPolicy {
         TimeoutPolicy {
             fixed: None,
             factor: 10.0,
-            floor: Duration::from_secs(5),
+            floor: Duration::from_secs(30),
             initial: Duration::from_secs(60),
         }
     }
