@@ -1,10 +1,13 @@
 //! Helpers for the end-to-end tests in `tests/tests/`: locating the real
 //! `hoap-evo` and `hoap-evaluator` binaries that cargo built beside this test
-//! executable, running them, and fresh scratch directories.
+//! executable, running them (in the foreground or in the background), fresh
+//! scratch directories, and reading /proc and /dev/shm to find a run's
+//! evaluator processes and iceoryx2 files.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output, Stdio};
 use std::sync::atomic::{AtomicU32, Ordering};
+use std::time::{Duration, Instant};
 
 /// The directory holding the workspace's binaries (target/<profile>/).
 pub fn bin_dir() -> PathBuf {
@@ -66,4 +69,205 @@ pub fn describe(out: &Output) -> String {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     )
+}
+
+/// What `/proc/<pid>/stat` says of a process: its name, state and parent.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ProcStat {
+    pub comm: String,
+    pub state: char,
+    pub ppid: u32,
+}
+
+/// Reads `/proc/<pid>/stat`; `None` if the process is gone.
+pub fn proc_stat(pid: u32) -> Option<ProcStat> {
+    let text = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // "pid (comm) state ppid ...": comm may hold spaces and parentheses.
+    let open = text.find('(')?;
+    let close = text.rfind(')')?;
+    let comm = text[open + 1..close].to_string();
+    let mut rest = text[close + 1..].split_whitespace();
+    let state = rest.next()?.chars().next()?;
+    let ppid = rest.next()?.parse().ok()?;
+    Some(ProcStat { comm, state, ppid })
+}
+
+/// Whether a process exists and is not a zombie.
+pub fn alive(pid: u32) -> bool {
+    proc_stat(pid).is_some_and(|s| s.state != 'Z' && s.state != 'X')
+}
+
+/// The live `hoap-evaluator` processes whose parent is `parent`.
+pub fn evaluator_children(parent: u32) -> Vec<u32> {
+    let Ok(entries) = std::fs::read_dir("/proc") else {
+        return Vec::new();
+    };
+    let mut pids: Vec<u32> = entries
+        .flatten()
+        .filter_map(|e| e.file_name().to_str()?.parse::<u32>().ok())
+        .filter(|&pid| {
+            proc_stat(pid)
+                .is_some_and(|s| s.ppid == parent && s.comm == "hoap-evaluator" && s.state != 'Z')
+        })
+        .collect();
+    pids.sort_unstable();
+    pids
+}
+
+/// The value following `flag` on a process's command line.
+pub fn cmdline_arg(pid: u32, flag: &str) -> Option<String> {
+    let raw = std::fs::read(format!("/proc/{pid}/cmdline")).ok()?;
+    let args: Vec<String> = raw
+        .split(|&b| b == 0)
+        .map(|a| String::from_utf8_lossy(a).into_owned())
+        .collect();
+    let at = args.iter().position(|a| a == flag)?;
+    args.get(at + 1).cloned()
+}
+
+/// What an evaluator's command line says about the pool run it belongs to.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PoolRun {
+    /// The run id (`--run-id`); the run's iceoryx2 files start with `hoap_<id>_`.
+    pub run_id: String,
+    /// The run's private directory (parent of `--iceoryx2-root`).
+    pub dir: PathBuf,
+    /// The run's iceoryx2 root directory.
+    pub iceoryx2_root: PathBuf,
+}
+
+/// The pool run of evaluator `pid`, from its command line.
+pub fn pool_run_of(pid: u32) -> Option<PoolRun> {
+    let run_id = cmdline_arg(pid, "--run-id")?;
+    let root = PathBuf::from(cmdline_arg(pid, "--iceoryx2-root")?);
+    Some(PoolRun {
+        run_id,
+        dir: root.parent()?.to_path_buf(),
+        iceoryx2_root: root,
+    })
+}
+
+/// The files in /dev/shm carrying the iceoryx2 prefix of `run_id`.
+pub fn shm_files(run_id: &str) -> Vec<PathBuf> {
+    let prefix = format!("hoap_{run_id}_");
+    let Ok(entries) = std::fs::read_dir("/dev/shm") else {
+        return Vec::new();
+    };
+    let mut files: Vec<PathBuf> = entries
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with(&prefix))
+        .map(|e| e.path())
+        .collect();
+    files.sort();
+    files
+}
+
+/// Every file below `dir`, recursively (empty if it does not exist).
+pub fn files_below(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return out;
+    };
+    for e in entries.flatten() {
+        let path = e.path();
+        if path.is_dir() {
+            out.extend(files_below(&path));
+        } else {
+            out.push(path);
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Sends `signal` (e.g. "-9", "-INT") to `pid` with kill(1).
+pub fn signal(pid: u32, signal: &str) {
+    let status = Command::new("kill")
+        .arg(signal)
+        .arg(pid.to_string())
+        .status()
+        .expect("kill(1) runs");
+    assert!(status.success(), "kill {signal} {pid} failed");
+}
+
+/// Polls `check` every 20 ms until it returns `Some` or `timeout` passes.
+pub fn wait_for<T>(timeout: Duration, mut check: impl FnMut() -> Option<T>) -> Option<T> {
+    let deadline = Instant::now() + timeout;
+    loop {
+        if let Some(v) = check() {
+            return Some(v);
+        }
+        if Instant::now() >= deadline {
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// A `hoap-evo` started in the background, its stdout and stderr going to
+/// files in `log_dir` (so a long run never blocks on a full pipe).
+pub struct Background {
+    pub child: Child,
+    pub stdout: PathBuf,
+    pub stderr: PathBuf,
+}
+
+impl Background {
+    /// Starts `hoap-evo args...`; logs go to `<log_dir>/<tag>.stdout|stderr`.
+    pub fn start(args: &[&str], log_dir: &Path, tag: &str) -> Background {
+        let stdout = log_dir.join(format!("{tag}.stdout"));
+        let stderr = log_dir.join(format!("{tag}.stderr"));
+        let child = hoap_evo()
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(std::fs::File::create(&stdout).expect("stdout file"))
+            .stderr(std::fs::File::create(&stderr).expect("stderr file"))
+            .spawn()
+            .expect("hoap-evo starts");
+        Background {
+            child,
+            stdout,
+            stderr,
+        }
+    }
+
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// Waits for the exit; returns the exit code, stdout and stderr.
+    pub fn finish(mut self) -> Finished {
+        let status = self.child.wait().expect("wait for hoap-evo");
+        Finished {
+            code: status.code(),
+            stdout: std::fs::read_to_string(&self.stdout).unwrap_or_default(),
+            stderr: std::fs::read_to_string(&self.stderr).unwrap_or_default(),
+        }
+    }
+}
+
+/// A finished background `hoap-evo`.
+#[derive(Debug)]
+pub struct Finished {
+    /// Exit code (`None` if killed by a signal).
+    pub code: Option<i32>,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+impl Finished {
+    /// The `--json` summary; panics with the output if it is not JSON.
+    pub fn summary(&self) -> serde_json::Value {
+        serde_json::from_str(&self.stdout).unwrap_or_else(|e| panic!("--json summary: {e}\n{self}"))
+    }
+}
+
+impl std::fmt::Display for Finished {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "exit {:?}\n--- stdout\n{}\n--- stderr\n{}",
+            self.code, self.stdout, self.stderr
+        )
+    }
 }
