@@ -1,0 +1,102 @@
+//! End to end: evaluators SIGKILLed in the middle of a kick run on the
+//! process pool (issue 5). The run completes, loses nothing, retries the
+//! killed evaluators' jobs, and writes the front.json of a run without faults.
+
+use std::time::Duration;
+
+use hoap_tests::{Background, evaluator_children, scratch_dir, signal, wait_for};
+
+fn kick_args<'a>(out: &'a str, backend: &'a str) -> Vec<&'a str> {
+    vec![
+        "--json",
+        "run",
+        "--task",
+        "kick",
+        "--algorithm",
+        "moga",
+        "--islands",
+        "2",
+        "--population",
+        "4",
+        "--generations",
+        "2",
+        "--seed",
+        "11",
+        "--backend",
+        backend,
+        "--evaluators",
+        "2",
+        "--out",
+        out,
+    ]
+}
+
+#[test]
+fn two_sigkilled_evaluators_lose_nothing_and_change_nothing() {
+    let root = scratch_dir("faults");
+    let calm_dir = root.join("calm");
+    let faulty_dir = root.join("faulty");
+    // The run without faults goes alongside (threads: no pool to disturb).
+    let calm = Background::start(
+        &kick_args(calm_dir.to_str().unwrap(), "threads"),
+        &root,
+        "calm",
+    );
+    let faulty = Background::start(
+        &kick_args(faulty_dir.to_str().unwrap(), "processes"),
+        &root,
+        "faulty",
+    );
+    let coordinator = faulty.pid();
+
+    let first = wait_for(Duration::from_secs(60), || {
+        let c = evaluator_children(coordinator);
+        (c.len() == 2).then_some(c)
+    })
+    .expect("the pool starts 2 evaluators");
+    // Let them announce themselves and take their first jobs.
+    std::thread::sleep(Duration::from_secs(2));
+    let victim1 = first[0];
+    signal(victim1, "-9");
+
+    // Wait for the replacement, then kill the other original evaluator.
+    let replaced = wait_for(Duration::from_secs(60), || {
+        let c = evaluator_children(coordinator);
+        (c.len() == 2 && !c.contains(&victim1)).then_some(c)
+    })
+    .expect("a replacement evaluator is started");
+    std::thread::sleep(Duration::from_secs(1));
+    let victim2 = first[1];
+    assert!(
+        replaced.contains(&victim2),
+        "the second evaluator {victim2} should still be running: {replaced:?}"
+    );
+    signal(victim2, "-9");
+
+    let faulty = faulty.finish();
+    let calm = calm.finish();
+    assert_eq!(faulty.code, Some(0), "{faulty}");
+    assert_eq!(calm.code, Some(0), "{calm}");
+    for victim in [victim1, victim2] {
+        assert!(
+            faulty.stderr.contains(&format!("(pid {victim}) died")),
+            "the pool did not report the death of {victim}:\n{faulty}"
+        );
+    }
+    let s = faulty.summary();
+    assert_eq!(s["finished"], true, "{s}");
+    assert_eq!(s["lost_evaluations"], 0, "{s}");
+    assert!(
+        s["retried_evaluations"].as_u64().is_some_and(|n| n > 0),
+        "no job of a killed evaluator was retried: {s}"
+    );
+    assert_eq!(s["evaluations"], 2 * 4 * 3, "{s}");
+    assert_eq!(calm.summary()["retried_evaluations"], 0);
+    let read = |d: &std::path::Path| std::fs::read(d.join("front.json")).expect("front.json");
+    assert_eq!(
+        read(&faulty_dir),
+        read(&calm_dir),
+        "front.json with faults differs from the run without"
+    );
+    let _ = std::fs::remove_dir_all(&root);
+}
