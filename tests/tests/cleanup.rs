@@ -1,0 +1,184 @@
+//! End to end: what a process-pool run leaves behind (issue 5). After a
+//! normal exit and after Ctrl-C: no evaluator process and no shared-memory
+//! or iceoryx2 file of the run (Ctrl-C also leaves a checkpoint that
+//! `hoap-evo resume` completes). After a SIGKILL of the coordinator its
+//! evaluators exit by themselves within seconds, and the next run starts
+//! cleanly, removing the dead run's files.
+//!
+//! A run is identified by the run id on its evaluators' command lines; only
+//! files carrying that run's prefix are counted, since other runs may share
+//! the machine. ZDT1 keeps the runs short.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+use std::time::Duration;
+
+use hoap_tests::{
+    Background, PoolRun, alive, describe, evaluator_children, files_below, hoap_evo, output,
+    pool_run_of, scratch_dir, shm_files, signal, wait_for,
+};
+
+fn zdt_args<'a>(generations: &'a str, backend: &'a str, out: &'a str) -> Vec<&'a str> {
+    vec![
+        "--json",
+        "run",
+        "--task",
+        "zdt1",
+        "--algorithm",
+        "nsga2",
+        "--islands",
+        "2",
+        "--population",
+        "20",
+        "--generations",
+        generations,
+        "--seed",
+        "4",
+        "--backend",
+        backend,
+        "--evaluators",
+        "2",
+        "--out",
+        out,
+    ]
+}
+
+/// A live pool run as seen from outside: its evaluators and its files.
+#[derive(Debug)]
+struct Observed {
+    run: PoolRun,
+    evaluators: BTreeSet<u32>,
+    shm_files: usize,
+    iceoryx2_files: usize,
+}
+
+/// Watches `coordinator` until its pool is up (both evaluators, shared
+/// memory and iceoryx2 files present) and `ready` holds.
+fn observe(coordinator: u32, ready: impl Fn() -> bool) -> Observed {
+    wait_for(Duration::from_secs(60), || {
+        let children = evaluator_children(coordinator);
+        if children.len() < 2 || !ready() {
+            return None;
+        }
+        let run = pool_run_of(children[0])?;
+        let shm = shm_files(&run.run_id).len();
+        let iox = files_below(&run.iceoryx2_root).len();
+        (shm > 0 && iox > 0).then(|| Observed {
+            evaluators: children.into_iter().collect(),
+            shm_files: shm,
+            iceoryx2_files: iox,
+            run,
+        })
+    })
+    .unwrap_or_else(|| panic!("the pool of coordinator {coordinator} never came up"))
+}
+
+/// Nothing of the run remains: processes, shared memory, run directory.
+fn assert_nothing_left(seen: &Observed) {
+    for &pid in &seen.evaluators {
+        assert!(
+            !alive(pid),
+            "evaluator {pid} of run {} remains",
+            seen.run.run_id
+        );
+    }
+    let shm = shm_files(&seen.run.run_id);
+    assert!(shm.is_empty(), "shared memory of the run remains: {shm:?}");
+    let files = files_below(&seen.run.dir);
+    assert!(
+        !seen.run.dir.exists(),
+        "the run directory {} remains: {files:?}",
+        seen.run.dir.display()
+    );
+}
+
+fn front(dir: &Path) -> Vec<u8> {
+    std::fs::read(dir.join("front.json")).expect("front.json")
+}
+
+#[test]
+fn a_normal_exit_leaves_no_process_and_no_file() {
+    let root = scratch_dir("clean-exit");
+    let out = root.join("run");
+    let run = Background::start(
+        &zdt_args("150", "processes", out.to_str().unwrap()),
+        &root,
+        "run",
+    );
+    let seen = observe(run.pid(), || true);
+    let done = run.finish();
+    assert_eq!(done.code, Some(0), "{done}");
+    assert!(seen.shm_files > 0 && seen.iceoryx2_files > 0, "{seen:?}");
+    assert_nothing_left(&seen);
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn ctrl_c_checkpoints_cleans_up_and_resumes() {
+    let root = scratch_dir("clean-int");
+    let out = root.join("run");
+    let run = Background::start(
+        &zdt_args("400", "processes", out.to_str().unwrap()),
+        &root,
+        "run",
+    );
+    let checkpoint = out.join("checkpoint.bin");
+    let seen = observe(run.pid(), || checkpoint.exists());
+    signal(run.pid(), "-INT");
+    let done = run.finish();
+    assert_eq!(done.code, Some(130), "{done}");
+    let s = done.summary();
+    assert_eq!(s["finished"], false, "{s}");
+    assert!(checkpoint.exists(), "no checkpoint after Ctrl-C");
+    assert_nothing_left(&seen);
+
+    let o = output(hoap_evo().args(["--json", "resume"]).arg(&out));
+    assert!(o.status.success(), "{}", describe(&o));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!(s["finished"], true, "{s}");
+    assert_eq!(s["generations"], 400, "{s}");
+    // Interrupted and resumed, the run still ends where a straight one does.
+    let straight = root.join("straight");
+    let o = output(hoap_evo().args(zdt_args("400", "threads", straight.to_str().unwrap())));
+    assert!(o.status.success(), "{}", describe(&o));
+    assert_eq!(front(&out), front(&straight));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn a_sigkilled_coordinators_evaluators_exit_and_the_next_run_is_clean() {
+    let root = scratch_dir("clean-kill");
+    let out = root.join("killed");
+    let run = Background::start(
+        &zdt_args("100000", "processes", out.to_str().unwrap()),
+        &root,
+        "run",
+    );
+    let seen = observe(run.pid(), || out.join("checkpoint.bin").exists());
+    signal(run.pid(), "-9");
+    let done = run.finish();
+    assert_eq!(done.code, None, "killed by a signal: {done}");
+    let gone = wait_for(Duration::from_secs(5), || {
+        seen.evaluators.iter().all(|&p| !alive(p)).then_some(())
+    });
+    let left: Vec<u32> = seen
+        .evaluators
+        .iter()
+        .copied()
+        .filter(|&p| alive(p))
+        .collect();
+    assert!(
+        gone.is_some(),
+        "evaluators {left:?} outlived their coordinator by 5 s"
+    );
+
+    // The next run starts cleanly, completes, and the dead run's files are gone.
+    let next = root.join("next");
+    let o = output(hoap_evo().args(zdt_args("5", "processes", next.to_str().unwrap())));
+    assert!(o.status.success(), "{}", describe(&o));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!(s["finished"], true, "{s}");
+    assert_eq!(s["lost_evaluations"], 0, "{s}");
+    assert_nothing_left(&seen);
+    let _ = std::fs::remove_dir_all(&root);
+}
