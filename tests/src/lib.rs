@@ -77,6 +77,8 @@ pub struct ProcStat {
     pub comm: String,
     pub state: char,
     pub ppid: u32,
+    /// CPU time used so far (user + system), in clock ticks (`getconf CLK_TCK`, 100 on Linux).
+    pub cpu_ticks: u64,
 }
 
 /// Reads `/proc/<pid>/stat`; `None` if the process is gone.
@@ -89,7 +91,16 @@ pub fn proc_stat(pid: u32) -> Option<ProcStat> {
     let mut rest = text[close + 1..].split_whitespace();
     let state = rest.next()?.chars().next()?;
     let ppid = rest.next()?.parse().ok()?;
-    Some(ProcStat { comm, state, ppid })
+    // Fields 14 and 15 of proc(5): utime and stime; `rest` starts at field 5 now.
+    let mut times = rest.skip(9);
+    let utime: u64 = times.next()?.parse().ok()?;
+    let stime: u64 = times.next()?.parse().ok()?;
+    Some(ProcStat {
+        comm,
+        state,
+        ppid,
+        cpu_ticks: utime + stime,
+    })
 }
 
 /// Whether a process exists and is not a zombie.
@@ -269,5 +280,29 @@ impl std::fmt::Display for Finished {
             "exit {:?}\n--- stdout\n{}\n--- stderr\n{}",
             self.code, self.stdout, self.stderr
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn proc_stat_reads_this_process() {
+        // Burn a little CPU so that utime + stime is not zero.
+        let t = Instant::now();
+        let mut x = 0u64;
+        while t.elapsed() < Duration::from_millis(50) {
+            x = x.wrapping_mul(31).wrapping_add(1);
+        }
+        std::hint::black_box(x);
+        let me = proc_stat(std::process::id()).expect("/proc/self exists");
+        let exe = std::env::current_exe().unwrap();
+        let name = exe.file_name().unwrap().to_string_lossy();
+        assert!(name.starts_with(&me.comm), "{me:?} vs {name}");
+        assert!(alive(std::process::id()));
+        assert!(me.ppid > 0);
+        assert!(me.cpu_ticks >= 1, "{me:?}");
+        assert!(proc_stat(u32::MAX).is_none());
     }
 }

@@ -4,7 +4,7 @@
 
 use std::time::Duration;
 
-use hoap_tests::{Background, evaluator_children, scratch_dir, signal, wait_for};
+use hoap_tests::{Background, evaluator_children, proc_stat, scratch_dir, signal, wait_for};
 
 fn kick_args<'a>(out: &'a str, backend: &'a str) -> Vec<&'a str> {
     vec![
@@ -54,9 +54,18 @@ fn two_sigkilled_evaluators_lose_nothing_and_change_nothing() {
         (c.len() == 2).then_some(c)
     })
     .expect("the pool starts 2 evaluators");
-    // Let them announce themselves and take their first jobs.
-    std::thread::sleep(Duration::from_secs(2));
+    // Kill an evaluator once it is busy evaluating (0.3 s of CPU; starting
+    // up costs ~0.01 s), not while the pool is still starting.
+    let busy = |pid: u32| {
+        wait_for(Duration::from_secs(60), || {
+            proc_stat(pid)
+                .is_some_and(|s| s.cpu_ticks >= 30)
+                .then_some(())
+        })
+        .unwrap_or_else(|| panic!("evaluator {pid} never got busy"))
+    };
     let victim1 = first[0];
+    busy(victim1);
     signal(victim1, "-9");
 
     // Wait for the replacement, then kill the other original evaluator.
@@ -65,7 +74,11 @@ fn two_sigkilled_evaluators_lose_nothing_and_change_nothing() {
         (c.len() == 2 && !c.contains(&victim1)).then_some(c)
     })
     .expect("a replacement evaluator is started");
-    std::thread::sleep(Duration::from_secs(1));
+    let replacement = *replaced
+        .iter()
+        .find(|p| !first.contains(p))
+        .expect("a new pid");
+    busy(replacement);
     let victim2 = first[1];
     assert!(
         replaced.contains(&victim2),
