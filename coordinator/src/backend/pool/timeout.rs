@@ -120,4 +120,15 @@ mod tests {
         fixed.record(100.0);
         assert_eq!(fixed.current(), Duration::from_millis(7));
     }
+
+    #[test]
+    fn default_timeout_spares_a_slow_kick_among_fast_lethal_ones() {
+        // Mostly cheap lethal evaluations, a few real kicks: on a loaded
+        // 2-core machine the next kick can take several seconds of wall time.
+        let mut t = JobTimeout::new(TimeoutPolicy::default());
+        for s in [0.02, 0.01, 0.03, 1.2, 0.02, 0.9, 0.01] {
+            t.record(s);
+        }
+        assert!(t.current() >= Duration::from_secs(20), "{:?}", t.current());
+    }
 }
