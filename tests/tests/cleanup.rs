@@ -101,7 +101,7 @@ fn a_normal_exit_leaves_no_process_and_no_file() {
     let root = scratch_dir("clean-exit");
     let out = root.join("run");
     let run = Background::start(
-        &zdt_args("150", "processes", out.to_str().unwrap()),
+        &zdt_args("300", "processes", out.to_str().unwrap()),
         &root,
         "run",
     );
