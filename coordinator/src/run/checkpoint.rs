@@ -38,7 +38,7 @@ pub struct Checkpoint {
 
 #[derive(Debug, thiserror::Error)]
 pub enum CheckpointError {
-    #[error("{path}")]
+    #[error("{path}: {source}")]
     Io {
         path: PathBuf,
         source: std::io::Error,
@@ -158,6 +158,11 @@ pub fn write(dir: &Path, checkpoint: &Checkpoint) -> Result<(), CheckpointError>
         let _ = d.sync_all();
     }
     Ok(())
+}
+
+/// Whether `dir` holds a checkpoint (current or previous), good or bad.
+pub fn any_written(dir: &Path) -> bool {
+    dir.join(FILE_NAME).exists() || dir.join(PREVIOUS_FILE_NAME).exists()
 }
 
 /// Reads and verifies `dir/checkpoint.bin` against the expected hashes.
