@@ -86,6 +86,19 @@ pub fn execute(
                 .map_err(|e| source.search_error(e))?;
             (search, RunRecord::default())
         }
+        // Stopped (Ctrl-C) before its first generation was done: nothing to
+        // continue from but the configuration, so start from the beginning.
+        Start::Resume
+            if !checkpoint::any_written(dir) && dir.join(outputs::CONFIG_FILE).exists() =>
+        {
+            tracing::info!(
+                "{}: no generation was finished before the stop; starting from the beginning",
+                dir.display()
+            );
+            let search = Search::new(search_config, problem.clone(), task.seed_genome())
+                .map_err(|e| source.search_error(e))?;
+            (search, RunRecord::default())
+        }
         Start::Resume => {
             let cp = checkpoint::read(dir, identity.config_hash, identity.task_hash)
                 .map_err(SessionError::Checkpoint)?;
