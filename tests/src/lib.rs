@@ -201,6 +201,18 @@ pub fn signal(pid: u32, signal: &str) {
     assert!(status.success(), "kill {signal} {pid} failed");
 }
 
+/// Sends `signal` to every process of process group `pgid`, as a terminal's
+/// Ctrl-C does to its foreground job.
+pub fn signal_group(pgid: u32, signal: &str) {
+    let status = Command::new("kill")
+        .arg(signal)
+        .arg("--")
+        .arg(format!("-{pgid}"))
+        .status()
+        .expect("kill(1) runs");
+    assert!(status.success(), "kill {signal} -- -{pgid} failed");
+}
+
 /// Polls `check` every 20 ms until it returns `Some` or `timeout` passes.
 pub fn wait_for<T>(timeout: Duration, mut check: impl FnMut() -> Option<T>) -> Option<T> {
     let deadline = Instant::now() + timeout;
@@ -226,9 +238,22 @@ pub struct Background {
 impl Background {
     /// Starts `hoap-evo args...`; logs go to `<log_dir>/<tag>.stdout|stderr`.
     pub fn start(args: &[&str], log_dir: &Path, tag: &str) -> Background {
+        Background::spawn(hoap_evo(), args, log_dir, tag)
+    }
+
+    /// As [`Background::start`], in a process group of its own (led by it),
+    /// as a shell starts a foreground job: see [`signal_group`].
+    pub fn start_in_group(args: &[&str], log_dir: &Path, tag: &str) -> Background {
+        use std::os::unix::process::CommandExt;
+        let mut cmd = hoap_evo();
+        cmd.process_group(0);
+        Background::spawn(cmd, args, log_dir, tag)
+    }
+
+    fn spawn(mut cmd: Command, args: &[&str], log_dir: &Path, tag: &str) -> Background {
         let stdout = log_dir.join(format!("{tag}.stdout"));
         let stderr = log_dir.join(format!("{tag}.stderr"));
-        let child = hoap_evo()
+        let child = cmd
             .args(args)
             .stdin(Stdio::null())
             .stdout(std::fs::File::create(&stdout).expect("stdout file"))

@@ -15,7 +15,7 @@ use std::time::Duration;
 
 use hoap_tests::{
     Background, PoolRun, alive, describe, evaluator_children, files_below, hoap_evo, output,
-    pool_run_of, scratch_dir, shm_files, signal, wait_for,
+    pool_run_of, proc_stat, scratch_dir, shm_files, signal, signal_group, wait_for,
 };
 
 fn zdt_args<'a>(generations: &'a str, backend: &'a str, out: &'a str) -> Vec<&'a str> {
@@ -140,6 +140,63 @@ fn ctrl_c_checkpoints_cleans_up_and_resumes() {
     // Interrupted and resumed, the run still ends where a straight one does.
     let straight = root.join("straight");
     let o = output(hoap_evo().args(zdt_args("400", "threads", straight.to_str().unwrap())));
+    assert!(o.status.success(), "{}", describe(&o));
+    assert_eq!(front(&out), front(&straight));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+fn kick_args<'a>(backend: &'a str, out: &'a str) -> Vec<&'a str> {
+    vec![
+        "--json",
+        "run",
+        "--task",
+        "kick",
+        "--islands",
+        "1",
+        "--population",
+        "4",
+        "--generations",
+        "1",
+        "--seed",
+        "5",
+        "--backend",
+        backend,
+        "--evaluators",
+        "2",
+        "--out",
+        out,
+    ]
+}
+
+/// Ctrl-C on a terminal signals the whole foreground job: the coordinator
+/// and its evaluators at once. Pressed during the first (slow, kick)
+/// generation, there is no checkpoint yet; `resume` starts from the beginning.
+#[test]
+fn a_terminal_ctrl_c_in_the_first_kick_generation_cleans_up_and_resumes() {
+    let root = scratch_dir("clean-tty");
+    let out = root.join("run");
+    let run =
+        Background::start_in_group(&kick_args("processes", out.to_str().unwrap()), &root, "run");
+    let coordinator = run.pid();
+    // Busy: an evaluator has spent 0.3 s of CPU on its first kick.
+    let seen = observe(coordinator, || {
+        evaluator_children(coordinator)
+            .iter()
+            .any(|&p| proc_stat(p).is_some_and(|s| s.cpu_ticks >= 30))
+    });
+    signal_group(coordinator, "-INT");
+    let done = run.finish();
+    assert_eq!(done.code, Some(130), "{done}");
+    let s = done.summary();
+    assert_eq!(s["generations"], 0, "interrupted in generation 0: {s}");
+    assert_nothing_left(&seen);
+
+    let o = output(hoap_evo().args(["--json", "resume"]).arg(&out));
+    assert!(o.status.success(), "{}", describe(&o));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!(s["finished"], true, "{s}");
+    let straight = root.join("straight");
+    let o = output(hoap_evo().args(kick_args("threads", straight.to_str().unwrap())));
     assert!(o.status.success(), "{}", describe(&o));
     assert_eq!(front(&out), front(&straight));
     let _ = std::fs::remove_dir_all(&root);
