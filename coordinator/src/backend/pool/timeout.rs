@@ -1,6 +1,12 @@
 //! The per-job timeout: how long an evaluator may hold work without
 //! answering before it is declared hung. Several times the median evaluation
 //! time seen so far, never under a floor; a fixed value if configured.
+//!
+//! The floor is generous (30 s) because the times are wall-clock: on a loaded
+//! machine (more runnable processes than cores) a kick evaluation of ~1 s of
+//! CPU takes several seconds, and cheap lethal evaluations pull the median
+//! down, so a tight floor declares busy evaluators hung and, after
+//! `max_tries`, loses their jobs.
 
 use std::time::Duration;
 
@@ -22,7 +28,7 @@ impl Default for TimeoutPolicy {
         TimeoutPolicy {
             fixed: None,
             factor: 10.0,
-            floor: Duration::from_secs(5),
+            floor: Duration::from_secs(30),
             initial: Duration::from_secs(60),
         }
     }
@@ -113,5 +119,16 @@ mod tests {
         });
         fixed.record(100.0);
         assert_eq!(fixed.current(), Duration::from_millis(7));
+    }
+
+    #[test]
+    fn default_timeout_spares_a_slow_kick_among_fast_lethal_ones() {
+        // Mostly cheap lethal evaluations, a few real kicks: on a loaded
+        // 2-core machine the next kick can take several seconds of wall time.
+        let mut t = JobTimeout::new(TimeoutPolicy::default());
+        for s in [0.02, 0.01, 0.03, 1.2, 0.02, 0.9, 0.01] {
+            t.record(s);
+        }
+        assert!(t.current() >= Duration::from_secs(20), "{:?}", t.current());
     }
 }
