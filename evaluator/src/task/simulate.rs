@@ -138,20 +138,8 @@ pub fn finish(
     sim_steps: u64,
     cpu_s: f64,
 ) -> Evaluation {
-    let m = &metrics;
     let all_finite = objectives.iter().all(|v| v.is_finite())
-        && [
-            m.fitness,
-            m.ball_distance_m,
-            m.chest_vmax_mps,
-            m.max_tilt_rad,
-            m.min_zmp_margin_m,
-            m.waist_box_distance_m,
-            m.max_zmp_error_m,
-            m.duration_s,
-        ]
-        .iter()
-        .all(|v| v.is_finite());
+        && metrics.values().iter().all(|v| v.is_finite());
     if all_finite {
         Evaluation {
             status,
