@@ -12,7 +12,7 @@
 //!
 //! Randomness is the caller's: a trial is a pure function of its genes.
 //!
-//! Measured (`hoap-evo stability --trials 1000 --seed 1`, 489 s on 2 busy
+//! Measured (`hoap-evo stability --trials 1000 --seed 1`, 360 s on 2 shared
 //! cores): 3dcg 10 / 1000 stood (1.0 %; the paper 9 / 1000); zmp 945 / 1000
 //! (94.5 %; the paper 974 / 1002): both feet 333 / 333 (100 %), right foot
 //! 309 / 334 (92.5 %), left foot 303 / 333 (91.0 %). Every zmp failure was a
