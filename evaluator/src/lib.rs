@@ -9,6 +9,7 @@ pub mod pipeline;
 pub mod sim;
 pub mod stability;
 pub mod task;
+pub mod toml_place;
 pub mod worker;
 
 pub use evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};

@@ -5,6 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
+use hoap_evaluator::toml_place::place;
+
 use serde::{Deserialize, Serialize};
 
 use crate::cli::{AlgorithmName, BackendName, RunArgs, TaskName};
@@ -253,12 +255,16 @@ impl RunConfig {
     /// Parses TOML `text` read from `file`.
     pub fn parse(text: &str, file: &Path) -> Result<Self, ConfigError> {
         toml::from_str(text).map_err(|e| {
-            let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
+            let place = place(text, e.span().map_or(0, |s| s.start));
+            let message = e.message().trim();
             ConfigError::Parse {
                 file: file.display().to_string(),
-                line,
-                column,
-                message: e.message().trim().to_string(),
+                line: place.line,
+                column: place.column,
+                message: match place.key {
+                    Some(key) => format!("{key}: {message}"),
+                    None => message.to_string(),
+                },
             }
         })
     }
@@ -381,14 +387,6 @@ impl RunConfig {
     }
 }
 
-/// 1-based line and column of byte offset `at` in `text`.
-fn line_column(text: &str, at: usize) -> (usize, usize) {
-    let before = &text[..at.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -433,7 +431,22 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("c.toml:2:"), "{e}");
+        assert!(e.contains("algorithm: "), "{e}");
         assert!(e.contains("pso"), "{e}");
+    }
+
+    #[test]
+    fn type_errors_name_the_field_in_its_table() {
+        let e = RunConfig::parse(
+            "seed = 3
+[kick]
+v_limit_mps = \"fast\"
+",
+            Path::new("c.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("c.toml:3:15: kick.v_limit_mps: "), "{e}");
     }
 
     #[test]

@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
 use super::pose::{Arms, Pose, RANGES, SupportType, Swing};
+use crate::toml_place::place;
 
 /// One keyframe: the pose to reach at `time_s`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -144,14 +145,6 @@ struct LandingT<F> {
     phi_rad: F,
 }
 
-fn line_of(text: &str, offset: usize) -> usize {
-    text.as_bytes()[..offset.min(text.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
-}
-
 /// Turns one spanned keyframe into parameters in gene order, checking ranges.
 struct Checker<'a> {
     text: &'a str,
@@ -162,7 +155,7 @@ impl Checker<'_> {
     fn error(&self, span: std::ops::Range<usize>, field: String, message: String) -> MotionError {
         MotionError::Invalid {
             file: self.source.to_string(),
-            line: line_of(self.text, span.start),
+            line: place(self.text, span.start).line,
             field,
             message,
         }
@@ -230,11 +223,13 @@ impl Motion {
     /// Parses and validates motion text; `source_name` names it in errors.
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Motion, MotionError> {
         let raw: FileT<Spanned<f64>> = toml::from_str(text).map_err(|e| {
-            let line = e.span().map(|s| line_of(text, s.start)).unwrap_or(1);
+            let place = place(text, e.span().map_or(0, |s| s.start));
             MotionError::Invalid {
                 file: source_name.to_string(),
-                line,
-                field: field_from_toml_message(e.message()),
+                line: place.line,
+                field: field_from_toml_message(e.message())
+                    .or(place.key)
+                    .unwrap_or_else(|| "(syntax)".to_string()),
                 message: e.message().trim().to_string(),
             }
         })?;
@@ -402,16 +397,16 @@ fn swing_t(s: &Swing) -> SwingT<f64> {
 }
 
 /// Pulls a field name out of a toml/serde message (`missing field `x``, `unknown field `x``).
-fn field_from_toml_message(message: &str) -> String {
+fn field_from_toml_message(message: &str) -> Option<String> {
     for marker in ["missing field `", "unknown field `", "unknown variant `"] {
         if let Some(i) = message.find(marker) {
             let rest = &message[i + marker.len()..];
             if let Some(j) = rest.find('`') {
-                return rest[..j].to_string();
+                return Some(rest[..j].to_string());
             }
         }
     }
-    "(syntax)".to_string()
+    None
 }
 
 #[cfg(test)]

@@ -138,8 +138,8 @@ pub fn finish(
     sim_steps: u64,
     cpu_s: f64,
 ) -> Evaluation {
-    let all_finite = objectives.iter().all(|v| v.is_finite())
-        && metrics.values().iter().all(|v| v.is_finite());
+    let all_finite =
+        objectives.iter().all(|v| v.is_finite()) && metrics.values().iter().all(|v| v.is_finite());
     if all_finite {
         Evaluation {
             status,
