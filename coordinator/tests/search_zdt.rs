@@ -184,7 +184,7 @@ fn elitist_ga_improves_monotonically_on_a_scalar_fitness() {
             },
         ],
         has_scalar_fitness: true,
-        has_motion_metrics: false,
+        has_kick_metrics: false,
         has_hypervolume: false,
     };
     let mut c = config(AlgorithmKind::Ga, 2, 20, 40, 3);

@@ -198,7 +198,7 @@ pub struct BestSummary {
 pub fn summary(ctx: &RunContext, search: &Search, record: &RunRecord, outcome: Outcome) -> Summary {
     let file = front_file(ctx, search);
     let best: Option<&Individual> = record.best.as_ref();
-    let motion = ctx.problem.has_motion_metrics;
+    let motion = ctx.problem.has_kick_metrics;
     Summary {
         run_dir: ctx.dir.display().to_string(),
         task: file.task.clone(),

@@ -24,7 +24,7 @@ pub fn fitness_svg(path: &Path, problem: &Problem, record: &RunRecord) -> Result
             BLUE,
         ));
     }
-    if problem.has_motion_metrics {
+    if problem.has_kick_metrics {
         series.push((
             "best r [m]",
             record.per_generation(|r| r.best_ball_distance_m),

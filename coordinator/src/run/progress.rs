@@ -43,13 +43,22 @@ impl Progress {
 
 fn headline(ctx: &RunContext, report: &GenerationReport, record: &RunRecord) -> String {
     let rate = record.rows.last().map_or(0.0, |r| r.evaluations_per_s);
-    let best = if ctx.problem.has_motion_metrics {
+    let best = if ctx.problem.has_kick_metrics {
         let r = report
             .islands
             .iter()
             .filter_map(|s| s.best_ball_distance_m)
             .reduce(f64::max);
         r.map_or("best r -".to_string(), |r| format!("best r {r:.3} m"))
+    } else if ctx.problem.has_scalar_fitness {
+        let f = report
+            .islands
+            .iter()
+            .filter_map(|s| s.best_fitness)
+            .reduce(f64::max);
+        f.map_or("best fitness -".to_string(), |f| {
+            format!("best fitness {f:.4}")
+        })
     } else {
         report
             .archive_hypervolume

@@ -538,7 +538,7 @@ fn summarise<'a>(
             ViolationClass::Error => errors += 1,
         }
     }
-    let motion = problem.has_motion_metrics;
+    let motion = problem.has_kick_metrics;
     IslandSummary {
         island,
         evaluations,

@@ -47,8 +47,9 @@ pub struct Problem {
     /// Whether `Evaluation::metrics.fitness` is the task's scalar fitness
     /// (kick eq. 3, sit eq. 2). ZDT problems have none.
     pub has_scalar_fitness: bool,
-    /// Whether the kick/sit metrics (ball distance, chest speed) mean anything.
-    pub has_motion_metrics: bool,
+    /// Whether the kick's metrics (ball distance r, chest speed V_max) are the
+    /// ones to report (best r, least V_max). The sit task reports its fitness.
+    pub has_kick_metrics: bool,
     /// Whether the reference values define a meaningful hypervolume.
     pub has_hypervolume: bool,
 }
@@ -79,7 +80,7 @@ impl Problem {
                 }
                 (vec![0.0, kick_v_limit], true, true, true)
             }
-            TaskSpec::Sit(_) => (vec![0.0; declared.len()], true, true, false),
+            TaskSpec::Sit(_) => (vec![0.0; declared.len()], true, false, false),
             TaskSpec::Null(_) => (vec![0.0; declared.len()], false, false, false),
         };
         if declared.is_empty() {
@@ -99,7 +100,7 @@ impl Problem {
             gene_count: task.gene_count(),
             objectives,
             has_scalar_fitness: has_scalar,
-            has_motion_metrics: has_motion,
+            has_kick_metrics: has_motion,
             has_hypervolume: has_hv,
         })
     }
