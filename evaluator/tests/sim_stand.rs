@@ -113,3 +113,35 @@ fn a_non_finite_command_becomes_an_error_not_a_panic() {
     assert!(s.outcome.error.is_some(), "{:?}", s.outcome.error);
     assert!(s.ball_distance_m.is_finite() && s.outcome.chest_vmax_mps.is_finite());
 }
+
+#[test]
+fn stand_toml_stands_five_seconds_with_under_a_millimetre_of_foot_slip() {
+    use hoap_evaluator::pipeline::Motion;
+    use hoap_evaluator::task::{kick::split, simulate};
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/motions/stand.toml");
+    let motion = Motion::load(&path).expect("stand.toml loads");
+    assert!(
+        motion.duration() >= 5.0,
+        "stand.toml lasts {} s",
+        motion.duration()
+    );
+    let trajectory = simulate::plan_motion(&motion).expect("stand.toml is feasible");
+    let (robot, plan) = simulate::hoap1();
+    let (waist, q0, frames) = split(&trajectory);
+    let settings = SimSettings::new(SceneParams::plain());
+    let mut sim = Simulation::new(plan, &settings, &waist, &q0).unwrap();
+    let feet = [robot.foot_link(Side::Left), robot.foot_link(Side::Right)];
+    let start: Vec<_> = feet
+        .iter()
+        .map(|&f| sim.robot.link_pose(&sim.world, f))
+        .collect();
+    let out = simulation::run(&mut sim, frames.iter().map(|f| &f[..]), false);
+    assert!(out.fell.is_none(), "fell: {:?}", out.fell);
+    assert!(out.error.is_none());
+    for (i, &f) in feet.iter().enumerate() {
+        let end = sim.robot.link_pose(&sim.world, f);
+        let slip = (end.translation.vector.xy() - start[i].translation.vector.xy()).norm();
+        assert!(slip < 1e-3, "foot {f} slipped {slip} m over stand.toml");
+    }
+}
