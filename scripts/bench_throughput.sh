@@ -11,14 +11,14 @@
 # (hoap_evaluator::worker::wire format) given as TASK_FILE.
 #
 # usage: scripts/bench_throughput.sh [max_evaluators=2]
-# env:   TASK (null), SPIN_US (500000), TASK_FILE, JOBS_PER_EVALUATOR (6), CARGO_TARGET_DIR
+# env:   TASK (null), SPIN_US (500000), TASK_FILE, JOBS_PER_EVALUATOR (20), CARGO_TARGET_DIR
 # Needs the cores to itself: anything else running lowers the efficiency.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 E=${1:-2}
 TARGET=${CARGO_TARGET_DIR:-target}
 cargo build --release -q -p hoap-evaluator -p hoap-coordinator --bin hoap-evaluator --example bench_pool
-ARGS=(throughput --max-evaluators "$E" --jobs-per-evaluator "${JOBS_PER_EVALUATOR:-6}")
+ARGS=(throughput --max-evaluators "$E" --jobs-per-evaluator "${JOBS_PER_EVALUATOR:-20}")
 if [[ -n "${TASK_FILE:-}" ]]; then
     ARGS+=(--task-file "$TASK_FILE")
 else
