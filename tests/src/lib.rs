@@ -56,6 +56,56 @@ pub fn scratch_dir(tag: &str) -> PathBuf {
     dir
 }
 
+/// The flags of one `hoap-evo --json run`, field by field: each test states
+/// the run it makes, and [`RunFlags::args`] spells it out.
+#[derive(Clone, Copy, Debug)]
+pub struct RunFlags<'a> {
+    pub task: &'a str,
+    pub algorithm: &'a str,
+    pub islands: usize,
+    pub population: usize,
+    pub generations: usize,
+    pub seed: u64,
+    pub backend: &'a str,
+    pub evaluators: usize,
+}
+
+impl RunFlags<'_> {
+    /// The command line of this run into the run directory `out`.
+    pub fn args(&self, out: &Path) -> Vec<String> {
+        let mut args: Vec<String> = [
+            "--json",
+            "run",
+            "--task",
+            self.task,
+            "--algorithm",
+            self.algorithm,
+        ]
+        .map(String::from)
+        .to_vec();
+        for (flag, value) in [
+            ("--islands", self.islands.to_string()),
+            ("--population", self.population.to_string()),
+            ("--generations", self.generations.to_string()),
+            ("--seed", self.seed.to_string()),
+            ("--backend", self.backend.to_string()),
+            ("--evaluators", self.evaluators.to_string()),
+        ] {
+            args.push(flag.to_string());
+            args.push(value);
+        }
+        args.push("--out".to_string());
+        args.push(out.display().to_string());
+        args
+    }
+}
+
+/// The bytes of a run directory's front.json.
+pub fn front(dir: &Path) -> Vec<u8> {
+    std::fs::read(dir.join("front.json"))
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.join("front.json").display()))
+}
+
 /// Runs a command, returning its output; panics if it could not be started.
 pub fn output(cmd: &mut Command) -> Output {
     cmd.output().expect("the binary starts")
@@ -237,20 +287,29 @@ pub struct Background {
 
 impl Background {
     /// Starts `hoap-evo args...`; logs go to `<log_dir>/<tag>.stdout|stderr`.
-    pub fn start(args: &[&str], log_dir: &Path, tag: &str) -> Background {
+    pub fn start<S: AsRef<std::ffi::OsStr>>(args: &[S], log_dir: &Path, tag: &str) -> Background {
         Background::spawn(hoap_evo(), args, log_dir, tag)
     }
 
     /// As [`Background::start`], in a process group of its own (led by it),
     /// as a shell starts a foreground job: see [`signal_group`].
-    pub fn start_in_group(args: &[&str], log_dir: &Path, tag: &str) -> Background {
+    pub fn start_in_group<S: AsRef<std::ffi::OsStr>>(
+        args: &[S],
+        log_dir: &Path,
+        tag: &str,
+    ) -> Background {
         use std::os::unix::process::CommandExt;
         let mut cmd = hoap_evo();
         cmd.process_group(0);
         Background::spawn(cmd, args, log_dir, tag)
     }
 
-    fn spawn(mut cmd: Command, args: &[&str], log_dir: &Path, tag: &str) -> Background {
+    fn spawn<S: AsRef<std::ffi::OsStr>>(
+        mut cmd: Command,
+        args: &[S],
+        log_dir: &Path,
+        tag: &str,
+    ) -> Background {
         let stdout = log_dir.join(format!("{tag}.stdout"));
         let stderr = log_dir.join(format!("{tag}.stderr"));
         let child = cmd

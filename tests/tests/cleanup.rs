@@ -10,37 +10,40 @@
 //! the machine. ZDT1 keeps the runs short.
 
 use std::collections::BTreeSet;
-use std::path::Path;
 use std::time::Duration;
 
 use hoap_tests::{
-    Background, PoolRun, alive, describe, evaluator_children, files_below, hoap_evo, output,
-    pool_run_of, proc_stat, scratch_dir, shm_files, signal, signal_group, wait_for,
+    Background, PoolRun, RunFlags, alive, describe, evaluator_children, files_below, front,
+    hoap_evo, output, pool_run_of, proc_stat, scratch_dir, shm_files, signal, signal_group,
+    wait_for,
 };
 
-fn zdt_args<'a>(generations: &'a str, backend: &'a str, out: &'a str) -> Vec<&'a str> {
-    vec![
-        "--json",
-        "run",
-        "--task",
-        "zdt1",
-        "--algorithm",
-        "nsga2",
-        "--islands",
-        "2",
-        "--population",
-        "20",
-        "--generations",
+/// A ZDT1 NSGA-II run: many round trips in little time.
+fn zdt(generations: usize, backend: &str) -> RunFlags<'_> {
+    RunFlags {
+        task: "zdt1",
+        algorithm: "nsga2",
+        islands: 2,
+        population: 20,
         generations,
-        "--seed",
-        "4",
-        "--backend",
+        seed: 4,
         backend,
-        "--evaluators",
-        "2",
-        "--out",
-        out,
-    ]
+        evaluators: 2,
+    }
+}
+
+/// A one-island kick MOGA run of a single generation.
+fn kick(backend: &str) -> RunFlags<'_> {
+    RunFlags {
+        task: "kick",
+        algorithm: "moga",
+        islands: 1,
+        population: 4,
+        generations: 1,
+        seed: 5,
+        backend,
+        evaluators: 2,
+    }
 }
 
 /// A live pool run as seen from outside: its evaluators and its files.
@@ -92,19 +95,11 @@ fn assert_nothing_left(seen: &Observed) {
     );
 }
 
-fn front(dir: &Path) -> Vec<u8> {
-    std::fs::read(dir.join("front.json")).expect("front.json")
-}
-
 #[test]
 fn a_normal_exit_leaves_no_process_and_no_file() {
     let root = scratch_dir("clean-exit");
     let out = root.join("run");
-    let run = Background::start(
-        &zdt_args("300", "processes", out.to_str().unwrap()),
-        &root,
-        "run",
-    );
+    let run = Background::start(&zdt(300, "processes").args(&out), &root, "run");
     let seen = observe(run.pid(), || true);
     let done = run.finish();
     assert_eq!(done.code, Some(0), "{done}");
@@ -117,11 +112,7 @@ fn a_normal_exit_leaves_no_process_and_no_file() {
 fn ctrl_c_checkpoints_cleans_up_and_resumes() {
     let root = scratch_dir("clean-int");
     let out = root.join("run");
-    let run = Background::start(
-        &zdt_args("400", "processes", out.to_str().unwrap()),
-        &root,
-        "run",
-    );
+    let run = Background::start(&zdt(400, "processes").args(&out), &root, "run");
     let checkpoint = out.join("checkpoint.bin");
     let seen = observe(run.pid(), || checkpoint.exists());
     signal(run.pid(), "-INT");
@@ -139,33 +130,10 @@ fn ctrl_c_checkpoints_cleans_up_and_resumes() {
     assert_eq!(s["generations"], 400, "{s}");
     // Interrupted and resumed, the run still ends where a straight one does.
     let straight = root.join("straight");
-    let o = output(hoap_evo().args(zdt_args("400", "threads", straight.to_str().unwrap())));
+    let o = output(hoap_evo().args(zdt(400, "threads").args(&straight)));
     assert!(o.status.success(), "{}", describe(&o));
     assert_eq!(front(&out), front(&straight));
     let _ = std::fs::remove_dir_all(&root);
-}
-
-fn kick_args<'a>(backend: &'a str, out: &'a str) -> Vec<&'a str> {
-    vec![
-        "--json",
-        "run",
-        "--task",
-        "kick",
-        "--islands",
-        "1",
-        "--population",
-        "4",
-        "--generations",
-        "1",
-        "--seed",
-        "5",
-        "--backend",
-        backend,
-        "--evaluators",
-        "2",
-        "--out",
-        out,
-    ]
 }
 
 /// Ctrl-C on a terminal signals the whole foreground job: the coordinator
@@ -175,8 +143,7 @@ fn kick_args<'a>(backend: &'a str, out: &'a str) -> Vec<&'a str> {
 fn a_terminal_ctrl_c_in_the_first_kick_generation_cleans_up_and_resumes() {
     let root = scratch_dir("clean-tty");
     let out = root.join("run");
-    let run =
-        Background::start_in_group(&kick_args("processes", out.to_str().unwrap()), &root, "run");
+    let run = Background::start_in_group(&kick("processes").args(&out), &root, "run");
     let coordinator = run.pid();
     // Busy: an evaluator has spent 0.3 s of CPU on its first kick.
     let seen = observe(coordinator, || {
@@ -196,7 +163,7 @@ fn a_terminal_ctrl_c_in_the_first_kick_generation_cleans_up_and_resumes() {
     let s: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
     assert_eq!(s["finished"], true, "{s}");
     let straight = root.join("straight");
-    let o = output(hoap_evo().args(kick_args("threads", straight.to_str().unwrap())));
+    let o = output(hoap_evo().args(kick("threads").args(&straight)));
     assert!(o.status.success(), "{}", describe(&o));
     assert_eq!(front(&out), front(&straight));
     let _ = std::fs::remove_dir_all(&root);
@@ -206,11 +173,7 @@ fn a_terminal_ctrl_c_in_the_first_kick_generation_cleans_up_and_resumes() {
 fn a_sigkilled_coordinators_evaluators_exit_and_the_next_run_is_clean() {
     let root = scratch_dir("clean-kill");
     let out = root.join("killed");
-    let run = Background::start(
-        &zdt_args("100000", "processes", out.to_str().unwrap()),
-        &root,
-        "run",
-    );
+    let run = Background::start(&zdt(100000, "processes").args(&out), &root, "run");
     let seen = observe(run.pid(), || out.join("checkpoint.bin").exists());
     signal(run.pid(), "-9");
     let done = run.finish();
@@ -231,7 +194,7 @@ fn a_sigkilled_coordinators_evaluators_exit_and_the_next_run_is_clean() {
 
     // The next run starts cleanly, completes, and the dead run's files are gone.
     let next = root.join("next");
-    let o = output(hoap_evo().args(zdt_args("5", "processes", next.to_str().unwrap())));
+    let o = output(hoap_evo().args(zdt(5, "processes").args(&next)));
     assert!(o.status.success(), "{}", describe(&o));
     let s: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
     assert_eq!(s["finished"], true, "{s}");

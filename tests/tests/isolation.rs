@@ -5,37 +5,25 @@
 //! isolation does not depend on the task, and its cheap evaluations make
 //! many round trips in a few seconds.)
 
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 use hoap_tests::{
-    Background, PoolRun, describe, evaluator_children, files_below, hoap_evo, output, pool_run_of,
-    scratch_dir, shm_files,
+    Background, PoolRun, RunFlags, describe, evaluator_children, files_below, front, hoap_evo,
+    output, pool_run_of, scratch_dir, shm_files,
 };
 
-fn zdt_args<'a>(seed: &'a str, backend: &'a str, out: &'a str) -> Vec<&'a str> {
-    vec![
-        "--json",
-        "run",
-        "--task",
-        "zdt1",
-        "--algorithm",
-        "nsga2",
-        "--islands",
-        "2",
-        "--population",
-        "20",
-        "--generations",
-        "250",
-        "--seed",
+/// A ZDT1 NSGA-II run of 250 generations.
+fn zdt(seed: u64, backend: &str) -> RunFlags<'_> {
+    RunFlags {
+        task: "zdt1",
+        algorithm: "nsga2",
+        islands: 2,
+        population: 20,
+        generations: 250,
         seed,
-        "--backend",
         backend,
-        "--evaluators",
-        "2",
-        "--out",
-        out,
-    ]
+        evaluators: 2,
+    }
 }
 
 /// What one run's pool looked like at a moment when both runs were live.
@@ -72,24 +60,12 @@ fn look(coordinator: u32) -> Option<Seen> {
     })
 }
 
-fn front(dir: &Path) -> Vec<u8> {
-    std::fs::read(dir.join("front.json")).expect("front.json")
-}
-
 #[test]
 fn two_runs_at_once_complete_alone_and_never_meet() {
     let root = scratch_dir("isolation");
     let (a_dir, b_dir) = (root.join("a"), root.join("b"));
-    let a = Background::start(
-        &zdt_args("1", "processes", a_dir.to_str().unwrap()),
-        &root,
-        "a",
-    );
-    let b = Background::start(
-        &zdt_args("2", "processes", b_dir.to_str().unwrap()),
-        &root,
-        "b",
-    );
+    let a = Background::start(&zdt(1, "processes").args(&a_dir), &root, "a");
+    let b = Background::start(&zdt(2, "processes").args(&b_dir), &root, "b");
 
     // Watch both pools until a moment when both are live.
     let deadline = Instant::now() + Duration::from_secs(60);
@@ -137,8 +113,8 @@ fn two_runs_at_once_complete_alone_and_never_meet() {
 
     // Both finished with the front they have alone (threads: no pool at all).
     let (a_alone, b_alone) = (root.join("a-alone"), root.join("b-alone"));
-    for (seed, dir) in [("1", &a_alone), ("2", &b_alone)] {
-        let o = output(hoap_evo().args(zdt_args(seed, "threads", dir.to_str().unwrap())));
+    for (seed, dir) in [(1, &a_alone), (2, &b_alone)] {
+        let o = output(hoap_evo().args(zdt(seed, "threads").args(dir)));
         assert!(o.status.success(), "{}", describe(&o));
     }
     assert_eq!(front(&a_dir), front(&a_alone), "run a");

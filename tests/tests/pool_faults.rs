@@ -4,31 +4,22 @@
 
 use std::time::Duration;
 
-use hoap_tests::{Background, evaluator_children, proc_stat, scratch_dir, signal, wait_for};
+use hoap_tests::{
+    Background, RunFlags, evaluator_children, front, proc_stat, scratch_dir, signal, wait_for,
+};
 
-fn kick_args<'a>(out: &'a str, backend: &'a str) -> Vec<&'a str> {
-    vec![
-        "--json",
-        "run",
-        "--task",
-        "kick",
-        "--algorithm",
-        "moga",
-        "--islands",
-        "2",
-        "--population",
-        "4",
-        "--generations",
-        "2",
-        "--seed",
-        "11",
-        "--backend",
+/// A kick MOGA run of 2 islands and 2 generations.
+fn kick(backend: &str) -> RunFlags<'_> {
+    RunFlags {
+        task: "kick",
+        algorithm: "moga",
+        islands: 2,
+        population: 4,
+        generations: 2,
+        seed: 11,
         backend,
-        "--evaluators",
-        "2",
-        "--out",
-        out,
-    ]
+        evaluators: 2,
+    }
 }
 
 #[test]
@@ -37,16 +28,8 @@ fn two_sigkilled_evaluators_lose_nothing_and_change_nothing() {
     let calm_dir = root.join("calm");
     let faulty_dir = root.join("faulty");
     // The run without faults goes alongside (threads: no pool to disturb).
-    let calm = Background::start(
-        &kick_args(calm_dir.to_str().unwrap(), "threads"),
-        &root,
-        "calm",
-    );
-    let faulty = Background::start(
-        &kick_args(faulty_dir.to_str().unwrap(), "processes"),
-        &root,
-        "faulty",
-    );
+    let calm = Background::start(&kick("threads").args(&calm_dir), &root, "calm");
+    let faulty = Background::start(&kick("processes").args(&faulty_dir), &root, "faulty");
     let coordinator = faulty.pid();
 
     let first = wait_for(Duration::from_secs(60), || {
@@ -105,10 +88,9 @@ fn two_sigkilled_evaluators_lose_nothing_and_change_nothing() {
     );
     assert_eq!(s["evaluations"], 2 * 4 * 3, "{s}");
     assert_eq!(calm.summary()["retried_evaluations"], 0);
-    let read = |d: &std::path::Path| std::fs::read(d.join("front.json")).expect("front.json");
     assert_eq!(
-        read(&faulty_dir),
-        read(&calm_dir),
+        front(&faulty_dir),
+        front(&calm_dir),
         "front.json with faults differs from the run without"
     );
     let _ = std::fs::remove_dir_all(&root);

@@ -4,43 +4,27 @@
 //! holds every file, and best.motion.toml is a motion `hoap-evo evaluate` and
 //! `hoap-evo export` take.
 
-use hoap_tests::{describe, hoap_evo, output, scratch_dir};
+use hoap_tests::{RunFlags, describe, front, hoap_evo, output, scratch_dir};
 use std::path::Path;
 
 /// A tiny kick MOGA run: small enough for CI, big enough to breed.
-fn small(generations: &str) -> Vec<&str> {
-    vec![
-        "--json",
-        "run",
-        "--task",
-        "kick",
-        "--algorithm",
-        "moga",
-        "--islands",
-        "2",
-        "--population",
-        "4",
-        "--generations",
+fn kick(generations: usize, backend: &str, evaluators: usize) -> RunFlags<'_> {
+    RunFlags {
+        task: "kick",
+        algorithm: "moga",
+        islands: 2,
+        population: 4,
         generations,
-        "--seed",
-        "7",
-    ]
+        seed: 7,
+        backend,
+        evaluators,
+    }
 }
 
-fn run_kick(generations: &str, out: &Path, extra: &[&str]) -> serde_json::Value {
-    let o = output(
-        hoap_evo()
-            .args(small(generations))
-            .args(extra)
-            .arg("--out")
-            .arg(out),
-    );
+fn run_kick(flags: RunFlags, out: &Path) -> serde_json::Value {
+    let o = output(hoap_evo().args(flags.args(out)));
     assert!(o.status.success(), "{}", describe(&o));
     serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("json: {e}\n{}", describe(&o)))
-}
-
-fn front(dir: &Path) -> Vec<u8> {
-    std::fs::read(dir.join("front.json")).expect("front.json written")
 }
 
 fn f64_of(v: &serde_json::Value, what: &str) -> f64 {
@@ -54,13 +38,9 @@ fn kick_front_is_identical_across_backends_and_evaluator_counts() {
     let one = root.join("one");
     let two = root.join("two");
     let threads = root.join("threads");
-    let s1 = run_kick("1", &one, &["--backend", "processes", "--evaluators", "1"]);
-    let s2 = run_kick("1", &two, &["--backend", "processes", "--evaluators", "2"]);
-    let st = run_kick(
-        "1",
-        &threads,
-        &["--backend", "threads", "--evaluators", "2"],
-    );
+    let s1 = run_kick(kick(1, "processes", 1), &one);
+    let s2 = run_kick(kick(1, "processes", 2), &two);
+    let st = run_kick(kick(1, "threads", 2), &threads);
     for s in [&s1, &s2, &st] {
         assert_eq!(s["finished"], true, "{s}");
         assert_eq!(s["generations"], 1, "{s}");
@@ -148,18 +128,12 @@ fn kick_stopped_and_resumed_writes_the_front_of_a_straight_run() {
     let root = scratch_dir("kick-resume");
     let straight = root.join("straight");
     let stopped = root.join("stopped");
-    run_kick(
-        "2",
-        &straight,
-        &["--backend", "threads", "--evaluators", "2"],
-    );
+    run_kick(kick(2, "threads", 2), &straight);
 
     let o = output(
         hoap_evo()
-            .args(small("2"))
-            .args(["--backend", "processes", "--evaluators", "2"])
-            .args(["--stop-after", "1", "--out"])
-            .arg(&stopped),
+            .args(kick(2, "processes", 2).args(&stopped))
+            .args(["--stop-after", "1"]),
     );
     assert_eq!(o.status.code(), Some(130), "{}", describe(&o));
     let s: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
