@@ -5,4 +5,4 @@
 # Usage: scripts/bench_pipeline.sh [MOTION.toml] [REPEATS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo run --quiet --release -p hoap-evaluator --example bench_pipeline -- "$@"
+cargo run --quiet --release -p hoap-pipeline --example bench_pipeline -- "$@"

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs="${1:-5}"
-cargo build --release -p hoap-evaluator --example bench_sim
+cargo build --release -p hoap-tasks --example bench_sim
 bin="${CARGO_TARGET_DIR:-target}/release/examples/bench_sim"
 "$bin" "$runs"
 echo

@@ -8,7 +8,7 @@
 # The task: TASK=kick or TASK=sit (the built-in motion's seed genome, so every
 # job simulates the whole motion), TASK=null (default) busy-waiting SPIN_US
 # microseconds per evaluation (default 500000 = 0.5 s), or any task file
-# (hoap_evaluator::worker::wire format) given as TASK_FILE.
+# (hoap_protocol::wire format) given as TASK_FILE.
 #
 # usage: scripts/bench_throughput.sh [max_evaluators=2]
 # env:   TASK (null), SPIN_US (500000), TASK_FILE, JOBS_PER_EVALUATOR (20), CARGO_TARGET_DIR

@@ -10,7 +10,7 @@
 //! `bench_pool throughput [--task kick|sit|null] [--spin-us S] [--task-file FILE] [--jobs-per-evaluator J] [--max-evaluators E]`
 //!   A real evaluation: the built-in kick or sit on its seed genome, the null
 //!   task busy-waiting S microseconds (default 500000, about one kick), or any
-//!   task file written by `hoap_evaluator::worker::wire`:
+//!   task file written by `hoap_protocol::wire`:
 //!   evaluations per second with 1..=E evaluators (and threads), the parallel
 //!   efficiency rate(E) / (E x rate(1)), and the dispatch overhead as a
 //!   fraction of the evaluation time.
@@ -22,10 +22,10 @@ use std::time::Instant;
 use hoap_coordinator::backend::Backend;
 use hoap_coordinator::backend::pool::{PoolConfig, ProcessPool};
 use hoap_coordinator::backend::threads::ThreadsBackend;
-use hoap_evaluator::TaskSpec;
-use hoap_evaluator::task::kick::KickTask;
-use hoap_evaluator::task::null::NullTask;
-use hoap_evaluator::task::sit::SitTask;
+use hoap_tasks::TaskSpec;
+use hoap_tasks::kick::KickTask;
+use hoap_tasks::null::NullTask;
+use hoap_tasks::sit::SitTask;
 
 /// The threads backend with `threads` workers.
 fn threads_backend(task: &TaskSpec, threads: usize) -> ThreadsBackend {
@@ -162,7 +162,7 @@ fn throughput(args: &[String]) {
     let task = match args.iter().position(|a| a == "--task-file") {
         Some(i) => {
             let path = std::path::PathBuf::from(args.get(i + 1).cloned().unwrap_or_default());
-            match hoap_evaluator::worker::wire::read_task_file(&path) {
+            match hoap_protocol::wire::read_task_file(&path, hoap_tasks::TaskSpec::decode) {
                 Ok(t) => t,
                 Err(e) => {
                     eprintln!("bench_pool: {e}");

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use hoap_tasks::TaskKind;
 
 /// Evolve whole-body motions of the Fujitsu HOAP-1 humanoid.
 #[derive(Debug, Parser)]
@@ -82,13 +83,12 @@ pub struct StabilityArgs {
     pub seed: u64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum TaskName {
-    Kick,
-    Sit,
-    Zdt1,
-    Zdt2,
-    Zdt3,
+/// A task named on the command line: one of `hoap_tasks::TaskKind::ALL`.
+fn task_kind(name: &str) -> Result<TaskKind, String> {
+    TaskKind::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = TaskKind::ALL.iter().map(|k| k.name()).collect();
+        format!("unknown task '{name}' (one of: {})", names.join(", "))
+    })
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -110,9 +110,9 @@ pub struct RunArgs {
     /// Run configuration (TOML); every field has a default.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
-    /// Task to optimise [default: kick].
-    #[arg(long, value_enum)]
-    pub task: Option<TaskName>,
+    /// Task to optimise: kick, sit, dance, zdt1, zdt2 or zdt3 [default: kick].
+    #[arg(long, value_parser = task_kind)]
+    pub task: Option<TaskKind>,
     /// Search algorithm [default: moga].
     #[arg(long, value_enum)]
     pub algorithm: Option<AlgorithmName>,

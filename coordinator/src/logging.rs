@@ -7,7 +7,9 @@ use tracing_subscriber::EnvFilter;
 /// Installs the global subscriber. `verbosity` counts `-v` flags.
 pub fn init(verbosity: u8) {
     let default = match verbosity {
-        0 => "warn,hoap_coordinator=info,hoap_evaluator=info,hoap_evo=info",
+        0 => {
+            "warn,hoap_coordinator=info,hoap_evaluator=info,hoap_tasks=info,hoap_sim=info,hoap_pipeline=info,hoap_evo=info"
+        }
         1 => "info",
         2 => "debug",
         _ => "trace",

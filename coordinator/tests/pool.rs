@@ -8,10 +8,10 @@ use hoap_coordinator::backend::Backend;
 use std::time::{Duration, Instant};
 
 use hoap_coordinator::backend::pool::{PoolConfig, PoolError, ProcessPool, TimeoutPolicy, run_dir};
-use hoap_evaluator::task::null::NullTask;
-use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
-use hoap_evaluator::{ErrorKind, Status};
-use hoap_evaluator::{Evaluation, TaskSpec};
+use hoap_tasks::null::NullTask;
+use hoap_tasks::zdt::{Zdt, ZdtTask};
+use hoap_tasks::{ErrorKind, Status};
+use hoap_tasks::{Evaluation, TaskSpec};
 
 /// target/<profile>/hoap-evaluator: this test binary lives in target/<profile>/deps/.
 fn evaluator_bin() -> PathBuf {

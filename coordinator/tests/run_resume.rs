@@ -6,12 +6,13 @@ use std::path::{Path, PathBuf};
 
 use hoap_coordinator::backend::threads::ThreadsBackend;
 use hoap_coordinator::run::checkpoint::{self, CheckpointError};
-use hoap_coordinator::run::config::{BackendKind, ConfigSource, RunConfig, TaskKind};
+use hoap_coordinator::run::config::{BackendKind, ConfigSource, RunConfig};
 use hoap_coordinator::run::observer::Outcome;
 use hoap_coordinator::run::session::{self, SessionError, SessionOptions, Start};
 use hoap_coordinator::search::AlgorithmKind;
-use hoap_evaluator::TaskSpec;
-use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+use hoap_tasks::TaskKind;
+use hoap_tasks::TaskSpec;
+use hoap_tasks::zdt::{Zdt, ZdtTask};
 
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hoap-evo-test-{}-{name}", std::process::id()));

@@ -10,8 +10,8 @@ use hoap_coordinator::search::island::MigrationConfig;
 use hoap_coordinator::search::moga::MogaConfig;
 use hoap_coordinator::search::operators::{CrossoverConfig, MutationConfig};
 use hoap_coordinator::search::{AlgorithmKind, Problem, Search, SearchConfig};
-use hoap_evaluator::TaskSpec;
-use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+use hoap_tasks::TaskSpec;
+use hoap_tasks::zdt::{Zdt, ZdtTask};
 
 fn config(
     algorithm: AlgorithmKind,
@@ -39,7 +39,7 @@ fn config(
 /// Runs to the end; returns (hypervolume of the final population, of the archive, the search).
 fn run(problem: Zdt, config: SearchConfig) -> (f64, f64, Search) {
     let task = TaskSpec::Zdt(ZdtTask { problem, genes: 30 });
-    let p = Problem::from_task(&task, 1.0).unwrap();
+    let p = Problem::new(task.describe()).unwrap();
     let mut backend = ThreadsBackend::new(task, 2).unwrap();
     let mut search = Search::new(config, p, None).unwrap();
     while !search.is_finished() {
@@ -118,7 +118,7 @@ fn ga_on_zdt_is_refused() {
         problem: Zdt::Zdt1,
         genes: 30,
     });
-    let p = Problem::from_task(&task, 1.0).unwrap();
+    let p = Problem::new(task.describe()).unwrap();
     let err = Search::new(config(AlgorithmKind::Ga, 1, 10, 1, 1), p, None)
         .err()
         .unwrap();
@@ -134,8 +134,8 @@ impl hoap_coordinator::backend::Backend for Sphere {
     fn evaluate_batch(
         &mut self,
         genomes: &[Vec<f64>],
-    ) -> Result<Vec<hoap_evaluator::Evaluation>, hoap_coordinator::backend::BackendError> {
-        use hoap_evaluator::{Evaluation, Metrics, Status};
+    ) -> Result<Vec<hoap_tasks::Evaluation>, hoap_coordinator::backend::BackendError> {
+        use hoap_tasks::{Evaluation, Metrics, Status};
         Ok(genomes
             .iter()
             .map(|g| {
@@ -166,25 +166,24 @@ impl hoap_coordinator::backend::Backend for Sphere {
 
 #[test]
 fn elitist_ga_improves_monotonically_on_a_scalar_fitness() {
-    use hoap_coordinator::search::problem::ObjectiveInfo;
-    use hoap_evaluator::task::Sense;
+    use hoap_tasks::{ObjectiveSpec, Sense};
     let problem = Problem {
         task: "sphere".into(),
         gene_count: 10,
         objectives: vec![
-            ObjectiveInfo {
+            ObjectiveSpec {
                 name: "fitness".into(),
                 sense: Sense::Maximise,
                 reference: 0.0,
             },
-            ObjectiveInfo {
+            ObjectiveSpec {
                 name: "d".into(),
                 sense: Sense::Minimise,
                 reference: 1.0,
             },
         ],
-        has_scalar_fitness: true,
-        has_kick_metrics: false,
+        fitness: Some("1 - |x - 0.3|^2 / n".into()),
+        headlines: Vec::new(),
         has_hypervolume: false,
     };
     let mut c = config(AlgorithmKind::Ga, 2, 20, 40, 3);

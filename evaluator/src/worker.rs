@@ -12,11 +12,11 @@
 //! (checked every [`COORDINATOR_CHECK`]) and on SIGINT/SIGTERM.
 
 pub mod fault;
-pub mod wire;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use hoap_protocol::wire;
 use hoap_protocol::{
     COORDINATOR_NODE_NAME, Hello, RefusalCode, Reply, Request, WIRE_VERSION, announce_service,
     ready_event, replies_service, requests_service, run_config, wake_event,
@@ -24,8 +24,8 @@ use hoap_protocol::{
 use iceoryx2::node::NodeView;
 use iceoryx2::prelude::*;
 
-use crate::task::TaskSpec;
 pub use fault::{FaultKind, Faults};
+use hoap_tasks::TaskSpec;
 
 /// How long the worker sleeps at most between two looks at its requests.
 pub const TICK: Duration = Duration::from_millis(200);
@@ -84,7 +84,7 @@ fn service_name(name: &str) -> Result<ServiceName, WorkerError> {
 
 /// Joins the run and serves jobs until the coordinator goes away or a signal arrives.
 pub fn run(args: &WorkerArgs) -> Result<Exit, WorkerError> {
-    let task = wire::read_task_file(&args.task_file)?;
+    let task = wire::read_task_file(&args.task_file, TaskSpec::decode)?;
     let task_hash = task.hash();
     let id = args.evaluator_id;
     let config = run_config(&args.run_id, &args.iceoryx2_root)
@@ -287,8 +287,10 @@ pub fn answer(
                 "evaluator {id}: job {}: the task returned too many objectives",
                 request.job_id
             );
-            let failed =
-                crate::Evaluation::rejected(crate::Status::Error(crate::ErrorKind::Failed), 0);
+            let failed = hoap_tasks::Evaluation::rejected(
+                hoap_tasks::Status::Error(hoap_tasks::ErrorKind::Failed),
+                0,
+            );
             wire::reply_for(request.job_id, task_hash, id, &failed, elapsed).expect("no objectives")
         }
     };

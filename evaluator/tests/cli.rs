@@ -71,11 +71,11 @@ fn a_missing_or_bad_task_file_exits_with_code_2() {
     );
 
     let task = dir.join("task.bin");
-    let spec = hoap_evaluator::TaskSpec::Null(hoap_evaluator::task::null::NullTask {
+    let spec = hoap_tasks::TaskSpec::Null(hoap_tasks::null::NullTask {
         genes: 2,
         spin_us: 0,
     });
-    hoap_evaluator::worker::wire::write_task_file(&task, &spec).unwrap();
+    hoap_protocol::wire::write_task_file(&task, &spec.encode()).unwrap();
     let (code, err) = evaluator(&[
         "--run-id",
         "bad/id",

@@ -9,10 +9,10 @@ use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use hoap_evaluator::TaskSpec;
-use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
-use hoap_evaluator::worker::wire;
+use hoap_protocol::wire;
 use hoap_protocol::*;
+use hoap_tasks::TaskSpec;
+use hoap_tasks::zdt::{Zdt, ZdtTask};
 use iceoryx2::port::listener::Listener;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
@@ -44,7 +44,7 @@ impl MiniCoordinator {
         let dir = std::env::temp_dir().join(format!("hwt{}{tag}", std::process::id()));
         std::fs::create_dir_all(dir.join("iox")).unwrap();
         let task_file = dir.join("task.bin");
-        wire::write_task_file(&task_file, task).unwrap();
+        wire::write_task_file(&task_file, &task.encode()).unwrap();
         let config = run_config(&run_id, &dir.join("iox")).unwrap();
         let node = NodeBuilder::new()
             .name(&NodeName::new(COORDINATOR_NODE_NAME).unwrap())

@@ -3,8 +3,9 @@
 //! Everything that crosses a process boundary lives here and nothing else:
 //! `#[repr(C)]`, fixed-size, `ZeroCopySend` request and result types, the wire
 //! version checked when an evaluator joins a run, and the iceoryx2 service
-//! names (and iceoryx2 configuration) of a run. No physics, no search: how an
-//! evaluation maps onto a [`Reply`] is the evaluator's business.
+//! names (and iceoryx2 configuration) of a run, and ([`wire`]) the mapping of
+//! an [`hoap_evaluation::Evaluation`] onto a [`Reply`] and back, used by both
+//! sides. No physics, no search.
 //!
 //! # The service set of a run
 //!
@@ -33,6 +34,8 @@
 //! that no longer finds it alive exits.
 
 use iceoryx2::prelude::*;
+
+pub mod wire;
 
 /// Version of everything in this crate as it appears on the wire. Bump it on
 /// any change of a wire type's layout or meaning, and the `vN` suffix of the

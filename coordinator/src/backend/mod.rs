@@ -6,7 +6,7 @@
 pub mod pool;
 pub mod threads;
 
-use hoap_evaluator::Evaluation;
+use hoap_tasks::Evaluation;
 
 /// Counters a backend keeps over its lifetime.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

@@ -37,12 +37,12 @@ use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use hoap_evaluator::worker::wire;
-use hoap_evaluator::{ErrorKind, Evaluation, Status, TaskSpec};
+use hoap_protocol::wire;
 use hoap_protocol::{
     COORDINATOR_NODE_NAME, Hello, MAX_GENES, Request, WIRE_VERSION, announce_service, ready_event,
     run_config,
 };
+use hoap_tasks::{ErrorKind, Evaluation, Status, TaskSpec};
 use iceoryx2::port::listener::{Listener, ListenerWaitError};
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
@@ -282,7 +282,7 @@ impl ProcessPool {
     }
 
     fn open(&mut self) -> Result<(), PoolError> {
-        wire::write_task_file(&self.run.task_file(), &self.task)?;
+        wire::write_task_file(&self.run.task_file(), &self.task.encode())?;
         let iox_config = run_config(&self.run.run_id, &self.run.iceoryx2_root())
             .map_err(|e| PoolError::Config(e.to_string()))?;
         let node = NodeBuilder::new()

@@ -2,7 +2,7 @@
 //! with `TaskSpec::evaluate`, results in input order. No evaluator processes;
 //! the same results as the process pool because evaluation is pure.
 
-use hoap_evaluator::{Evaluation, TaskSpec};
+use hoap_tasks::{Evaluation, TaskSpec};
 use rayon::prelude::*;
 
 use super::{Backend, BackendError, BackendStats};
@@ -54,7 +54,7 @@ impl Backend for ThreadsBackend {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+    use hoap_tasks::zdt::{Zdt, ZdtTask};
 
     #[test]
     fn results_come_in_input_order() {

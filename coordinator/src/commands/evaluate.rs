@@ -7,12 +7,12 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::Context as _;
-use hoap_evaluator::Status;
-use hoap_evaluator::pipeline::{Motion, Trajectory};
-use hoap_evaluator::sim::simulation::TraceRow;
-use hoap_evaluator::task::kick::{KickTask, MotionReport};
-use hoap_evaluator::task::sit::SitTask;
 use hoap_models::JOINT_NAMES;
+use hoap_pipeline::{Motion, Trajectory};
+use hoap_sim::simulation::TraceRow;
+use hoap_tasks::Status;
+use hoap_tasks::kick::{KickTask, MotionReport};
+use hoap_tasks::sit::SitTask;
 use serde::Serialize;
 
 use super::Context;

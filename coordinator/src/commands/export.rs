@@ -1,12 +1,12 @@
 //! `hoap-evo export MOTION.toml --out DIR`: converts a motion file into a
 //! balanced trajectory and writes joints.csv, waist.csv and zmp.csv (see
-//! `hoap_evaluator::pipeline::export`). A motion file that cannot be read or
+//! `hoap_pipeline::export`). A motion file that cannot be read or
 //! parsed, or a motion the pipeline finds infeasible, is bad input (exit 2);
 //! with `--json` the verdict is printed on stdout either way.
 
 use anyhow::anyhow;
-use hoap_evaluator::pipeline::{self, Motion, PipelineSettings};
 use hoap_models::Robot;
+use hoap_pipeline::{Motion, PipelineSettings};
 use serde::Serialize;
 
 use super::{Context, print_json};
@@ -37,7 +37,7 @@ pub fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
     let motion = Motion::load(&args.motion).input()?;
     let robot = Robot::hoap1();
     let name = args.motion.display().to_string();
-    let result = pipeline::plan(&robot, &motion, &PipelineSettings::default());
+    let result = hoap_pipeline::plan(&robot, &motion, &PipelineSettings::default());
     let plan = match result {
         Ok(plan) => plan,
         Err(infeasible) => {
@@ -62,7 +62,7 @@ pub fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
             )));
         }
     };
-    pipeline::export::write_all(&args.out, &plan.trajectory)
+    hoap_pipeline::export::write_all(&args.out, &plan.trajectory)
         .map_err(|e| anyhow!("{}: cannot write the CSV files: {e}", args.out.display()))
         .internal()?;
     let report = plan.report;

@@ -4,10 +4,7 @@
 use std::path::PathBuf;
 
 use anyhow::anyhow;
-use hoap_evaluator::TaskSpec;
-use hoap_evaluator::task::kick::KickTask;
-use hoap_evaluator::task::sit::SitTask;
-use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+use hoap_tasks::TaskSpec;
 
 use super::Context;
 use crate::backend::Backend;
@@ -15,7 +12,7 @@ use crate::backend::pool::{PoolConfig, ProcessPool};
 use crate::backend::threads::ThreadsBackend;
 use crate::cli::RunArgs;
 use crate::error::{Failure, ResultExt};
-use crate::run::config::{BackendKind, RunConfig, TaskKind};
+use crate::run::config::{BackendKind, RunConfig};
 use crate::run::observer::Outcome;
 use crate::run::outputs::Summary;
 use crate::run::session::{self, SessionError, SessionOptions, Start};
@@ -42,29 +39,10 @@ pub fn run(args: &RunArgs, ctx: Context) -> Result<(), Failure> {
     report(result, ctx)
 }
 
-/// The task a configuration names: ZDT from its gene count; kick and sit
-/// from their base motion (the built-in one unless `[kick] motion` /
-/// `[sit] motion` names a file, relative to the working directory).
+/// The task a configuration names (see `TaskSpec::build`); a base motion
+/// that cannot be read or used is the user's input error.
 pub fn build_task(config: &RunConfig) -> Result<TaskSpec, Failure> {
-    let zdt = |problem| {
-        Ok(TaskSpec::Zdt(ZdtTask {
-            problem,
-            genes: config.zdt.genes,
-        }))
-    };
-    match config.task {
-        TaskKind::Zdt1 => zdt(Zdt::Zdt1),
-        TaskKind::Zdt2 => zdt(Zdt::Zdt2),
-        TaskKind::Zdt3 => zdt(Zdt::Zdt3),
-        TaskKind::Kick => Ok(TaskSpec::Kick(match &config.kick.motion {
-            None => KickTask::builtin(),
-            Some(path) => KickTask::from_motion_file(path).input()?,
-        })),
-        TaskKind::Sit => Ok(TaskSpec::Sit(match &config.sit.motion {
-            None => SitTask::builtin(),
-            Some(path) => SitTask::from_motion_file(path).input()?,
-        })),
-    }
+    TaskSpec::build(config.task, config.task_options()).input()
 }
 
 /// The evaluation backend a configuration asks for, holding `task`: the
@@ -158,11 +136,13 @@ fn print_human(s: &Summary) {
         "{} {} {state}: {} generations, {} evaluations in {:.1} s",
         s.task, s.algorithm, s.generations, s.evaluations, s.wall_s
     );
-    if let Some(f) = s.best.fitness {
-        println!("best fitness {f:.4}");
-    }
-    if let (Some(r), Some(v)) = (s.best.ball_distance_m, s.best.chest_vmax_mps) {
-        println!("best kick: r = {r:.3} m, chest Vmax = {v:.3} m/s");
+    let best: Vec<String> = s
+        .best
+        .iter()
+        .filter_map(|(k, v)| v.as_f64().map(|v| format!("{k} {v:.4}")))
+        .collect();
+    if !best.is_empty() {
+        println!("best individual: {}", best.join(", "));
     }
     if let Some(h) = s.hypervolume {
         println!("front: {} members, hypervolume {h:.4}", s.front.len());

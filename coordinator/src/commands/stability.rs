@@ -3,8 +3,8 @@
 //! `zmp`: random pose genes through the pipeline), simulated in parallel
 //! (rayon); the zmp trials are split by the middle pose's support type.
 
-use hoap_evaluator::pipeline::GENE_COUNT;
-use hoap_evaluator::stability::{self, Row};
+use hoap_pipeline::GENE_COUNT;
+use hoap_tasks::stability::{self, Row};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;

@@ -76,7 +76,7 @@ pub fn encode(checkpoint: &Checkpoint) -> Vec<u8> {
     bytes.extend_from_slice(MAGIC);
     bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    bytes.extend_from_slice(&hoap_evaluator::task::fnv1a(&payload).to_le_bytes());
+    bytes.extend_from_slice(&hoap_tasks::fnv1a(&payload).to_le_bytes());
     bytes.extend_from_slice(&payload);
     bytes
 }
@@ -113,7 +113,7 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<Checkpoint, CheckpointError> 
         });
     }
     let payload = &bytes[HEADER_LEN..];
-    if hoap_evaluator::task::fnv1a(payload) != checksum {
+    if hoap_tasks::fnv1a(payload) != checksum {
         return Err(CheckpointError::Checksum { path });
     }
     let (checkpoint, used): (Checkpoint, usize) =

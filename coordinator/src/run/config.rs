@@ -5,11 +5,13 @@
 
 use std::path::{Path, PathBuf};
 
-use hoap_evaluator::toml_place::place;
+use hoap_pipeline::toml_place::place;
 
 use serde::{Deserialize, Serialize};
 
-use crate::cli::{AlgorithmName, BackendName, RunArgs, TaskName};
+use hoap_tasks::{KickOptions, SitOptions, TaskKind, TaskOptions, ZdtOptions};
+
+use crate::cli::{AlgorithmName, BackendName, RunArgs};
 use crate::search::engine::{AlgorithmKind, InitConfig, SearchConfig, SearchError};
 use crate::search::ga::GaConfig;
 use crate::search::island::MigrationConfig;
@@ -26,29 +28,6 @@ pub const DEFAULT_GENERATIONS: usize = 8;
 /// Default size of the front archive.
 pub const DEFAULT_ARCHIVE_CAPACITY: usize = 200;
 
-/// Which problem a run optimises.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum TaskKind {
-    Kick,
-    Sit,
-    Zdt1,
-    Zdt2,
-    Zdt3,
-}
-
-impl TaskKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            TaskKind::Kick => "kick",
-            TaskKind::Sit => "sit",
-            TaskKind::Zdt1 => "zdt1",
-            TaskKind::Zdt2 => "zdt2",
-            TaskKind::Zdt3 => "zdt3",
-        }
-    }
-}
-
 /// Where evaluations run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -57,49 +36,6 @@ pub enum BackendKind {
     Processes,
     /// In-process rayon threads.
     Threads,
-}
-
-/// `[kick]`: options of the kick task.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct KickOptions {
-    /// Base motion (4 keyframes) the genome is ranged around and seeded from;
-    /// absent: the built-in models/motions/kick.toml.
-    pub motion: Option<PathBuf>,
-    /// Chest-speed limit V_limit [m/s]: MOGA maximises V_limit - V_max, and
-    /// it bounds the hypervolume.
-    pub v_limit_mps: f64,
-}
-
-impl Default for KickOptions {
-    fn default() -> Self {
-        KickOptions {
-            motion: None,
-            v_limit_mps: hoap_evaluator::task::kick::V_LIMIT_MPS,
-        }
-    }
-}
-
-/// `[sit]`: options of the sitting task.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SitOptions {
-    /// Standing-to-squat motion the genome is seeded from; absent: the
-    /// built-in models/motions/sit.toml.
-    pub motion: Option<PathBuf>,
-}
-
-/// `[zdt]`: options of the ZDT benchmarks.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ZdtOptions {
-    pub genes: usize,
-}
-
-impl Default for ZdtOptions {
-    fn default() -> Self {
-        ZdtOptions { genes: 30 }
-    }
 }
 
 /// A whole run configuration (plain values first, then tables, as TOML wants).
@@ -294,13 +230,7 @@ impl RunConfig {
     pub fn apply_flags(&mut self, args: &RunArgs) -> Vec<&'static str> {
         let mut set = Vec::new();
         if let Some(t) = args.task {
-            self.task = match t {
-                TaskName::Kick => TaskKind::Kick,
-                TaskName::Sit => TaskKind::Sit,
-                TaskName::Zdt1 => TaskKind::Zdt1,
-                TaskName::Zdt2 => TaskKind::Zdt2,
-                TaskName::Zdt3 => TaskKind::Zdt3,
-            };
+            self.task = t;
             set.push("task");
         }
         if let Some(a) = args.algorithm {
@@ -354,6 +284,15 @@ impl RunConfig {
         Ok(())
     }
 
+    /// The options of every task (its `[kick]`, `[sit]`, `[zdt]` tables).
+    pub fn task_options(&self) -> TaskOptions<'_> {
+        TaskOptions {
+            kick: &self.kick,
+            sit: &self.sit,
+            zdt: &self.zdt,
+        }
+    }
+
     /// The search core's part.
     pub fn search(&self) -> SearchConfig {
         SearchConfig {
@@ -383,7 +322,7 @@ impl RunConfig {
         let mut c = self.clone();
         c.backend = BackendKind::Threads;
         c.evaluators = None;
-        hoap_evaluator::task::fnv1a(c.to_toml().as_bytes())
+        hoap_tasks::fnv1a(c.to_toml().as_bytes())
     }
 }
 
@@ -470,7 +409,7 @@ v_limit_mps = \"fast\"
     fn flags_override_the_file() {
         let mut a = args();
         a.population = Some(30);
-        a.task = Some(TaskName::Zdt2);
+        a.task = Some(TaskKind::Zdt2);
         let mut c = RunConfig::parse("population = 4\nislands = 3\n", Path::new("c.toml")).unwrap();
         let set = c.apply_flags(&a);
         assert_eq!((c.population, c.islands, c.task), (30, 3, TaskKind::Zdt2));

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use hoap_evaluator::TaskSpec;
+use hoap_tasks::TaskSpec;
 
 use super::RunError;
 use super::config::RunConfig;

@@ -1,6 +1,7 @@
 //! The run directory's files: config.toml (as run), generations.csv (rewritten
 //! after every generation from the checkpointed record), and at the end
-//! front.json, front.csv, best.motion.toml (kick) and the plots; plus the
+//! front.json, front.csv, best.motion.toml (tasks whose genomes are motions)
+//! and the plots; plus the
 //! `--json` summary. front.json is deterministic: only results (genes,
 //! objectives, status, metrics), no timings, floats in serde_json's shortest
 //! round-trip form.
@@ -9,7 +10,8 @@ use std::fmt::Write as _;
 use std::fs;
 use std::path::Path;
 
-use hoap_evaluator::{Metrics, Status, TaskSpec};
+use hoap_evaluation::{Metrics, Status};
+use hoap_tasks::TaskSpec;
 use serde::Serialize;
 
 use super::RunError;
@@ -17,7 +19,7 @@ use super::observer::{Observer, Outcome, RunContext};
 use super::plots;
 use super::record::RunRecord;
 use crate::search::engine::front_hypervolume;
-use crate::search::{GenerationReport, Individual, Search};
+use crate::search::{GenerationReport, Individual, Problem, Search};
 
 pub const CONFIG_FILE: &str = "config.toml";
 
@@ -91,21 +93,29 @@ fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| x.to_string())
 }
 
-/// generations.csv from the record.
-pub fn generations_csv(record: &RunRecord) -> String {
-    let mut s = String::from(
-        "generation,island,evaluations,best_fitness,best_ball_distance_m,least_chest_vmax_mps,hypervolume,feasible,lethal,fallen,errors,evaluations_per_s\n",
-    );
+/// generations.csv from the record: the counters, the best fitness and the
+/// task's headlines (their own columns).
+pub fn generations_csv(problem: &Problem, record: &RunRecord) -> String {
+    let mut s = String::from("generation,island,evaluations,best_fitness");
+    for h in &problem.headlines {
+        let _ = write!(s, ",{}", h.column);
+    }
+    s.push_str(",hypervolume,feasible,lethal,fallen,errors,evaluations_per_s\n");
     for r in &record.rows {
-        let _ = writeln!(
+        let _ = write!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{:.1}",
+            "{},{},{},{}",
             r.generation,
             r.island,
             r.evaluations,
-            opt(r.best_fitness),
-            opt(r.best_ball_distance_m),
-            opt(r.least_chest_vmax_mps),
+            opt(r.best_fitness)
+        );
+        for i in 0..problem.headlines.len() {
+            let _ = write!(s, ",{}", opt(r.headlines.get(i).copied().flatten()));
+        }
+        let _ = writeln!(
+            s,
+            ",{},{},{},{},{},{:.1}",
             opt(r.hypervolume),
             r.feasible,
             r.lethal,
@@ -157,17 +167,14 @@ pub fn front_csv(file: &FrontFile) -> String {
 }
 
 /// The best genome as a motion file (`best.motion.toml`), for the tasks whose
-/// genome decodes to a keyframe motion (kick). `None` for the others; an
-/// error if the best genome does not decode (it cannot: it was simulated).
+/// genome decodes to a keyframe motion. `None` for the others; an error if
+/// the best genome does not decode (it cannot: it was simulated).
 pub fn best_motion_toml(task: &TaskSpec, genes: &[f64]) -> Option<Result<String, String>> {
-    match task {
-        TaskSpec::Kick(kick) => Some(
-            kick.decode_motion(genes)
-                .map(|motion| motion.to_toml_string())
-                .map_err(|reason| format!("the best genome does not decode: {reason:?}")),
-        ),
-        TaskSpec::Sit(_) | TaskSpec::Zdt(_) | TaskSpec::Null(_) => None,
-    }
+    task.motion_of(genes).map(|motion| {
+        motion
+            .map(|m| m.to_toml_string())
+            .map_err(|reason| format!("the best genome does not decode: {reason:?}"))
+    })
 }
 
 /// The `--json` summary of a run.
@@ -180,7 +187,9 @@ pub struct Summary {
     pub generations: usize,
     pub evaluations: u64,
     pub wall_s: f64,
-    pub best: BestSummary,
+    /// The best individual by scalar fitness: its fitness and its value of
+    /// each headline, by the headline's key (`ball_distance_m`).
+    pub best: serde_json::Map<String, serde_json::Value>,
     pub hypervolume: Option<f64>,
     /// Objective vectors of the front, sorted.
     pub front: Vec<Vec<f64>>,
@@ -188,17 +197,20 @@ pub struct Summary {
     pub retried_evaluations: u64,
 }
 
-#[derive(Clone, Debug, Serialize)]
-pub struct BestSummary {
-    pub fitness: Option<f64>,
-    pub ball_distance_m: Option<f64>,
-    pub chest_vmax_mps: Option<f64>,
-}
-
 pub fn summary(ctx: &RunContext, search: &Search, record: &RunRecord, outcome: Outcome) -> Summary {
     let file = front_file(ctx, search);
-    let best: Option<&Individual> = record.best.as_ref();
-    let motion = ctx.problem.has_kick_metrics;
+    let mut best = serde_json::Map::new();
+    let b: Option<&Individual> = record.best.as_ref();
+    best.insert(
+        "fitness".into(),
+        b.map(|b| b.evaluation.metrics.fitness).into(),
+    );
+    for h in &ctx.problem.headlines {
+        best.insert(
+            h.key.clone(),
+            b.map(|b| h.quantity.of(&b.evaluation)).into(),
+        );
+    }
     Summary {
         run_dir: ctx.dir.display().to_string(),
         task: file.task.clone(),
@@ -207,15 +219,7 @@ pub fn summary(ctx: &RunContext, search: &Search, record: &RunRecord, outcome: O
         generations: file.generations,
         evaluations: file.evaluations,
         wall_s: record.wall_s,
-        best: BestSummary {
-            fitness: best.map(|b| b.evaluation.metrics.fitness),
-            ball_distance_m: best
-                .filter(|_| motion)
-                .map(|b| b.evaluation.metrics.ball_distance_m),
-            chest_vmax_mps: best
-                .filter(|_| motion)
-                .map(|b| b.evaluation.metrics.chest_vmax_mps),
-        },
+        best,
         hypervolume: file.hypervolume,
         front: file.front.iter().map(|e| e.objectives.clone()).collect(),
         lost_evaluations: record.backend.lost_evaluations,
@@ -234,7 +238,10 @@ impl Observer for RunDirectory {
         _report: &GenerationReport,
         record: &RunRecord,
     ) -> Result<(), RunError> {
-        write(&ctx.dir.join("generations.csv"), generations_csv(record))
+        write(
+            &ctx.dir.join("generations.csv"),
+            generations_csv(ctx.problem, record),
+        )
     }
 
     fn on_finish(
@@ -244,7 +251,10 @@ impl Observer for RunDirectory {
         record: &RunRecord,
         _: Outcome,
     ) -> Result<(), RunError> {
-        write(&ctx.dir.join("generations.csv"), generations_csv(record))?;
+        write(
+            &ctx.dir.join("generations.csv"),
+            generations_csv(ctx.problem, record),
+        )?;
         let file = front_file(ctx, search);
         let json = serde_json::to_string_pretty(&file).expect("a front is serialisable");
         write(&ctx.dir.join("front.json"), json + "\n")?;

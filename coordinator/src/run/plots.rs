@@ -1,33 +1,35 @@
 //! SVG plots of a run, drawn with plotters: fitness.svg (per generation the
-//! best scalar fitness and the best ball distance r, as the paper's Fig. 17;
+//! best scalar fitness and the task's first headline, for the kick the best
+//! ball distance r, as the paper's Fig. 17;
 //! for tasks without a fitness, the front's hypervolume) and front.svg
 //! (objective 1 against objective 2 of every individual evaluated, the final
 //! Pareto front highlighted, as the paper's Fig. 21).
 
 use std::path::Path;
 
+use hoap_tasks::Better;
 use plotters::prelude::*;
 
 use super::record::RunRecord;
 use crate::search::{Individual, Problem};
 
 /// A named line of points (generation, value) in a colour.
-type Series<'a> = (&'a str, Vec<(usize, f64)>, RGBColor);
+type Series = (String, Vec<(usize, f64)>, RGBColor);
 
 /// Draws `fitness.svg` into `path`.
 pub fn fitness_svg(path: &Path, problem: &Problem, record: &RunRecord) -> Result<(), String> {
     let mut series: Vec<Series> = Vec::new();
-    if problem.has_scalar_fitness {
+    if problem.has_scalar_fitness() {
         series.push((
-            "best fitness",
-            record.per_generation(|r| r.best_fitness),
+            "best fitness".into(),
+            record.per_generation(|r| r.best_fitness, Better::Larger),
             BLUE,
         ));
     }
-    if problem.has_kick_metrics {
+    if let Some(h) = problem.headlines.first() {
         series.push((
-            "best r [m]",
-            record.per_generation(|r| r.best_ball_distance_m),
+            format!("{}: {}", h.column, h.label),
+            record.per_generation(|r| r.headlines.first().copied().flatten(), h.better),
             RED,
         ));
     }
@@ -38,7 +40,7 @@ pub fn fitness_svg(path: &Path, problem: &Problem, record: &RunRecord) -> Result
             .enumerate()
             .filter_map(|(g, h)| h.map(|h| (g, h)))
             .collect();
-        series.push(("front hypervolume", hv, BLUE));
+        series.push(("front hypervolume".into(), hv, BLUE));
     }
     let last_gen = series
         .iter()
@@ -71,7 +73,7 @@ pub fn fitness_svg(path: &Path, problem: &Problem, record: &RunRecord) -> Result
                     points.iter().map(|&(g, v)| (g as f64, v)),
                     color.stroke_width(2),
                 ))?
-                .label(*name)
+                .label(name.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
         }
         chart

@@ -1,5 +1,6 @@
 //! Progress of a run: an indicatif bar on stderr when it is a terminal
-//! (generation, evaluations per second, best r or the front's hypervolume,
+//! (generation, evaluations per second, the task's first headline, the best
+//! fitness or the front's hypervolume,
 //! time left), tracing lines otherwise (at most one every few seconds, and
 //! the last generation).
 
@@ -43,16 +44,17 @@ impl Progress {
 
 fn headline(ctx: &RunContext, report: &GenerationReport, record: &RunRecord) -> String {
     let rate = record.rows.last().map_or(0.0, |r| r.evaluations_per_s);
-    let best = if ctx.problem.has_kick_metrics {
-        let r = report
-            .islands
+    let islands = &report.islands;
+    let best = if let Some(h) = ctx.problem.headlines.first() {
+        let v = islands
             .iter()
-            .filter_map(|s| s.best_ball_distance_m)
-            .reduce(f64::max);
-        r.map_or("best r -".to_string(), |r| format!("best r {r:.3} m"))
-    } else if ctx.problem.has_scalar_fitness {
-        let f = report
-            .islands
+            .filter_map(|s| s.headlines.first().copied().flatten())
+            .reduce(|a, b| h.better.pick(a, b));
+        v.map_or(format!("{} -", h.column), |v| {
+            format!("{} {v:.3}", h.column)
+        })
+    } else if ctx.problem.has_scalar_fitness() {
+        let f = islands
             .iter()
             .filter_map(|s| s.best_fitness)
             .reduce(f64::max);

@@ -4,6 +4,7 @@
 //! fitness, wall time and the backend's counters. Checkpointed with the
 //! search, so a resumed run writes the same tables as a straight one.
 
+use hoap_tasks::Better;
 use serde::{Deserialize, Serialize};
 
 use crate::backend::BackendStats;
@@ -17,8 +18,8 @@ pub struct GenerationRow {
     pub island: usize,
     pub evaluations: usize,
     pub best_fitness: Option<f64>,
-    pub best_ball_distance_m: Option<f64>,
-    pub least_chest_vmax_mps: Option<f64>,
+    /// The island's best value of each of the task's headlines.
+    pub headlines: Vec<Option<f64>>,
     pub hypervolume: Option<f64>,
     pub feasible: usize,
     pub lethal: usize,
@@ -65,8 +66,7 @@ impl RunRecord {
                 island: s.island,
                 evaluations: s.evaluations,
                 best_fitness: s.best_fitness,
-                best_ball_distance_m: s.best_ball_distance_m,
-                least_chest_vmax_mps: s.least_chest_vmax_mps,
+                headlines: s.headlines.clone(),
                 hypervolume: s.hypervolume,
                 feasible: s.feasible,
                 lethal: s.lethal,
@@ -82,20 +82,25 @@ impl RunRecord {
                 feasible: ind.is_feasible(),
                 objectives: ind.evaluation.objectives.clone(),
             });
-            if problem.has_scalar_fitness && self.best.as_ref().is_none_or(|b| ga::better(ind, b)) {
+            if problem.has_scalar_fitness() && self.best.as_ref().is_none_or(|b| ga::better(ind, b))
+            {
                 self.best = Some(ind.clone());
             }
         }
         self.archive_hypervolume.push(report.archive_hypervolume);
     }
 
-    /// Best fitness over all islands per generation (for fitness.svg).
-    pub fn per_generation(&self, f: impl Fn(&GenerationRow) -> Option<f64>) -> Vec<(usize, f64)> {
+    /// The best of `f` over all islands per generation (for fitness.svg).
+    pub fn per_generation(
+        &self,
+        f: impl Fn(&GenerationRow) -> Option<f64>,
+        better: Better,
+    ) -> Vec<(usize, f64)> {
         let mut out: Vec<(usize, f64)> = Vec::new();
         for row in &self.rows {
             let Some(v) = f(row) else { continue };
             match out.last_mut() {
-                Some((g, best)) if *g == row.generation => *best = best.max(v),
+                Some((g, best)) if *g == row.generation => *best = better.pick(*best, v),
                 _ => out.push((row.generation, v)),
             }
         }

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use hoap_evaluator::TaskSpec;
+use hoap_tasks::TaskSpec;
 
 use super::RunError;
 use super::checkpoint::{self, CheckpointError};
@@ -69,7 +69,7 @@ pub fn execute(
     start: Start,
     options: SessionOptions,
 ) -> Result<(Outcome, Summary), SessionError> {
-    let problem = Problem::from_task(task, config.kick.v_limit_mps)?;
+    let problem = Problem::new(task.describe())?;
     let search_config = config.search();
     search_config
         .validate(&problem)

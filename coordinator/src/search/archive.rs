@@ -84,7 +84,7 @@ impl Archive {
 mod tests {
     use super::*;
     use crate::search::dominance::tests::{ind, infeasible};
-    use hoap_evaluator::Status;
+    use hoap_tasks::Status;
 
     #[test]
     fn keeps_only_non_dominated_and_prefers_feasible() {

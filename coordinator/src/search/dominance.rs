@@ -148,7 +148,7 @@ pub fn crowded_order(pop: &[Individual]) -> Vec<usize> {
 pub(crate) mod tests {
     use super::*;
     use crate::search::problem::{Violation, ViolationClass};
-    use hoap_evaluator::{Evaluation, Metrics, Status};
+    use hoap_tasks::{Evaluation, Metrics, Status};
 
     pub(crate) fn ind(costs: &[f64]) -> Individual {
         Individual {
@@ -187,7 +187,7 @@ pub(crate) mod tests {
         let ok = ind(&[10.0, 10.0]);
         let late = infeasible(Status::Fell { at_s: 2.0 });
         let early = infeasible(Status::Fell { at_s: 0.5 });
-        let lethal = infeasible(Status::Lethal(hoap_evaluator::LethalReason::IkUnreachable));
+        let lethal = infeasible(Status::Lethal(hoap_tasks::LethalReason::IkUnreachable));
         assert!(constraint_dominates(&ok, &late));
         assert!(constraint_dominates(&late, &early));
         assert!(constraint_dominates(&early, &lethal));

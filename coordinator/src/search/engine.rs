@@ -107,7 +107,7 @@ impl SearchConfig {
                 format!("must be at least 2 (got {})", self.population),
             ));
         }
-        if self.algorithm == AlgorithmKind::Ga && !problem.has_scalar_fitness {
+        if self.algorithm == AlgorithmKind::Ga && !problem.has_scalar_fitness() {
             return Err(config_error(
                 "algorithm",
                 format!(
@@ -240,8 +240,9 @@ pub struct IslandSummary {
     pub evaluations: usize,
     /// Over the island's population after survival and migration:
     pub best_fitness: Option<f64>,
-    pub best_ball_distance_m: Option<f64>,
-    pub least_chest_vmax_mps: Option<f64>,
+    /// The best value of each of the task's headlines (`Problem::headlines`)
+    /// over the feasible members.
+    pub headlines: Vec<Option<f64>>,
     pub hypervolume: Option<f64>,
     pub feasible: usize,
     /// Over this generation's evaluations:
@@ -526,8 +527,16 @@ fn summarise<'a>(
     new: impl Iterator<Item = &'a Individual>,
 ) -> IslandSummary {
     let feasible: Vec<&Individual> = pop.iter().filter(|i| i.is_feasible()).collect();
-    let max = |f: fn(&Individual) -> f64| feasible.iter().map(|i| f(i)).reduce(f64::max);
-    let min = |f: fn(&Individual) -> f64| feasible.iter().map(|i| f(i)).reduce(f64::min);
+    let headlines = problem
+        .headlines
+        .iter()
+        .map(|h| {
+            feasible
+                .iter()
+                .map(|i| h.quantity.of(&i.evaluation))
+                .reduce(|a, b| h.better.pick(a, b))
+        })
+        .collect();
     let (mut evaluations, mut lethal, mut fallen, mut errors) = (0, 0, 0, 0);
     for i in new {
         evaluations += 1;
@@ -538,27 +547,17 @@ fn summarise<'a>(
             ViolationClass::Error => errors += 1,
         }
     }
-    let motion = problem.has_kick_metrics;
     IslandSummary {
         island,
         evaluations,
-        best_fitness: if problem.has_scalar_fitness {
+        best_fitness: if problem.has_scalar_fitness() {
             pop.iter()
                 .map(|i| i.evaluation.metrics.fitness)
                 .reduce(f64::max)
         } else {
             None
         },
-        best_ball_distance_m: if motion {
-            max(|i| i.evaluation.metrics.ball_distance_m)
-        } else {
-            None
-        },
-        least_chest_vmax_mps: if motion {
-            min(|i| i.evaluation.metrics.chest_vmax_mps)
-        } else {
-            None
-        },
+        headlines,
         hypervolume: problem.has_hypervolume.then(|| front_hypervolume(pop)),
         feasible: feasible.len(),
         lethal,

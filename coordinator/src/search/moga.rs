@@ -192,7 +192,7 @@ pub fn survive(_parents: Vec<Individual>, offspring: Vec<Individual>) -> Vec<Ind
 mod tests {
     use super::*;
     use crate::search::dominance::tests::{ind, infeasible};
-    use hoap_evaluator::Status;
+    use hoap_tasks::Status;
 
     #[test]
     fn ranks_count_dominators() {

@@ -1,108 +1,75 @@
 //! The problem as the search sees it: a genome length (every gene in [0, 1]),
 //! objectives with senses and reference values, feasibility and the scalar
-//! fitness, built from a [`TaskSpec`]. Evaluated genomes become
+//! fitness, built from a task's `TaskDescription`. Evaluated genomes become
 //! [`Individual`]s carrying their objectives in the *cost frame*.
 //!
 //! The cost frame: every objective is turned into a cost to minimise,
 //! `cost = raw - reference` for a minimised objective and
 //! `cost = reference - raw` for a maximised one. Pareto dominance is unchanged
 //! by this shift, the normalised objective space of MOGA's sharing too, and the
-//! hypervolume reference point is the origin. For the kick the reference of the
-//! chest speed is `V_limit`, so its cost is `-(V_limit - V_max)`: the paper's
-//! "maximise V_limit - V_max".
+//! hypervolume reference point is the origin. The references are the task's
+//! (its `TaskDescription`): for the kick the chest speed's is `V_limit`, so
+//! its cost is `-(V_limit - V_max)`, the paper's "maximise V_limit - V_max".
 //!
 //! Infeasible individuals (lethal, fallen, failed) get a [`Violation`]; see
 //! `dominance.rs` for how it orders them.
 
-use hoap_evaluator::task::{Sense, TaskSpec};
-use hoap_evaluator::{Evaluation, Status};
+use hoap_evaluation::{Evaluation, Status};
+use hoap_tasks::{Headline, ObjectiveSpec, Sense, TaskDescription};
 use serde::{Deserialize, Serialize};
 
-/// The default chest-speed limit of the kick [m/s], used until the kick task
-/// provides its own (`KickTask::v_limit()`); overridable in the run config.
-pub const DEFAULT_KICK_V_LIMIT_MPS: f64 = 1.0;
-
-/// One objective of a problem.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ObjectiveInfo {
-    pub name: String,
-    pub sense: Sense,
-    /// Raw value of the hypervolume reference point (worst value still counted).
-    pub reference: f64,
-}
-
-/// Why a [`Problem`] cannot be built from a task.
+/// Why a [`Problem`] cannot be built from a task's description.
 #[derive(Debug, thiserror::Error)]
 pub enum ProblemError {
     #[error("task {task}: {message}")]
     Unsupported { task: String, message: String },
 }
 
-/// A search problem: bounds, objectives and how to read an evaluation.
+/// A search problem: bounds, objectives and how to read an evaluation; the
+/// task's description as the search uses it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Problem {
     pub task: String,
     pub gene_count: usize,
-    pub objectives: Vec<ObjectiveInfo>,
-    /// Whether `Evaluation::metrics.fitness` is the task's scalar fitness
-    /// (kick eq. 3, sit eq. 2). ZDT problems have none.
-    pub has_scalar_fitness: bool,
-    /// Whether the kick's metrics (ball distance r, chest speed V_max) are the
-    /// ones to report (best r, least V_max). The sit task reports its fitness.
-    pub has_kick_metrics: bool,
+    pub objectives: Vec<ObjectiveSpec>,
+    /// The formula of the scalar fitness (`Evaluation::metrics.fitness`), if
+    /// the task has one: only then can `ga` run.
+    pub fitness: Option<String>,
+    /// What progress, records and plots report per island.
+    pub headlines: Vec<Headline>,
     /// Whether the reference values define a meaningful hypervolume.
     pub has_hypervolume: bool,
 }
 
 impl Problem {
-    /// The problem of a task. `kick_v_limit` is the chest-speed limit of the
-    /// kick's second objective (ignored by other tasks).
-    pub fn from_task(task: &TaskSpec, kick_v_limit: f64) -> Result<Self, ProblemError> {
-        let declared = task.objectives();
+    /// The problem a task describes.
+    pub fn new(task: TaskDescription) -> Result<Self, ProblemError> {
         let unsupported = |message: &str| ProblemError::Unsupported {
-            task: task.name().to_string(),
+            task: task.name.clone(),
             message: message.to_string(),
         };
-        let (references, has_scalar, has_motion, has_hv): (Vec<f64>, bool, bool, bool) = match task
-        {
-            TaskSpec::Zdt(_) => (vec![1.0, 1.0], false, false, true),
-            TaskSpec::Kick(_) => {
-                // The kick's objectives are (ball distance r: maximise,
-                // chest peak speed V_max: minimise).
-                let senses: Vec<Sense> = declared.iter().map(|o| o.sense).collect();
-                if senses != [Sense::Maximise, Sense::Minimise] {
-                    return Err(unsupported(
-                        "expected the objectives (ball distance: maximise, chest speed: minimise)",
-                    ));
-                }
-                if !(kick_v_limit.is_finite() && kick_v_limit > 0.0) {
-                    return Err(unsupported("the chest-speed limit must be positive"));
-                }
-                (vec![0.0, kick_v_limit], true, true, true)
-            }
-            TaskSpec::Sit(_) => (vec![0.0; declared.len()], true, false, false),
-            TaskSpec::Null(_) => (vec![0.0; declared.len()], false, false, false),
-        };
-        if declared.is_empty() {
+        if task.objectives.is_empty() {
             return Err(unsupported("it declares no objectives"));
         }
-        let objectives = declared
-            .iter()
-            .zip(references)
-            .map(|(o, reference)| ObjectiveInfo {
-                name: o.name.to_string(),
-                sense: o.sense,
-                reference,
-            })
-            .collect();
+        if let Some(o) = task.objectives.iter().find(|o| !o.reference.is_finite()) {
+            return Err(unsupported(&format!(
+                "the reference of objective {} is not finite",
+                o.name
+            )));
+        }
         Ok(Problem {
-            task: task.name().to_string(),
-            gene_count: task.gene_count(),
-            objectives,
-            has_scalar_fitness: has_scalar,
-            has_kick_metrics: has_motion,
-            has_hypervolume: has_hv,
+            task: task.name,
+            gene_count: task.gene_count,
+            objectives: task.objectives,
+            fitness: task.fitness,
+            headlines: task.headlines,
+            has_hypervolume: task.has_hypervolume,
         })
+    }
+
+    /// Whether the task has a scalar fitness.
+    pub fn has_scalar_fitness(&self) -> bool {
+        self.fitness.is_some()
     }
 
     /// Number of objectives.
@@ -148,12 +115,6 @@ impl Problem {
             costs,
             violation,
         }
-    }
-
-    /// The scalar fitness of an individual for `ga` (higher is better), if the task has one.
-    pub fn scalar_fitness(&self, ind: &Individual) -> Option<f64> {
-        self.has_scalar_fitness
-            .then_some(ind.evaluation.metrics.fitness)
     }
 }
 
@@ -232,18 +193,18 @@ impl Individual {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+    use hoap_tasks::zdt::{Zdt, ZdtTask};
 
     #[test]
     fn zdt_costs_are_shifted_by_the_reference() {
-        let task = TaskSpec::Zdt(ZdtTask {
+        let task = ZdtTask {
             problem: Zdt::Zdt1,
             genes: 30,
-        });
-        let p = Problem::from_task(&task, DEFAULT_KICK_V_LIMIT_MPS).unwrap();
+        };
+        let p = Problem::new(task.describe()).unwrap();
         assert_eq!(p.gene_count, 30);
         assert_eq!(p.costs(&[0.25, 0.5]), vec![-0.75, -0.5]);
-        assert!(!p.has_scalar_fitness);
+        assert!(!p.has_scalar_fitness());
         let short = Evaluation {
             objectives: vec![0.5],
             ..Evaluation::rejected(Status::Ok, 1)
@@ -257,7 +218,7 @@ mod tests {
     fn later_fall_is_less_violation_and_lethal_is_worse() {
         let early = Violation::of(&Status::Fell { at_s: 1.0 });
         let late = Violation::of(&Status::Fell { at_s: 3.0 });
-        let lethal = Violation::of(&Status::Lethal(hoap_evaluator::LethalReason::JointLimit));
+        let lethal = Violation::of(&Status::Lethal(hoap_evaluation::LethalReason::JointLimit));
         let ok = Violation::of(&Status::Ok);
         use std::cmp::Ordering::Less;
         assert_eq!(ok.compare(&late), Less);

@@ -1,0 +1,143 @@
+//! The pose-to-motion pipeline of the paper (sections 3.2 to 3.5): poses
+//! (`pose`), motion files (`motion`), keyframe footholds and the phase scheme
+//! between keyframes (`schedule`), support polygons (`support`),
+//! interpolation (`spline`, solved by `thomas`), the multibody ZMP (`zmp`),
+//! Nishiwaki's waist correction (`balance`), the sampled output
+//! (`trajectory`), feasibility reasons (`feasibility`) and CSV export (`export`).
+//!
+//! [`plan`] runs it: keyframe states (landings, swing targets, desired ZMP)
+//! -> a reference per 2 ms frame (feet, waist height and attitude, arms,
+//! desired ZMP) -> feet checks -> the balance (waist x, y; legs by IK every
+//! frame) -> joint limit and support polygon checks -> [`Plan`]. Everything
+//! that makes a motion infeasible is an [`Infeasible`] with a
+//! [`hoap_evaluation::LethalReason`], found before any simulation.
+
+pub mod balance;
+pub mod export;
+pub mod feasibility;
+pub mod motion;
+pub mod pose;
+pub mod schedule;
+pub mod spline;
+pub mod support;
+pub mod thomas;
+pub mod toml_place;
+pub mod trajectory;
+pub mod zmp;
+
+pub use hoap_models::JointVector;
+use hoap_models::Robot;
+
+pub use feasibility::Infeasible;
+pub use hoap_evaluation::LethalReason;
+pub use motion::{
+    Keyframe, Motion, MotionError, THREE_KEYFRAME_TIMES, random_three_keyframe_motion,
+};
+pub use pose::{GENE_COUNT, Pose, SupportType};
+pub use trajectory::{Frame, Support, Trajectory};
+
+/// Knobs of the conversion. `Default` gives the values the project uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PipelineSettings {
+    /// Frame period [s] (HOAP-1's control period).
+    pub dt: f64,
+    /// Convergence tolerance of the ZMP correction: max |desired - computed| [m].
+    pub zmp_tolerance_m: f64,
+    /// Iterations of the ZMP correction before giving up (`ZmpNotConverged`).
+    pub max_iterations: usize,
+    /// Gravity [m/s^2].
+    pub gravity: f64,
+}
+
+impl Default for PipelineSettings {
+    fn default() -> Self {
+        PipelineSettings {
+            dt: 0.002,
+            zmp_tolerance_m: 0.0005,
+            max_iterations: 30,
+            gravity: 9.81,
+        }
+    }
+}
+
+/// What the balance did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PlanReport {
+    /// Iterations of Nishiwaki's correction until the tolerance was met.
+    pub iterations: usize,
+    /// Largest |desired - computed| ZMP over all frames after convergence [m].
+    pub max_zmp_error_m: f64,
+    /// Smallest signed margin of the computed ZMP inside the support polygon [m].
+    pub min_support_margin_m: f64,
+    /// Distance of the centre of mass's ground projection from the desired
+    /// ZMP in the first and last frame (the larger): where a robot at rest
+    /// before and after the motion really has its ZMP (see `balance`) [m].
+    pub rest_zmp_offset_m: f64,
+}
+
+/// A converted motion: its trajectory and how the conversion went.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    pub trajectory: Trajectory,
+    pub report: PlanReport,
+}
+
+/// Converts a motion into a balanced trajectory, or says why it is infeasible.
+pub fn plan(
+    robot: &Robot,
+    motion: &Motion,
+    settings: &PipelineSettings,
+) -> Result<Plan, Infeasible> {
+    plan_with(&mut balance::Balancer::default(), robot, motion, settings)
+}
+
+/// [`plan`] with reusable buffers (for evaluating many motions).
+pub fn plan_with(
+    balancer: &mut balance::Balancer,
+    robot: &Robot,
+    motion: &Motion,
+    settings: &PipelineSettings,
+) -> Result<Plan, Infeasible> {
+    let keys = schedule::key_states(robot, motion)?;
+    let arms = schedule::arm_splines(motion);
+    let refs = schedule::frame_refs(&keys, &arms, settings.dt);
+    feasibility::check_feet(robot, &refs)?;
+    let balanced = balancer.balance(robot, &refs, settings)?;
+    feasibility::check_joint_limits(robot, &refs, &balanced)?;
+    let min_margin = feasibility::check_zmp_support(robot, &refs, &balanced)?;
+    let frames = refs
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let s = &balanced.samples[i];
+            Frame {
+                time_s: r.time_s,
+                q: balanced.q[i],
+                waist: balanced.waist[i],
+                zmp_desired: r.zmp_desired,
+                zmp_computed: s.zmp,
+                com: s.com,
+                support: r.support(),
+            }
+        })
+        .collect();
+    Ok(Plan {
+        trajectory: Trajectory {
+            dt: settings.dt,
+            frames,
+        },
+        report: PlanReport {
+            iterations: balanced.iterations,
+            max_zmp_error_m: balanced.max_error_m,
+            min_support_margin_m: min_margin,
+            rest_zmp_offset_m: [&refs[0], &refs[refs.len() - 1]]
+                .iter()
+                .zip([&balanced.samples[0], &balanced.samples[refs.len() - 1]])
+                .map(|(r, s)| (s.com[0] - r.zmp_desired[0]).hypot(s.com[1] - r.zmp_desired[1]))
+                .fold(0.0, f64::max),
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,489 @@
+//! Stepping the simulated robot through a joint trajectory: one rapier world
+//! (robot, floor and the scene's props), servo commands every step, sensors and
+//! the fall detector after every step, early stop on a fall, and a summary of
+//! the run. Also the ball-alone world that rolls a kicked ball to rest.
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use rapier3d::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::convert::{point_from_rapier, vec_from_rapier};
+use super::fall::{FallCause, FallDetector, FallParams};
+use super::robot::{BodyPlan, PlanError, SimRobot};
+use super::scene::{self, BallParams, Props, SceneParams, StepParams};
+use super::sensors::{self, Reading};
+use super::servo::ServoParams;
+use hoap_evaluation::ErrorKind;
+
+/// Speeds and distances past which the state is declared exploded.
+const EXPLODED_SPEED_MPS: f64 = 100.0;
+const EXPLODED_DISTANCE_M: f64 = 100.0;
+
+/// Everything that defines a simulation apart from the motion.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimSettings {
+    pub scene: SceneParams,
+    pub servo: ServoParams,
+    pub fall: FallParams,
+    /// Stop at the first fall (on by default: a fall is final).
+    pub stop_on_fall: bool,
+    /// Time the last frame is held after the trajectory ends [s].
+    pub hold_s: f64,
+}
+
+impl SimSettings {
+    pub fn new(scene: SceneParams) -> Self {
+        SimSettings {
+            scene,
+            servo: ServoParams::default(),
+            fall: FallParams::default(),
+            stop_on_fall: true,
+            hold_s: 0.5,
+        }
+    }
+
+    /// Checks every parameter.
+    pub fn validate(&self) -> Result<(), String> {
+        self.scene.validate()?;
+        let s = &self.servo;
+        for (name, v) in [
+            ("servo.stiffness", s.stiffness),
+            ("servo.max_torque_nm", s.max_torque_nm),
+            ("servo.max_speed_rps", s.max_speed_rps),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} must be > 0, got {v}"));
+            }
+        }
+        if !(s.damping.is_finite() && s.damping >= 0.0) {
+            return Err(format!("servo.damping must be >= 0, got {}", s.damping));
+        }
+        if !(self.fall.max_tilt_rad.is_finite() && self.fall.max_tilt_rad > 0.0) {
+            return Err(format!(
+                "fall.max_tilt_rad must be > 0, got {}",
+                self.fall.max_tilt_rad
+            ));
+        }
+        if !self.fall.min_waist_height_m.is_finite() {
+            return Err("fall.min_waist_height_m must be finite".into());
+        }
+        if !(self.hold_s.is_finite() && self.hold_s >= 0.0) {
+            return Err(format!("hold_s must be >= 0, got {}", self.hold_s));
+        }
+        Ok(())
+    }
+}
+
+/// One row of a recorded run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TraceRow {
+    pub reading: Reading,
+    /// Measured joint angles [rad], joint order.
+    pub q: Vec<f64>,
+}
+
+/// A live simulation.
+pub struct Simulation {
+    pub world: PhysicsWorld,
+    pub plan: BodyPlan,
+    pub robot: SimRobot,
+    pub floor: ColliderHandle,
+    pub ball: Option<(RigidBodyHandle, ColliderHandle)>,
+    pub box_collider: Option<ColliderHandle>,
+    pub settings: SimSettings,
+    pub fall: FallDetector,
+    pub time_s: f64,
+    pub steps: u64,
+    foot_colliders: Vec<ColliderHandle>,
+    other_colliders: Vec<ColliderHandle>,
+    prev_chest: Point3<f64>,
+    contacts: Vec<(Point3<f64>, f64)>,
+}
+
+impl Simulation {
+    /// Builds the world with the robot at `root` and `q` (lowered onto the floor).
+    pub fn new(
+        plan: &BodyPlan,
+        settings: &SimSettings,
+        root: &Isometry3<f64>,
+        q: &[f64],
+    ) -> Result<Simulation, PlanError> {
+        let mut world = scene::new_world(&settings.scene.step);
+        let floor = scene::insert_floor(&mut world, &settings.scene.floor);
+        let robot = SimRobot::insert(&mut world, plan, &settings.servo, root, q)?;
+        let mut ball = None;
+        let mut box_collider = None;
+        match settings.scene.props {
+            Props::None => {}
+            Props::Ball(b) => {
+                let centre = ball_start(plan, &robot, &world, &b);
+                ball = Some(scene::insert_ball(
+                    &mut world,
+                    &b,
+                    centre,
+                    Vector3::zeros(),
+                    Vector3::zeros(),
+                ));
+            }
+            Props::Box(b) => {
+                let ankles_x = plan
+                    .feet
+                    .iter()
+                    .map(|&f| robot.link_pose(&world, f).translation.vector.x)
+                    .fold(f64::INFINITY, f64::min);
+                box_collider = Some(scene::insert_box(&mut world, &b, ankles_x));
+            }
+        }
+        let mut foot_colliders = Vec::new();
+        let mut other_colliders = Vec::new();
+        for (i, cs) in robot.colliders.iter().enumerate() {
+            if plan.feet.contains(&i) {
+                foot_colliders.extend(cs);
+            } else {
+                other_colliders.extend(cs);
+            }
+        }
+        let prev_chest = robot.link_com(&world, plan.chest);
+        Ok(Simulation {
+            world,
+            plan: plan.clone(),
+            robot,
+            floor,
+            ball,
+            box_collider,
+            settings: settings.clone(),
+            fall: FallDetector::new(settings.fall),
+            time_s: 0.0,
+            steps: 0,
+            foot_colliders,
+            other_colliders,
+            prev_chest,
+            contacts: Vec::new(),
+        })
+    }
+
+    /// Commands `targets`, steps the world once and reads the sensors. A
+    /// non-finite target is an error before anything moves.
+    pub fn step(&mut self, targets: &[f64]) -> Result<Reading, ErrorKind> {
+        if targets.iter().any(|t| !t.is_finite()) {
+            return Err(ErrorKind::NonFinite);
+        }
+        let dt = self.settings.scene.step.dt;
+        self.robot.command(&mut self.world, targets, dt);
+        self.world.step();
+        self.steps += 1;
+        self.time_s = self.steps as f64 * dt;
+        let reading = self.read(dt);
+        check_state(&reading)?;
+        Ok(reading)
+    }
+
+    fn read(&mut self, dt: f64) -> Reading {
+        let chest_pose = self.robot.link_pose(&self.world, self.plan.chest);
+        let chest = chest_pose * Point3::from(self.robot.coms[self.plan.chest]);
+        let chest_velocity = (chest - self.prev_chest) / dt;
+        self.prev_chest = chest;
+        let up = chest_pose.rotation * Vector3::z();
+        let tilt_rad = up.z.clamp(-1.0, 1.0).acos();
+        let waist_height_m = self
+            .robot
+            .link_pose(&self.world, self.plan.root)
+            .translation
+            .vector
+            .z;
+
+        self.contacts.clear();
+        sensors::floor_contacts(
+            &self.world,
+            self.floor,
+            &self.foot_colliders,
+            &mut self.contacts,
+        );
+        let cop = sensors::centre_of_pressure(&self.contacts);
+        let zmp_margin_m = cop.and_then(|(zmp, _)| {
+            let pts: Vec<_> = self.contacts.iter().map(|(p, _)| p.xy()).collect();
+            sensors::polygon_margin(&sensors::convex_hull(&pts), &zmp)
+        });
+        let non_sole_floor_contact =
+            sensors::touches_floor(&self.world, self.floor, &self.other_colliders);
+        let ball = self.ball.map(|(b, _)| {
+            let body = &self.world.bodies[b];
+            (
+                point_from_rapier(body.translation()),
+                vec_from_rapier(body.linvel()),
+            )
+        });
+        Reading {
+            time_s: self.time_s,
+            chest_velocity,
+            chest_position: chest,
+            tilt_rad,
+            waist_height_m,
+            com: self.robot.com(&self.world),
+            zmp: cop.map(|c| c.0),
+            foot_force_n: cop.map_or(0.0, |c| c.1),
+            zmp_margin_m,
+            non_sole_floor_contact,
+            ball,
+        }
+    }
+}
+
+fn check_state(r: &Reading) -> Result<(), ErrorKind> {
+    let values = [
+        r.chest_position.x,
+        r.chest_position.y,
+        r.chest_position.z,
+        r.chest_velocity.x,
+        r.chest_velocity.y,
+        r.chest_velocity.z,
+        r.com.x,
+        r.com.y,
+        r.com.z,
+        r.tilt_rad,
+    ];
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(ErrorKind::NonFinite);
+    }
+    if let Some((p, v)) = r.ball {
+        if p.iter().chain(v.iter()).any(|x| !x.is_finite()) {
+            return Err(ErrorKind::NonFinite);
+        }
+        if v.norm() > EXPLODED_SPEED_MPS || p.coords.norm() > EXPLODED_DISTANCE_M {
+            return Err(ErrorKind::Exploded);
+        }
+    }
+    if r.chest_velocity.norm() > EXPLODED_SPEED_MPS
+        || r.chest_position.coords.norm() > EXPLODED_DISTANCE_M
+    {
+        return Err(ErrorKind::Exploded);
+    }
+    Ok(())
+}
+
+/// Where the ball starts: on the floor, in front of the right foot's toe by
+/// the scene's gap, level with the foot's centre line.
+fn ball_start(
+    plan: &BodyPlan,
+    robot: &SimRobot,
+    world: &PhysicsWorld,
+    ball: &BallParams,
+) -> Point3<f64> {
+    let right = plan.feet[1];
+    let corners = plan.box_corners(right, &robot.link_pose(world, right));
+    let toe_x = corners
+        .iter()
+        .map(|p| p.x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let y = corners.iter().map(|p| p.y).sum::<f64>() / corners.len() as f64;
+    Point3::new(toe_x + ball.toe_gap_m + ball.radius_m, y, ball.radius_m)
+}
+
+/// The summary of one run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOutcome {
+    /// First fall (time, cause), if any.
+    pub fell: Option<(f64, FallCause)>,
+    /// The evaluation failed (non-finite or exploded state).
+    pub error: Option<ErrorKind>,
+    pub steps: u64,
+    /// Largest chest-link speed [m/s].
+    pub chest_vmax_mps: f64,
+    /// Largest chest tilt [rad].
+    pub max_tilt_rad: f64,
+    /// Smallest ZMP margin inside the support polygon over steps with foot contact [m].
+    pub min_zmp_margin_m: f64,
+    /// Ball start, and its state (position, velocity, angular velocity) at the end.
+    pub ball: Option<BallEnd>,
+    /// Pose of the root link at the end.
+    pub final_root: Isometry3<f64>,
+    /// Recorded steps, if asked for.
+    pub trace: Vec<TraceRow>,
+}
+
+/// The ball at the start and at the end of the robot's motion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BallEnd {
+    pub start: Point3<f64>,
+    pub position: Point3<f64>,
+    pub linvel: Vector3<f64>,
+    pub angvel: Vector3<f64>,
+}
+
+/// Runs `frames` (one joint vector per step of `dt`), then holds the last frame
+/// for `settings.hold_s`. Stops at the first fall if `settings.stop_on_fall`.
+pub fn run<'a>(
+    sim: &mut Simulation,
+    frames: impl IntoIterator<Item = &'a [f64]>,
+    record: bool,
+) -> RunOutcome {
+    let ball_start = sim
+        .ball
+        .map(|(b, _)| point_from_rapier(sim.world.bodies[b].translation()));
+    let mut out = RunOutcome {
+        fell: None,
+        error: None,
+        steps: 0,
+        chest_vmax_mps: 0.0,
+        max_tilt_rad: 0.0,
+        min_zmp_margin_m: f64::INFINITY,
+        ball: None,
+        final_root: Isometry3::identity(),
+        trace: Vec::new(),
+    };
+    let hold_steps = (sim.settings.hold_s / sim.settings.scene.step.dt).round() as usize;
+    let mut last: Vec<f64> = sim.robot.command.clone();
+    let mut frames = frames.into_iter();
+    let mut held = 0;
+    loop {
+        let targets: &[f64] = match frames.next() {
+            Some(f) => {
+                last.clear();
+                last.extend_from_slice(f);
+                &last
+            }
+            None if held < hold_steps => {
+                held += 1;
+                &last
+            }
+            None => break,
+        };
+        let targets = targets.to_vec();
+        match sim.step(&targets) {
+            Ok(r) => {
+                // The first step's finite difference starts from rest.
+                out.chest_vmax_mps = out.chest_vmax_mps.max(r.chest_velocity.norm());
+                out.max_tilt_rad = out.max_tilt_rad.max(r.tilt_rad);
+                if let Some(m) = r.zmp_margin_m {
+                    out.min_zmp_margin_m = out.min_zmp_margin_m.min(m);
+                }
+                if record {
+                    out.trace.push(TraceRow {
+                        reading: r,
+                        q: sim.robot.joint_angles(&sim.world),
+                    });
+                }
+                if let Some(f) = sim.fall.check(&r) {
+                    out.fell = Some(f);
+                    if sim.settings.stop_on_fall {
+                        break;
+                    }
+                }
+            }
+            Err(e) => {
+                out.error = Some(e);
+                break;
+            }
+        }
+    }
+    out.steps = sim.steps;
+    if !out.min_zmp_margin_m.is_finite() {
+        out.min_zmp_margin_m = 0.0;
+    }
+    out.final_root = sim.robot.link_pose(&sim.world, sim.plan.root);
+    if let (Some(start), Some((b, _))) = (ball_start, sim.ball) {
+        let body = &sim.world.bodies[b];
+        out.ball = Some(BallEnd {
+            start,
+            position: point_from_rapier(body.translation()),
+            linvel: vec_from_rapier(body.linvel()),
+            angvel: vec_from_rapier(body.angvel()),
+        });
+    }
+    out
+}
+
+/// Settings of the ball-alone world that rolls a ball to rest.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RollParams {
+    /// Step length [s]: a ball alone on a plane needs no 2 ms steps.
+    pub dt: f64,
+    /// Longest time simulated [s].
+    pub cap_s: f64,
+    /// The ball is at rest below this speed [m/s]; with the exponential decay of
+    /// angular damping the distance still to go is then 3.5 v / c (3 mm).
+    pub rest_speed_mps: f64,
+}
+
+impl Default for RollParams {
+    fn default() -> Self {
+        RollParams {
+            dt: 0.01,
+            cap_s: 20.0,
+            rest_speed_mps: 0.002,
+        }
+    }
+}
+
+/// Where a ball comes to rest: simulated alone on the floor from its state
+/// (position, velocity, angular velocity) until its speed drops below the rest
+/// speed or the cap. Returns the rest position and the steps simulated.
+pub fn roll_to_rest(
+    floor: &scene::FloorParams,
+    ball: &BallParams,
+    roll: &RollParams,
+    start: &BallEnd,
+) -> Result<(Point3<f64>, u64), ErrorKind> {
+    let step = StepParams {
+        dt: roll.dt,
+        ..StepParams::default()
+    };
+    let mut world = scene::new_world(&step);
+    scene::insert_floor(&mut world, floor);
+    let (b, _) = scene::insert_ball(&mut world, ball, start.position, start.linvel, start.angvel);
+    let max_steps = (roll.cap_s / roll.dt).ceil() as u64;
+    let mut steps = 0;
+    // Let the ball settle a few steps before testing for rest (it may be in the air).
+    while steps < max_steps {
+        world.step();
+        steps += 1;
+        let body = &world.bodies[b];
+        let p = point_from_rapier(body.translation());
+        let v = vec_from_rapier(body.linvel());
+        if p.iter().chain(v.iter()).any(|x| !x.is_finite()) {
+            return Err(ErrorKind::NonFinite);
+        }
+        if v.norm() > EXPLODED_SPEED_MPS {
+            return Err(ErrorKind::Exploded);
+        }
+        let on_floor = p.z <= ball.radius_m + 0.002;
+        if steps > 10 && on_floor && v.norm() < roll.rest_speed_mps {
+            break;
+        }
+        if p.x.abs() > floor.half_size_m || p.y.abs() > floor.half_size_m {
+            break;
+        }
+    }
+    Ok((point_from_rapier(world.bodies[b].translation()), steps))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::FloorParams;
+
+    /// The calibration of `BallParams::rolling_damping`: a ball launched
+    /// rolling at 1.83 m/s stops after about 3.0 m ("stimp 10" carpet).
+    #[test]
+    fn ball_rolls_the_calibrated_distance_on_carpet() {
+        let ball = BallParams::default();
+        let v = 1.83;
+        let start = BallEnd {
+            start: Point3::new(0.0, 0.0, ball.radius_m),
+            position: Point3::new(0.0, 0.0, ball.radius_m),
+            linvel: Vector3::new(v, 0.0, 0.0),
+            angvel: Vector3::new(0.0, v / ball.radius_m, 0.0),
+        };
+        let (rest, steps) = roll_to_rest(
+            &FloorParams::default(),
+            &ball,
+            &RollParams::default(),
+            &start,
+        )
+        .unwrap();
+        let d = (rest - start.position).xy().norm();
+        eprintln!("rolled {d} m in {steps} steps");
+        assert!((d - 3.0).abs() < 0.3, "rolled {d} m");
+        assert!(rest.y.abs() < 1e-3);
+    }
+}

@@ -1,0 +1,145 @@
+//! Which task a run optimises and its options, as a run configuration names
+//! them (`task = "kick"`, `[kick] motion = ...`), and building the
+//! [`TaskSpec`] they describe. Every task is listed here once
+//! ([`TaskKind::ALL`]), so the coordinator's command line and configuration
+//! know the tasks without naming them.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::dance::DanceTask;
+use crate::kick::{self, KickTask};
+use crate::sit::SitTask;
+use crate::zdt::{Zdt, ZdtTask};
+use crate::{TaskError, TaskSpec};
+
+/// Which problem a run optimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TaskKind {
+    Kick,
+    Sit,
+    Dance,
+    Zdt1,
+    Zdt2,
+    Zdt3,
+}
+
+impl TaskKind {
+    /// Every task, in the order the command line lists them.
+    pub const ALL: [TaskKind; 6] = [
+        TaskKind::Kick,
+        TaskKind::Sit,
+        TaskKind::Dance,
+        TaskKind::Zdt1,
+        TaskKind::Zdt2,
+        TaskKind::Zdt3,
+    ];
+
+    /// Its name in configurations and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            TaskKind::Kick => "kick",
+            TaskKind::Sit => "sit",
+            TaskKind::Dance => "dance",
+            TaskKind::Zdt1 => "zdt1",
+            TaskKind::Zdt2 => "zdt2",
+            TaskKind::Zdt3 => "zdt3",
+        }
+    }
+
+    /// The task called `name`.
+    ///
+    /// ```
+    /// use hoap_tasks::TaskKind;
+    /// assert_eq!(TaskKind::from_name("sit"), Some(TaskKind::Sit));
+    /// assert_eq!(TaskKind::from_name("walk"), None);
+    /// ```
+    pub fn from_name(name: &str) -> Option<TaskKind> {
+        TaskKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
+/// `[kick]`: options of the kick task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct KickOptions {
+    /// Base motion (4 keyframes) the genome is ranged around and seeded from;
+    /// absent: the built-in models/motions/kick.toml.
+    pub motion: Option<PathBuf>,
+    /// Chest-speed limit V_limit [m/s]: MOGA maximises V_limit - V_max, and
+    /// it bounds the hypervolume.
+    pub v_limit_mps: f64,
+}
+
+impl Default for KickOptions {
+    fn default() -> Self {
+        KickOptions {
+            motion: None,
+            v_limit_mps: kick::V_LIMIT_MPS,
+        }
+    }
+}
+
+/// `[sit]`: options of the sitting task.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SitOptions {
+    /// Standing-to-squat motion the genome is seeded from; absent: the
+    /// built-in models/motions/sit.toml.
+    pub motion: Option<PathBuf>,
+}
+
+/// `[zdt]`: options of the ZDT benchmarks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ZdtOptions {
+    pub genes: usize,
+}
+
+impl Default for ZdtOptions {
+    fn default() -> Self {
+        ZdtOptions { genes: 30 }
+    }
+}
+
+/// The options of every task, as a configuration holds them.
+#[derive(Clone, Copy, Debug)]
+pub struct TaskOptions<'a> {
+    pub kick: &'a KickOptions,
+    pub sit: &'a SitOptions,
+    pub zdt: &'a ZdtOptions,
+}
+
+impl TaskSpec {
+    /// The task `kind` with `options`: ZDT from its gene count; kick and sit
+    /// from their base motion (the built-in one unless the options name a
+    /// file, relative to the working directory); the dance on the built-in
+    /// models/motions/dance.toml.
+    pub fn build(kind: TaskKind, options: TaskOptions<'_>) -> Result<TaskSpec, TaskError> {
+        let zdt = |problem| {
+            TaskSpec::Zdt(ZdtTask {
+                problem,
+                genes: options.zdt.genes,
+            })
+        };
+        Ok(match kind {
+            TaskKind::Zdt1 => zdt(Zdt::Zdt1),
+            TaskKind::Zdt2 => zdt(Zdt::Zdt2),
+            TaskKind::Zdt3 => zdt(Zdt::Zdt3),
+            TaskKind::Kick => {
+                let task = match &options.kick.motion {
+                    None => KickTask::builtin(),
+                    Some(path) => KickTask::from_motion_file(path)?,
+                };
+                TaskSpec::Kick(task.with_v_limit(options.kick.v_limit_mps))
+            }
+            TaskKind::Sit => TaskSpec::Sit(match &options.sit.motion {
+                None => SitTask::builtin(),
+                Some(path) => SitTask::from_motion_file(path)?,
+            }),
+            TaskKind::Dance => TaskSpec::Dance(DanceTask::builtin()),
+        })
+    }
+}

@@ -1,0 +1,244 @@
+//! The kick task (the paper's §4.2): a ball lies in front of the right foot;
+//! a genome (see `genome`, 41 genes) becomes a 7-keyframe motion, the pipeline
+//! turns it into a balanced joint trajectory (infeasible -> lethal, with its
+//! reason), and the simulation scores it: r, the ball's travel from its start
+//! to where it comes to rest (rolled on alone after the motion, see
+//! `sim::simulation::roll_to_rest`), to maximise, and Vmax, the chest link's
+//! largest speed, to minimise. A fall is infeasible (`Status::Fell`).
+//! Fitness (eq. 3): exp(-Vmax) + 1 - exp(-r), 0 for a fall.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::genome::{self, KickGenome};
+use super::simulate;
+use super::{Better, Headline, Objective, Sense, TaskDescription, TaskError};
+use crate::cpu::thread_cpu_seconds;
+use hoap_evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};
+use hoap_pipeline::{JointVector, Motion, Trajectory};
+use hoap_sim::SceneParams;
+use hoap_sim::Simulated;
+use hoap_sim::simulation::{SimSettings, TraceRow};
+
+pub const OBJECTIVES: &[Objective] = &[
+    Objective {
+        name: "ball_distance_m",
+        sense: Sense::Maximise,
+    },
+    Objective {
+        name: "chest_vmax_mps",
+        sense: Sense::Minimise,
+    },
+];
+
+/// The chest speed at which the robot falls, the paper's V_limit [m/s].
+///
+/// Determined empirically with `examples/v_limit.rs`. No kick of the genome
+/// space fell in the simulation (98 random genomes around the seed, the
+/// base kick sped up to 0.3x its tempo, with extreme waist leans: all stood
+/// or were lethal; the chest speeds of those that stood reached 0.37 m/s),
+/// so the limit was measured by pushing: the robot standing in the kick's
+/// first pose was set moving as a whole at speed v and held its pose for
+/// 2 s. It stands at 0.30 m/s and falls from 0.35 m/s forward and backward
+/// (0.5 m/s sideways): V_limit = 0.35 m/s.
+pub const V_LIMIT_MPS: f64 = 0.35;
+
+/// The built-in base motion.
+const KICK_TOML: &str = include_str!("../../../models/motions/kick.toml");
+
+/// Everything an evaluator needs to score kicks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KickTask {
+    /// Where the base motion came from.
+    pub source: String,
+    pub genome: KickGenome,
+    /// Scene (with the ball), servos, fall detector.
+    pub settings: SimSettings,
+    /// The chest-speed limit V_limit [m/s]: the reference of the second
+    /// objective (MOGA maximises V_limit - V_max) and of the hypervolume.
+    pub v_limit_mps: f64,
+}
+
+/// An evaluated motion with what the command line reports besides the evaluation.
+#[derive(Clone, Debug)]
+pub struct MotionReport {
+    pub evaluation: Evaluation,
+    /// The pipeline's trajectory (absent if the motion was infeasible).
+    pub trajectory: Option<Trajectory>,
+    /// The recorded simulation, if asked for.
+    pub trace: Vec<TraceRow>,
+}
+
+impl KickTask {
+    /// The task on the built-in `kick.toml`.
+    pub fn builtin() -> KickTask {
+        let motion = Motion::from_toml_str(KICK_TOML, "built-in kick.toml")
+            .expect("the built-in kick.toml parses");
+        Self::from_motion(&motion, "built-in kick.toml")
+            .expect("the built-in kick.toml is a valid kick base")
+    }
+
+    /// The task on a base motion file (4 keyframes).
+    pub fn from_motion_file(path: &Path) -> Result<KickTask, TaskError> {
+        let motion = Motion::load(path)?;
+        Self::from_motion(&motion, &path.display().to_string())
+    }
+
+    /// The task on a base motion (4 keyframes).
+    pub fn from_motion(motion: &Motion, source: &str) -> Result<KickTask, TaskError> {
+        let traj = simulate::plan_motion(motion).map_err(|e| TaskError::infeasible(source, e))?;
+        let (robot, _) = hoap_sim::hoap1();
+        let genome =
+            KickGenome::new(robot, motion, &traj).map_err(|message| TaskError::BadBase {
+                source_name: source.into(),
+                message,
+            })?;
+        Ok(KickTask {
+            source: source.into(),
+            genome,
+            settings: SimSettings::new(SceneParams::kick()),
+            v_limit_mps: V_LIMIT_MPS,
+        })
+    }
+
+    pub fn gene_count(&self) -> usize {
+        genome::GENE_COUNT
+    }
+
+    pub fn seed_genome(&self) -> Option<Vec<f64>> {
+        Some(self.genome.seed())
+    }
+
+    /// The motion a genome stands for (for `best.motion.toml`).
+    pub fn decode_motion(&self, genes: &[f64]) -> Result<Motion, LethalReason> {
+        self.genome.decode(genes)
+    }
+
+    /// The task with another chest-speed limit.
+    pub fn with_v_limit(self, v_limit_mps: f64) -> KickTask {
+        KickTask {
+            v_limit_mps,
+            ..self
+        }
+    }
+
+    /// r maximised, V_max minimised against V_limit; eq. 3; best r and least V_max.
+    pub fn describe(&self) -> TaskDescription {
+        TaskDescription {
+            name: "kick".into(),
+            gene_count: self.gene_count(),
+            objectives: TaskDescription::objectives(&[
+                ("ball_distance_m", Sense::Maximise, 0.0),
+                ("chest_vmax_mps", Sense::Minimise, self.v_limit_mps),
+            ]),
+            has_hypervolume: true,
+            fitness: Some("eq. 3: exp(-V_max) + 1 - exp(-r), 0 for a fall".into()),
+            headlines: vec![
+                Headline::metric(
+                    "best",
+                    "ball_distance_m",
+                    "ball distance r [m]",
+                    Better::Larger,
+                ),
+                Headline::metric(
+                    "least",
+                    "chest_vmax_mps",
+                    "chest V_max [m/s]",
+                    Better::Smaller,
+                ),
+            ],
+        }
+    }
+
+    /// Scores one genome.
+    pub fn evaluate(&self, genes: &[f64]) -> Evaluation {
+        let cpu0 = thread_cpu_seconds();
+        let motion = match self.genome.decode(genes) {
+            Ok(m) => m,
+            Err(reason) => return Evaluation::rejected(Status::Lethal(reason), OBJECTIVES.len()),
+        };
+        let mut e = self.evaluate_motion(&motion, false).evaluation;
+        e.cpu_s = thread_cpu_seconds() - cpu0;
+        e
+    }
+
+    /// Simulates and scores a motion in the kick scene.
+    pub fn evaluate_motion(&self, motion: &Motion, record: bool) -> MotionReport {
+        evaluate_motion_with(&self.settings, motion, record, OBJECTIVES.len(), score_kick)
+    }
+}
+
+/// Converts, simulates and scores a motion with `score`.
+pub fn evaluate_motion_with(
+    settings: &SimSettings,
+    motion: &Motion,
+    record: bool,
+    objective_count: usize,
+    score: fn(&Simulated) -> (Vec<f64>, f64),
+) -> MotionReport {
+    let cpu0 = thread_cpu_seconds();
+    let (traj, plan_report) = match simulate::plan_motion_full(motion) {
+        Ok(p) => (p.trajectory, p.report),
+        Err(e) => {
+            return MotionReport {
+                evaluation: Evaluation::rejected(Status::Lethal(e.reason), objective_count),
+                trajectory: None,
+                trace: Vec::new(),
+            };
+        }
+    };
+    let (root, q0, frames) = split(&traj);
+    let sim = match hoap_sim::simulate(settings, &root, &q0, &frames, record) {
+        Ok(s) => s,
+        Err(_) => {
+            return MotionReport {
+                evaluation: Evaluation::rejected(Status::Error(ErrorKind::Failed), objective_count),
+                trajectory: Some(traj),
+                trace: Vec::new(),
+            };
+        }
+    };
+    let status = simulate::run_status(&sim.outcome);
+    let (objectives, fitness) = score(&sim);
+    let o = &sim.outcome;
+    let metrics = Metrics {
+        fitness: if status == Status::Ok { fitness } else { 0.0 },
+        ball_distance_m: sim.ball_distance_m,
+        chest_vmax_mps: o.chest_vmax_mps,
+        max_tilt_rad: o.max_tilt_rad,
+        min_zmp_margin_m: o.min_zmp_margin_m,
+        waist_box_distance_m: sim.waist_box_distance_m,
+        max_zmp_error_m: plan_report.max_zmp_error_m,
+        duration_s: traj.duration(),
+    };
+    let evaluation = simulate::finish(
+        status,
+        objectives,
+        metrics,
+        o.steps + sim.roll_steps,
+        thread_cpu_seconds() - cpu0,
+    );
+    MotionReport {
+        evaluation,
+        trajectory: Some(traj),
+        trace: sim.outcome.trace,
+    }
+}
+
+/// The kick's objectives (r, Vmax) and fitness (eq. 3).
+pub fn score_kick(sim: &Simulated) -> (Vec<f64>, f64) {
+    let r = sim.ball_distance_m;
+    let v = sim.outcome.chest_vmax_mps;
+    (vec![r, v], (-v).exp() + 1.0 - (-r).exp())
+}
+
+/// The first frame's root pose and joints, and the joint vectors of the later frames.
+pub fn split(traj: &Trajectory) -> (nalgebra::Isometry3<f64>, JointVector, Vec<JointVector>) {
+    let first = &traj.frames[0];
+    (
+        first.waist,
+        first.q,
+        traj.frames[1..].iter().map(|f| f.q).collect(),
+    )
+}

@@ -1,0 +1,154 @@
+//! Tasks: what an evaluator is asked to score. A [`TaskSpec`] reaches every
+//! evaluator once per run (bincode-encoded); every request carries its
+//! [`TaskSpec::hash`], so an evaluator never scores genes against a task it
+//! does not hold. [`TaskSpec::evaluate`] is a pure function of (task, genes).
+
+pub mod config;
+pub mod cpu;
+pub mod dance;
+mod describe;
+pub mod error;
+pub mod genome;
+pub mod kick;
+pub mod null;
+pub mod simulate;
+pub mod sit;
+pub mod stability;
+pub mod zdt;
+
+pub use config::{KickOptions, SitOptions, TaskKind, TaskOptions, ZdtOptions};
+pub use describe::{Better, Headline, ObjectiveSpec, Quantity, Sense, TaskDescription};
+pub use error::TaskError;
+pub use hoap_evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};
+
+use serde::{Deserialize, Serialize};
+
+/// One objective of a task, in the order of `Evaluation::objectives`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Objective {
+    pub name: &'static str,
+    pub sense: Sense,
+}
+
+/// Everything an evaluator needs to know about the task of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum TaskSpec {
+    /// No work at all: measures the dispatch path.
+    Null(null::NullTask),
+    /// A benchmark problem of Zitzler, Deb and Thiele.
+    Zdt(zdt::ZdtTask),
+    /// Kick a ball: maximise its travel distance, minimise the chest link's peak speed.
+    Kick(kick::KickTask),
+    /// Sit on a box behind the robot.
+    Sit(sit::SitTask),
+    /// Dance in place: vary the arms and waist of a dance's keyframes.
+    Dance(dance::DanceTask),
+}
+
+impl TaskSpec {
+    /// The task's short name as used on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            TaskSpec::Null(_) => "null",
+            TaskSpec::Zdt(t) => t.name(),
+            TaskSpec::Kick(_) => "kick",
+            TaskSpec::Sit(_) => "sit",
+            TaskSpec::Dance(_) => "dance",
+        }
+    }
+
+    /// Number of genes of a genome; every gene lies in [0, 1].
+    pub fn gene_count(&self) -> usize {
+        match self {
+            TaskSpec::Null(t) => t.gene_count(),
+            TaskSpec::Zdt(t) => t.gene_count(),
+            TaskSpec::Kick(t) => t.gene_count(),
+            TaskSpec::Sit(t) => t.gene_count(),
+            TaskSpec::Dance(t) => t.gene_count(),
+        }
+    }
+
+    /// The objectives, in the order of `Evaluation::objectives`.
+    pub fn objectives(&self) -> &'static [Objective] {
+        match self {
+            TaskSpec::Null(_) => null::OBJECTIVES,
+            TaskSpec::Zdt(_) => zdt::OBJECTIVES,
+            TaskSpec::Kick(_) => kick::OBJECTIVES,
+            TaskSpec::Sit(_) => sit::OBJECTIVES,
+            TaskSpec::Dance(_) => dance::OBJECTIVES,
+        }
+    }
+
+    /// A genome that reproduces the task's base motion, if it has one: the
+    /// search seeds its initial population from it.
+    pub fn seed_genome(&self) -> Option<Vec<f64>> {
+        match self {
+            TaskSpec::Kick(t) => t.seed_genome(),
+            TaskSpec::Sit(t) => t.seed_genome(),
+            TaskSpec::Dance(t) => t.seed_genome(),
+            TaskSpec::Null(_) | TaskSpec::Zdt(_) => None,
+        }
+    }
+
+    /// Scores one genome. Pure: the same (task, genes) give bit-identical
+    /// status, objectives, metrics and steps in any process. Never panics on
+    /// bad genes: they become `Status::Lethal(BadGenome)`.
+    pub fn evaluate(&self, genes: &[f64]) -> Evaluation {
+        match self {
+            TaskSpec::Null(t) => t.evaluate(genes),
+            TaskSpec::Zdt(t) => t.evaluate(genes),
+            TaskSpec::Kick(t) => t.evaluate(genes),
+            TaskSpec::Sit(t) => t.evaluate(genes),
+            TaskSpec::Dance(t) => t.evaluate(genes),
+        }
+    }
+
+    /// How the task presents itself to a search (see [`TaskDescription`]).
+    pub fn describe(&self) -> TaskDescription {
+        match self {
+            TaskSpec::Null(t) => t.describe(),
+            TaskSpec::Zdt(t) => t.describe(),
+            TaskSpec::Kick(t) => t.describe(),
+            TaskSpec::Sit(t) => t.describe(),
+            TaskSpec::Dance(t) => t.describe(),
+        }
+    }
+
+    /// The keyframe motion a genome stands for, for the tasks whose genomes
+    /// are motion files (`best.motion.toml`); `None` for the others.
+    pub fn motion_of(&self, genes: &[f64]) -> Option<Result<hoap_pipeline::Motion, LethalReason>> {
+        match self {
+            TaskSpec::Kick(t) => Some(t.decode_motion(genes)),
+            TaskSpec::Dance(t) => Some(t.decode_motion(genes)),
+            // A sit genome is a joint-space spline, not a keyframe pose motion.
+            TaskSpec::Sit(_) | TaskSpec::Zdt(_) | TaskSpec::Null(_) => None,
+        }
+    }
+
+    /// The task encoded for the wire (bincode 2, standard configuration).
+    pub fn encode(&self) -> Vec<u8> {
+        bincode::serde::encode_to_vec(self, bincode::config::standard())
+            .expect("a TaskSpec is always encodable")
+    }
+
+    /// Decodes a task sent by [`TaskSpec::encode`].
+    pub fn decode(bytes: &[u8]) -> Result<Self, bincode::error::DecodeError> {
+        let (task, _) = bincode::serde::decode_from_slice(bytes, bincode::config::standard())?;
+        Ok(task)
+    }
+
+    /// A stable 64-bit hash of the encoded task (FNV-1a), carried by every request.
+    pub fn hash(&self) -> u64 {
+        fnv1a(&self.encode())
+    }
+}
+
+/// FNV-1a over bytes: small, stable across builds and platforms.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}

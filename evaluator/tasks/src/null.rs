@@ -1,0 +1,53 @@
+//! The null task: returns at once (or after a fixed busy-wait), so that the
+//! cost of dispatch alone can be measured.
+
+use serde::{Deserialize, Serialize};
+
+use super::{Objective, Sense, TaskDescription};
+use hoap_evaluation::{Evaluation, Metrics, Status};
+
+pub const OBJECTIVES: &[Objective] = &[Objective {
+    name: "sum",
+    sense: Sense::Minimise,
+}];
+
+/// A task that does no work but an optional busy-wait of `spin_us` microseconds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NullTask {
+    pub genes: usize,
+    pub spin_us: u64,
+}
+
+impl NullTask {
+    pub fn gene_count(&self) -> usize {
+        self.genes
+    }
+
+    /// One objective, no hypervolume, no fitness, nothing to report.
+    pub fn describe(&self) -> TaskDescription {
+        TaskDescription {
+            name: "null".into(),
+            gene_count: self.genes,
+            objectives: TaskDescription::objectives(&[("sum", Sense::Minimise, 0.0)]),
+            has_hypervolume: false,
+            fitness: None,
+            headlines: Vec::new(),
+        }
+    }
+
+    pub fn evaluate(&self, genes: &[f64]) -> Evaluation {
+        if self.spin_us > 0 {
+            let start = std::time::Instant::now();
+            while start.elapsed().as_micros() < u128::from(self.spin_us) {
+                std::hint::spin_loop();
+            }
+        }
+        Evaluation {
+            status: Status::Ok,
+            objectives: vec![genes.iter().sum()],
+            metrics: Metrics::default(),
+            sim_steps: 0,
+            cpu_s: 0.0,
+        }
+    }
+}

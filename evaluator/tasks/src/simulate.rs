@@ -1,0 +1,80 @@
+//! Shared by the motion tasks: planning a motion with the project's pipeline
+//! settings, turning a simulated episode into an [`Evaluation`] whose numbers
+//! are all finite, and the gene <-> value maps.
+
+use hoap_evaluation::{ErrorKind, Evaluation, Metrics, Status};
+use hoap_sim::{RunOutcome, hoap1};
+
+/// Builds an evaluation, downgrading any non-finite number to `Error(NonFinite)`.
+pub fn finish(
+    status: Status,
+    objectives: Vec<f64>,
+    metrics: Metrics,
+    sim_steps: u64,
+    cpu_s: f64,
+) -> Evaluation {
+    let all_finite =
+        objectives.iter().all(|v| v.is_finite()) && metrics.values().iter().all(|v| v.is_finite());
+    if all_finite {
+        Evaluation {
+            status,
+            objectives,
+            metrics,
+            sim_steps,
+            cpu_s,
+        }
+    } else {
+        let n = objectives.len();
+        Evaluation {
+            sim_steps,
+            cpu_s,
+            ..Evaluation::rejected(Status::Error(ErrorKind::NonFinite), n)
+        }
+    }
+}
+
+/// The status of a finished run: an error first, then a fall, else Ok.
+pub fn run_status(outcome: &RunOutcome) -> Status {
+    if let Some(e) = outcome.error {
+        Status::Error(e)
+    } else if let Some((at_s, _)) = outcome.fell {
+        Status::Fell { at_s }
+    } else {
+        Status::Ok
+    }
+}
+
+/// Converts a motion with the project's pipeline settings: trajectory and report.
+pub fn plan_motion_full(
+    motion: &hoap_pipeline::Motion,
+) -> Result<hoap_pipeline::Plan, hoap_pipeline::Infeasible> {
+    let (robot, _) = hoap1();
+    hoap_pipeline::plan(robot, motion, &hoap_pipeline::PipelineSettings::default())
+}
+
+/// Converts a motion to its joint trajectory with the project's pipeline settings.
+pub fn plan_motion(
+    motion: &hoap_pipeline::Motion,
+) -> Result<hoap_pipeline::Trajectory, hoap_pipeline::Infeasible> {
+    let (robot, _) = hoap1();
+    hoap_pipeline::plan(robot, motion, &hoap_pipeline::PipelineSettings::default())
+        .map(|p| p.trajectory)
+}
+
+/// Checks a genome: the right length, every gene finite and in [0, 1].
+pub fn genome_ok(genes: &[f64], count: usize) -> bool {
+    genes.len() == count
+        && genes
+            .iter()
+            .all(|g| g.is_finite() && (0.0..=1.0).contains(g))
+}
+
+/// Maps a gene in [0, 1] onto [lo, hi].
+pub fn gene_to(g: f64, (lo, hi): (f64, f64)) -> f64 {
+    lo + g * (hi - lo)
+}
+
+/// Maps a value in [lo, hi] onto a gene in [0, 1] (clamped).
+pub fn to_gene(v: f64, (lo, hi): (f64, f64)) -> f64 {
+    ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+}

@@ -1,0 +1,285 @@
+//! The sit task (the paper's §4.1): from standing, sit on a box behind the
+//! robot. The genome is the paper's 8 genes: hip, knee and ankle pitch angles
+//! (both legs alike) of an intermediate and a final pose, and the times of
+//! those two poses. The joint keyframes (start, intermediate, final) are
+//! interpolated by cubic splines (the paper's natural spline, but with zero
+//! end slopes, as the pipeline does: the motion starts and ends at rest
+//! instead of with a velocity step); every other joint keeps its starting
+//! angle. No balance: the search itself has to find a motion that lands on the
+//! box. Objectives, all minimised, of the paper's eq. 2: the chest's largest
+//! lean θmax, its largest speed Vmax, and r, the distance from the waist link
+//! to the box at the end; fitness = exp(-sin θmax) + exp(-Vmax) + 2 exp(-r),
+//! 0 for a fall.
+//!
+//! The base motion (`models/motions/sit.toml`, standing to a deep squat) gives
+//! the starting posture (its first frame) and the seed genome (its frame at
+//! half time and its last frame, at those times).
+
+use std::path::Path;
+
+use nalgebra::Isometry3;
+use serde::{Deserialize, Serialize};
+
+use super::simulate::{self, gene_to, genome_ok, to_gene};
+use super::{Better, Headline, Objective, Sense, TaskDescription, TaskError};
+use crate::cpu::thread_cpu_seconds;
+use hoap_evaluation::{Evaluation, LethalReason, Metrics, Status};
+use hoap_pipeline::spline::CubicSpline;
+use hoap_pipeline::{JointVector, Motion};
+use hoap_sim::SceneParams;
+use hoap_sim::simulation::SimSettings;
+
+pub const OBJECTIVES: &[Objective] = &[
+    Objective {
+        name: "max_tilt_rad",
+        sense: Sense::Minimise,
+    },
+    Objective {
+        name: "chest_vmax_mps",
+        sense: Sense::Minimise,
+    },
+    Objective {
+        name: "waist_box_distance_m",
+        sense: Sense::Minimise,
+    },
+];
+
+/// Genes of the sit task.
+pub const GENE_COUNT: usize = 8;
+
+/// Joint indices (URDF order) of the right and left hip pitch, knee, ankle pitch.
+const RIGHT: [usize; 3] = [2, 3, 4];
+const LEFT: [usize; 3] = [12, 13, 14];
+
+/// Gene ranges: hip pitch (negative = thigh forward), knee (positive = bent),
+/// ankle pitch [rad], inside HOAP-1's limits and covering the paper's final
+/// pose (hip and knee at 90°); intermediate time, and final minus intermediate
+/// time [s].
+pub const ANGLE_RANGES: [(f64, f64); 3] = [(-1.8, 0.0), (0.0, 2.0), (-0.6, 0.6)];
+pub const TIME_RANGE: (f64, f64) = (0.5, 3.0);
+
+/// The built-in base motion.
+const SIT_TOML: &str = include_str!("../../../models/motions/sit.toml");
+
+/// Everything an evaluator needs to score sitting motions.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SitTask {
+    /// Where the base motion came from.
+    pub source: String,
+    /// The starting posture: joints and waist pose (the base motion's first frame).
+    pub q_start: JointVector,
+    pub waist_start: Isometry3<f64>,
+    /// The genome of the base motion.
+    pub seed: Vec<f64>,
+    /// Scene (with the box), servos, fall detector.
+    pub settings: SimSettings,
+}
+
+/// A decoded sit genome.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SitGenome {
+    /// Hip pitch, knee, ankle pitch of the intermediate pose [rad].
+    pub middle: [f64; 3],
+    /// Same for the final pose.
+    pub last: [f64; 3],
+    /// Times of the intermediate and final poses [s].
+    pub t_middle: f64,
+    pub t_last: f64,
+}
+
+impl SitTask {
+    /// The task on the built-in `sit.toml`.
+    pub fn builtin() -> SitTask {
+        Self::from_motion_str(SIT_TOML, "built-in sit.toml")
+            .expect("the built-in sit.toml is a valid sit base")
+    }
+
+    /// The task on a base motion file.
+    pub fn from_motion_file(path: &Path) -> Result<SitTask, TaskError> {
+        let motion = Motion::load(path)?;
+        Self::from_motion(&motion, &path.display().to_string())
+    }
+
+    fn from_motion_str(text: &str, source: &str) -> Result<SitTask, TaskError> {
+        let motion = Motion::from_toml_str(text, source)?;
+        Self::from_motion(&motion, source)
+    }
+
+    /// The task on a base motion.
+    pub fn from_motion(motion: &Motion, source: &str) -> Result<SitTask, TaskError> {
+        let traj = simulate::plan_motion(motion).map_err(|e| TaskError::infeasible(source, e))?;
+        let (Some(first), Some(last)) = (traj.frames.first(), traj.frames.last()) else {
+            return Err(TaskError::BadBase {
+                source_name: source.into(),
+                message: "empty trajectory".into(),
+            });
+        };
+        let mid = &traj.frames[traj.frames.len() / 2];
+        let legs = |q: &JointVector| -> [f64; 3] {
+            std::array::from_fn(|i| 0.5 * (q[RIGHT[i]] + q[LEFT[i]]))
+        };
+        let t_last = last.time_s.clamp(2.0 * TIME_RANGE.0, 2.0 * TIME_RANGE.1);
+        let g = SitGenome {
+            middle: legs(&mid.q),
+            last: legs(&last.q),
+            t_middle: t_last / 2.0,
+            t_last,
+        };
+        let mut settings = SimSettings::new(SceneParams::sit());
+        settings.hold_s = 1.0;
+        Ok(SitTask {
+            source: source.into(),
+            q_start: first.q,
+            waist_start: first.waist,
+            seed: encode(&g),
+            settings,
+        })
+    }
+
+    pub fn gene_count(&self) -> usize {
+        GENE_COUNT
+    }
+
+    /// θmax, V_max and r, all minimised; eq. 2; the least waist-to-box distance.
+    pub fn describe(&self) -> TaskDescription {
+        TaskDescription {
+            name: "sit".into(),
+            gene_count: GENE_COUNT,
+            objectives: TaskDescription::objectives(&[
+                ("max_tilt_rad", Sense::Minimise, 0.0),
+                ("chest_vmax_mps", Sense::Minimise, 0.0),
+                ("waist_box_distance_m", Sense::Minimise, 0.0),
+            ]),
+            has_hypervolume: false,
+            fitness: Some("eq. 2: exp(-sin θmax) + exp(-V_max) + 2 exp(-r), 0 for a fall".into()),
+            headlines: vec![Headline::metric(
+                "least",
+                "waist_box_distance_m",
+                "waist to box r [m]",
+                Better::Smaller,
+            )],
+        }
+    }
+
+    pub fn seed_genome(&self) -> Option<Vec<f64>> {
+        Some(self.seed.clone())
+    }
+
+    /// Decodes genes (which must be valid) into the two poses and times.
+    pub fn decode(&self, genes: &[f64]) -> SitGenome {
+        let t_middle = gene_to(genes[6], TIME_RANGE);
+        SitGenome {
+            middle: std::array::from_fn(|i| gene_to(genes[i], ANGLE_RANGES[i])),
+            last: std::array::from_fn(|i| gene_to(genes[3 + i], ANGLE_RANGES[i])),
+            t_middle,
+            t_last: t_middle + gene_to(genes[7], TIME_RANGE),
+        }
+    }
+
+    /// The joint trajectory of a decoded genome, one frame per step after time 0.
+    pub fn frames(&self, g: &SitGenome) -> Vec<JointVector> {
+        let dt = self.settings.scene.step.dt;
+        let times = [0.0, g.t_middle, g.t_last];
+        let splines: Vec<CubicSpline> = (0..3)
+            .map(|i| {
+                let start = 0.5 * (self.q_start[RIGHT[i]] + self.q_start[LEFT[i]]);
+                CubicSpline::clamped(&times, &[start, g.middle[i], g.last[i]], 0.0, 0.0)
+            })
+            .collect();
+        let n = (g.t_last / dt).round() as usize;
+        (1..=n)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let mut q = self.q_start;
+                for i in 0..3 {
+                    let a = splines[i].eval(t);
+                    q[RIGHT[i]] = a;
+                    q[LEFT[i]] = a;
+                }
+                q
+            })
+            .collect()
+    }
+
+    /// Scores one genome.
+    pub fn evaluate(&self, genes: &[f64]) -> Evaluation {
+        let cpu0 = thread_cpu_seconds();
+        if !genome_ok(genes, GENE_COUNT) {
+            return Evaluation::rejected(Status::Lethal(LethalReason::BadGenome), OBJECTIVES.len());
+        }
+        let g = self.decode(genes);
+        let frames = self.frames(&g);
+        let sim = match hoap_sim::simulate(
+            &self.settings,
+            &self.waist_start,
+            &self.q_start,
+            &frames,
+            false,
+        ) {
+            Ok(s) => s,
+            Err(_) => {
+                return Evaluation::rejected(
+                    Status::Error(crate::ErrorKind::Failed),
+                    OBJECTIVES.len(),
+                );
+            }
+        };
+        let o = &sim.outcome;
+        let status = simulate::run_status(o);
+        let r = sim.waist_box_distance_m;
+        let fitness = if status == Status::Ok {
+            (-o.max_tilt_rad.sin()).exp() + (-o.chest_vmax_mps).exp() + 2.0 * (-r).exp()
+        } else {
+            0.0
+        };
+        let metrics = Metrics {
+            fitness,
+            chest_vmax_mps: o.chest_vmax_mps,
+            max_tilt_rad: o.max_tilt_rad,
+            min_zmp_margin_m: o.min_zmp_margin_m,
+            waist_box_distance_m: r,
+            duration_s: g.t_last,
+            ..Metrics::default()
+        };
+        let objectives = vec![o.max_tilt_rad, o.chest_vmax_mps, r];
+        simulate::finish(
+            status,
+            objectives,
+            metrics,
+            o.steps,
+            thread_cpu_seconds() - cpu0,
+        )
+    }
+}
+
+/// Genes of a decoded genome (values outside the ranges are clamped).
+pub fn encode(g: &SitGenome) -> Vec<f64> {
+    let mut genes: Vec<f64> = (0..3)
+        .map(|i| to_gene(g.middle[i], ANGLE_RANGES[i]))
+        .collect();
+    genes.extend((0..3).map(|i| to_gene(g.last[i], ANGLE_RANGES[i])));
+    genes.push(to_gene(g.t_middle, TIME_RANGE));
+    genes.push(to_gene(g.t_last - g.t_middle, TIME_RANGE));
+    genes
+}
+
+/// The sit objectives (θmax, Vmax, r) and fitness (eq. 2).
+pub fn score_sit(sim: &hoap_sim::Simulated) -> (Vec<f64>, f64) {
+    let o = &sim.outcome;
+    let r = sim.waist_box_distance_m;
+    let fitness = (-o.max_tilt_rad.sin()).exp() + (-o.chest_vmax_mps).exp() + 2.0 * (-r).exp();
+    (vec![o.max_tilt_rad, o.chest_vmax_mps, r], fitness)
+}
+
+impl SitTask {
+    /// Simulates and scores a pose-keyframe motion in the sit scene.
+    pub fn evaluate_motion(&self, motion: &Motion, record: bool) -> super::kick::MotionReport {
+        super::kick::evaluate_motion_with(
+            &self.settings,
+            motion,
+            record,
+            OBJECTIVES.len(),
+            score_sit,
+        )
+    }
+}

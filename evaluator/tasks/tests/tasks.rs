@@ -1,0 +1,133 @@
+//! The motion tasks end to end: shipped motions in the simulation, the kick
+//! genome's seed, bad genomes, determinism.
+
+use hoap_pipeline::Motion;
+use hoap_tasks::kick::{KickTask, split};
+use hoap_tasks::simulate;
+use hoap_tasks::sit::SitTask;
+use hoap_tasks::stability;
+use hoap_tasks::{LethalReason, Status, TaskSpec};
+
+fn motion(name: &str) -> Motion {
+    Motion::load(format!(
+        "{}/../../models/motions/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+#[test]
+fn kick_toml_sends_the_ball_forward_without_falling() {
+    let task = KickTask::builtin();
+    let report = task.evaluate_motion(&motion("kick"), false);
+    let e = report.evaluation;
+    assert_eq!(e.status, Status::Ok, "{e:?}");
+    assert!(
+        e.metrics.ball_distance_m > 0.1,
+        "ball went {} m",
+        e.metrics.ball_distance_m
+    );
+    assert_eq!(
+        e.objectives,
+        vec![e.metrics.ball_distance_m, e.metrics.chest_vmax_mps]
+    );
+    let f = (-e.metrics.chest_vmax_mps).exp() + 1.0 - (-e.metrics.ball_distance_m).exp();
+    assert!((e.metrics.fitness - f).abs() < 1e-12);
+}
+
+#[test]
+fn kick_seed_genome_reproduces_the_base_and_kicks() {
+    let task = KickTask::builtin();
+    let seed = task.seed_genome().unwrap();
+    assert_eq!(seed.len(), 41);
+    let m = task.decode_motion(&seed).unwrap();
+    assert_eq!(m.keyframes.len(), 7);
+    let base = motion("kick");
+    for (i, k) in base.keyframes.iter().enumerate() {
+        let d = &m.keyframes[2 * i];
+        assert!(
+            (d.time_s - k.time_s).abs() < 1e-9,
+            "keyframe {i} time {} vs {}",
+            d.time_s,
+            k.time_s
+        );
+        assert_eq!(d.pose.support, k.pose.support);
+        for (a, b) in d.pose.params().iter().zip(k.pose.params()) {
+            if k.pose.support != hoap_pipeline::SupportType::Both {
+                assert!((a - b).abs() < 1e-9, "keyframe {i}: {a} vs {b}");
+            }
+        }
+    }
+    let spec = TaskSpec::Kick(task);
+    let e = spec.evaluate(&seed);
+    assert_eq!(e.status, Status::Ok, "{e:?}");
+    assert!(e.metrics.ball_distance_m > 0.1);
+    // Pure: the same genes give the same numbers.
+    let again = spec.evaluate(&seed);
+    assert_eq!(e.objectives, again.objectives);
+    assert_eq!(e.metrics.fitness.to_bits(), again.metrics.fitness.to_bits());
+    assert_eq!(e.sim_steps, again.sim_steps);
+    // The task survives the wire.
+    let decoded = TaskSpec::decode(&spec.encode()).unwrap();
+    assert_eq!(decoded.hash(), spec.hash());
+}
+
+#[test]
+fn bad_kick_genomes_are_lethal_not_panics() {
+    let task = KickTask::builtin();
+    let spec = TaskSpec::Kick(task.clone());
+    let mut genes = task.seed_genome().unwrap();
+    genes[3] = f64::NAN;
+    assert_eq!(
+        spec.evaluate(&genes).status,
+        Status::Lethal(LethalReason::BadGenome)
+    );
+    assert_eq!(
+        spec.evaluate(&genes[..40]).status,
+        Status::Lethal(LethalReason::BadGenome)
+    );
+    genes[3] = 1.5;
+    assert_eq!(
+        spec.evaluate(&genes).status,
+        Status::Lethal(LethalReason::BadGenome)
+    );
+    // The corners of gene space decode or are lethal, never panic; numbers stay finite.
+    for g in [0.0, 1.0] {
+        let e = spec.evaluate(&vec![g; 41]);
+        assert!(!matches!(e.status, Status::Error(_)), "{e:?}");
+        assert!(e.objectives.iter().all(|v| v.is_finite()));
+        assert!(e.metrics.fitness.is_finite());
+    }
+}
+
+#[test]
+fn sit_and_dance_do_not_fall() {
+    let sit = SitTask::builtin();
+    let e = sit.evaluate_motion(&motion("sit"), false).evaluation;
+    assert_eq!(e.status, Status::Ok, "sit: {e:?}");
+    let traj = simulate::plan_motion(&motion("dance")).unwrap();
+    let (root, q0, frames) = split(&traj);
+    let s = hoap_sim::simulate(&stability::trial_settings(), &root, &q0, &frames, false).unwrap();
+    assert!(
+        s.outcome.fell.is_none() && s.outcome.error.is_none(),
+        "dance: {:?}",
+        s.outcome.fell
+    );
+}
+
+#[test]
+fn sit_seed_genome_is_scored_by_eq_2() {
+    let sit = SitTask::builtin();
+    let seed = sit.seed_genome().unwrap();
+    assert_eq!(seed.len(), 8);
+    let e = TaskSpec::Sit(sit).evaluate(&seed);
+    assert!(e.objectives.iter().all(|v| v.is_finite()));
+    if e.status == Status::Ok {
+        let [t, v, r] = [e.objectives[0], e.objectives[1], e.objectives[2]];
+        let f = (-t.sin()).exp() + (-v).exp() + 2.0 * (-r).exp();
+        assert!((e.metrics.fitness - f).abs() < 1e-12);
+    } else {
+        assert_eq!(e.metrics.fitness, 0.0);
+    }
+    eprintln!("sit seed: {:?} {:?}", e.status, e.objectives);
+}
