@@ -7,7 +7,7 @@
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::operators::{CrossoverConfig, MutationConfig, crossover, mutate};
+use super::operators::{CrossoverConfig, MutationConfig, breed_pairs};
 use super::problem::Individual;
 use super::selection::tournament;
 
@@ -67,22 +67,12 @@ pub fn breed(
     rng: &mut ChaCha8Rng,
 ) -> Vec<Vec<f64>> {
     let wanted = pop.len().saturating_sub(config.elites.min(pop.len()));
-    let mut children = Vec::with_capacity(wanted + 1);
-    while children.len() < wanted {
-        let a = tournament(pop.len(), config.tournament, rng, |i, j| {
+    let pick = |rng: &mut ChaCha8Rng| {
+        tournament(pop.len(), config.tournament, rng, |i, j| {
             better(&pop[i], &pop[j])
-        });
-        let b = tournament(pop.len(), config.tournament, rng, |i, j| {
-            better(&pop[i], &pop[j])
-        });
-        let (mut c1, mut c2) = crossover(cx, &pop[a].genes, &pop[b].genes, rng);
-        mutate(mutation, &mut c1, rng);
-        mutate(mutation, &mut c2, rng);
-        children.push(c1);
-        children.push(c2);
-    }
-    children.truncate(wanted);
-    children
+        })
+    };
+    breed_pairs(wanted, cx, mutation, pop, rng, |rng| (pick(rng), pick(rng)))
 }
 
 /// The next generation: the elites of `parents` followed by `offspring`.

@@ -17,7 +17,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::dominance::constraint_dominates;
-use super::operators::{CrossoverConfig, MutationConfig, crossover, mutate};
+use super::operators::{CrossoverConfig, MutationConfig, breed_pairs};
 use super::problem::Individual;
 use super::selection::{roulette, shuffle, stochastic_universal};
 
@@ -171,16 +171,11 @@ pub fn breed(
         MogaSelection::Sus => stochastic_universal(&fit, count, rng),
     };
     shuffle(&mut parents, rng);
-    let mut children = Vec::with_capacity(count);
-    for pair in parents.chunks(2) {
-        let (mut c1, mut c2) = crossover(cx, &pop[pair[0]].genes, &pop[pair[1]].genes, rng);
-        mutate(mutation, &mut c1, rng);
-        mutate(mutation, &mut c2, rng);
-        children.push(c1);
-        children.push(c2);
-    }
-    children.truncate(n);
-    children
+    // `count` is even: the pairs are the shuffled parents two by two.
+    let mut pairs = parents.chunks_exact(2).map(|p| (p[0], p[1]));
+    breed_pairs(n, cx, mutation, pop, rng, |_| {
+        pairs.next().expect("count / 2 pairs make n children")
+    })
 }
 
 /// Generational replacement: the offspring are the next population.

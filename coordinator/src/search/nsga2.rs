@@ -7,7 +7,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use super::dominance::{crowded_order, rank_and_crowding};
-use super::operators::{CrossoverConfig, MutationConfig, crossover, mutate};
+use super::operators::{CrossoverConfig, MutationConfig, breed_pairs};
 use super::problem::Individual;
 
 /// Offspring genomes: as many as the population.
@@ -32,18 +32,7 @@ pub fn breed(
             b
         }
     };
-    let mut children = Vec::with_capacity(n + 1);
-    while children.len() < n {
-        let a = pick(rng);
-        let b = pick(rng);
-        let (mut c1, mut c2) = crossover(cx, &pop[a].genes, &pop[b].genes, rng);
-        mutate(mutation, &mut c1, rng);
-        mutate(mutation, &mut c2, rng);
-        children.push(c1);
-        children.push(c2);
-    }
-    children.truncate(n);
-    children
+    breed_pairs(n, cx, mutation, pop, rng, |rng| (pick(rng), pick(rng)))
 }
 
 /// (mu + lambda) survival: the best `parents.len()` of parents and offspring together.

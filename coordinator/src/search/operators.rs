@@ -7,6 +7,8 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::problem::Individual;
+
 /// Lower and upper bound of every gene.
 pub const LOWER: f64 = 0.0;
 pub const UPPER: f64 = 1.0;
@@ -162,6 +164,30 @@ pub fn sbx(eta: f64, a: &[f64], b: &[f64], rng: &mut ChaCha8Rng) -> (Vec<f64>, V
         }
     }
     (c1, c2)
+}
+
+/// The breed loop every breeding algorithm shares: `wanted` children from
+/// pairs of parents chosen by `pair` (indices into `pop`), each pair crossed
+/// over and both children mutated, in that order of random draws.
+pub fn breed_pairs(
+    wanted: usize,
+    cx: &CrossoverConfig,
+    mutation: &MutationConfig,
+    pop: &[Individual],
+    rng: &mut ChaCha8Rng,
+    mut pair: impl FnMut(&mut ChaCha8Rng) -> (usize, usize),
+) -> Vec<Vec<f64>> {
+    let mut children = Vec::with_capacity(wanted + 1);
+    while children.len() < wanted {
+        let (a, b) = pair(rng);
+        let (mut c1, mut c2) = crossover(cx, &pop[a].genes, &pop[b].genes, rng);
+        mutate(mutation, &mut c1, rng);
+        mutate(mutation, &mut c2, rng);
+        children.push(c1);
+        children.push(c2);
+    }
+    children.truncate(wanted);
+    children
 }
 
 /// Mutates `genes` in place according to `config`.
