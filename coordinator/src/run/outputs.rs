@@ -201,10 +201,10 @@ pub fn summary(ctx: &RunContext, search: &Search, record: &RunRecord, outcome: O
     let file = front_file(ctx, search);
     let mut best = serde_json::Map::new();
     let b: Option<&Individual> = record.best.as_ref();
-    best.insert(
-        "fitness".into(),
-        b.map(|b| b.evaluation.metrics.fitness).into(),
-    );
+    if ctx.problem.has_scalar_fitness() {
+        let fitness = b.map(|b| b.evaluation.metrics.fitness);
+        best.insert("fitness".into(), fitness.into());
+    }
     for h in &ctx.problem.headlines {
         best.insert(
             h.key.clone(),

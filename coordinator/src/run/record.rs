@@ -42,7 +42,9 @@ pub struct HistoryPoint {
 pub struct RunRecord {
     pub rows: Vec<GenerationRow>,
     pub history: Vec<HistoryPoint>,
-    /// Best individual by the GA's order (violation, then scalar fitness), if the task has a fitness.
+    /// The best individual: by the GA's order (violation, then scalar
+    /// fitness) if the task has a fitness, else by violation, then its first
+    /// headline; none for a task with neither.
     pub best: Option<Individual>,
     /// Best archive hypervolume per generation.
     pub archive_hypervolume: Vec<Option<f64>>,
@@ -82,8 +84,11 @@ impl RunRecord {
                 feasible: ind.is_feasible(),
                 objectives: ind.evaluation.objectives.clone(),
             });
-            if problem.has_scalar_fitness() && self.best.as_ref().is_none_or(|b| ga::better(ind, b))
-            {
+            let replaces = match &self.best {
+                None => problem.has_scalar_fitness() || !problem.headlines.is_empty(),
+                Some(best) => better_best(problem, ind, best),
+            };
+            if replaces {
                 self.best = Some(ind.clone());
             }
         }
@@ -105,5 +110,22 @@ impl RunRecord {
             }
         }
         out
+    }
+}
+
+/// Whether `a` is a better best individual than `b` (see [`RunRecord::best`]).
+fn better_best(problem: &Problem, a: &Individual, b: &Individual) -> bool {
+    if problem.has_scalar_fitness() {
+        return ga::better(a, b);
+    }
+    let Some(h) = problem.headlines.first() else {
+        return false;
+    };
+    match a.violation.compare(&b.violation) {
+        std::cmp::Ordering::Less => true,
+        std::cmp::Ordering::Greater => false,
+        std::cmp::Ordering::Equal => h
+            .better
+            .is_better(h.quantity.of(&a.evaluation), h.quantity.of(&b.evaluation)),
     }
 }

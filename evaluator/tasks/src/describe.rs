@@ -32,6 +32,14 @@ pub enum Better {
 }
 
 impl Better {
+    /// Whether `a` is strictly better than `b`.
+    pub fn is_better(self, a: f64, b: f64) -> bool {
+        match self {
+            Better::Larger => a > b,
+            Better::Smaller => a < b,
+        }
+    }
+
     /// The better of `a` and `b`.
     pub fn pick(self, a: f64, b: f64) -> f64 {
         match self {
