@@ -9,7 +9,7 @@ use hoap_coordinator::search::ga::GaConfig;
 use hoap_coordinator::search::island::MigrationConfig;
 use hoap_coordinator::search::moga::MogaConfig;
 use hoap_coordinator::search::operators::{CrossoverConfig, MutationConfig};
-use hoap_coordinator::search::{AlgorithmKind, Problem, Search, SearchConfig};
+use hoap_coordinator::search::{self, AlgorithmKind, Problem, Search, SearchConfig};
 use hoap_tasks::TaskSpec;
 use hoap_tasks::zdt::{Zdt, ZdtTask};
 
@@ -37,11 +37,11 @@ fn config(
 }
 
 /// Runs to the end; returns (hypervolume of the final population, of the archive, the search).
-fn run(problem: Zdt, config: SearchConfig) -> (f64, f64, Search) {
+fn run(problem: Zdt, config: SearchConfig) -> (f64, f64, Box<dyn Search>) {
     let task = TaskSpec::Zdt(ZdtTask { problem, genes: 30 });
     let p = Problem::new(task.describe()).unwrap();
     let mut backend = ThreadsBackend::new(task, 2).unwrap();
-    let mut search = Search::new(config, p, None).unwrap();
+    let mut search = search::start(config, p, None).unwrap();
     while !search.is_finished() {
         search.step(&mut backend).unwrap();
     }
@@ -53,7 +53,7 @@ fn run(problem: Zdt, config: SearchConfig) -> (f64, f64, Search) {
 
 fn nsga2_reaches(problem: Zdt, target: f64) {
     let (pop_hv, archive_hv, search) = run(problem, config(AlgorithmKind::Nsga2, 1, 100, 250, 1));
-    let evaluations = search.state().evaluations;
+    let evaluations = search.evaluations();
     println!(
         "NSGA-II {problem:?}: population hv {pop_hv:.4}, archive hv {archive_hv:.4}, {evaluations} evaluations"
     );
@@ -107,7 +107,7 @@ fn same_seed_same_front_and_islands_migrate() {
     let (_, _, a) = run(Zdt::Zdt1, c.clone());
     let (_, _, b) = run(Zdt::Zdt1, c.clone());
     assert_eq!(a.archive().sorted(), b.archive().sorted());
-    assert_eq!(a.state(), b.state());
+    assert_eq!(a.save(), b.save());
     let (_, _, other) = run(Zdt::Zdt1, SearchConfig { seed: 43, ..c });
     assert_ne!(a.archive().sorted(), other.archive().sorted());
 }
@@ -119,7 +119,7 @@ fn ga_on_zdt_is_refused() {
         genes: 30,
     });
     let p = Problem::new(task.describe()).unwrap();
-    let err = Search::new(config(AlgorithmKind::Ga, 1, 10, 1, 1), p, None)
+    let err = search::start(config(AlgorithmKind::Ga, 1, 10, 1, 1), p, None)
         .err()
         .unwrap();
     assert!(err.to_string().contains("algorithm"), "{err}");
@@ -189,7 +189,7 @@ fn elitist_ga_improves_monotonically_on_a_scalar_fitness() {
     let mut c = config(AlgorithmKind::Ga, 2, 20, 40, 3);
     c.crossover.operator = hoap_coordinator::search::operators::CrossoverKind::Blx;
     c.mutation.operator = hoap_coordinator::search::operators::MutationKind::Gaussian;
-    let mut search = Search::new(c, problem, None).unwrap();
+    let mut search = search::start(c, problem, None).unwrap();
     let mut backend = Sphere;
     let mut bests = Vec::new();
     while !search.is_finished() {
@@ -209,5 +209,5 @@ fn elitist_ga_improves_monotonically_on_a_scalar_fitness() {
     println!("GA sphere: best fitness {first:.4} -> {last:.4}");
     assert!(last > 0.999 && last > first, "{first} -> {last}");
     // Elites are not re-evaluated: 2 x 20 initial + 40 x 2 x 19 offspring.
-    assert_eq!(search.state().evaluations, 40 + 40 * 38);
+    assert_eq!(search.evaluations(), 40 + 40 * 38);
 }

@@ -16,10 +16,10 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::record::RunRecord;
-use crate::search::SearchState;
+use crate::search::SavedSearch;
 
 pub const MAGIC: &[u8; 8] = b"HOAPCKPT";
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 pub const FILE_NAME: &str = "checkpoint.bin";
 pub const PREVIOUS_FILE_NAME: &str = "checkpoint.prev.bin";
 const TEMP_FILE_NAME: &str = "checkpoint.tmp";
@@ -32,7 +32,7 @@ pub struct Checkpoint {
     pub config_hash: u64,
     /// `TaskSpec::hash` of the task.
     pub task_hash: u64,
-    pub search: SearchState,
+    pub search: SavedSearch,
     pub record: RunRecord,
 }
 
@@ -195,20 +195,16 @@ pub fn read(dir: &Path, config_hash: u64, task_hash: u64) -> Result<Checkpoint, 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::search::archive::Archive;
-    use crate::search::engine::RngState;
-    use rand::SeedableRng;
+    use crate::search::AlgorithmKind;
 
     fn sample() -> Checkpoint {
         Checkpoint {
             config_hash: 1,
             task_hash: 2,
-            search: SearchState {
+            search: SavedSearch {
+                algorithm: AlgorithmKind::Moga,
                 generation: Some(3),
-                evaluations: 40,
-                islands: vec![],
-                archive: Archive::new(5),
-                rng: RngState::of(&rand_chacha::ChaCha8Rng::seed_from_u64(1)),
+                state: vec![1, 2, 3],
             },
             record: RunRecord::default(),
         }

@@ -22,7 +22,7 @@ pub struct Identity {
 pub fn drive(
     ctx: &RunContext,
     identity: Identity,
-    search: &mut Search,
+    search: &mut dyn Search,
     backend: &mut dyn Backend,
     record: &mut RunRecord,
     observers: &mut [&mut dyn Observer],
@@ -53,7 +53,7 @@ pub fn drive(
         let cp = Checkpoint {
             config_hash: identity.config_hash,
             task_hash: identity.task_hash,
-            search: search.state(),
+            search: search.save(),
             record: record.clone(),
         };
         checkpoint::write(ctx.dir, &cp)?;

@@ -33,7 +33,7 @@ pub trait Observer {
     fn on_generation(
         &mut self,
         ctx: &RunContext,
-        search: &Search,
+        search: &dyn Search,
         report: &GenerationReport,
         record: &RunRecord,
     ) -> Result<(), RunError>;
@@ -42,7 +42,7 @@ pub trait Observer {
     fn on_finish(
         &mut self,
         ctx: &RunContext,
-        search: &Search,
+        search: &dyn Search,
         record: &RunRecord,
         outcome: Outcome,
     ) -> Result<(), RunError>;

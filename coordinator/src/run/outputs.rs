@@ -59,14 +59,14 @@ pub struct FrontFile {
 }
 
 /// The final front, sorted by objective.
-pub fn front_file(ctx: &RunContext, search: &Search) -> FrontFile {
+pub fn front_file(ctx: &RunContext, search: &dyn Search) -> FrontFile {
     let front = search.archive().sorted();
     FrontFile {
         task: ctx.problem.task.clone(),
         algorithm: ctx.config.algorithm.name().to_string(),
         seed: ctx.config.seed,
         generations: search.generation().unwrap_or(0),
-        evaluations: search.state().evaluations,
+        evaluations: search.evaluations(),
         objectives: ctx
             .problem
             .objectives
@@ -197,7 +197,12 @@ pub struct Summary {
     pub retried_evaluations: u64,
 }
 
-pub fn summary(ctx: &RunContext, search: &Search, record: &RunRecord, outcome: Outcome) -> Summary {
+pub fn summary(
+    ctx: &RunContext,
+    search: &dyn Search,
+    record: &RunRecord,
+    outcome: Outcome,
+) -> Summary {
     let file = front_file(ctx, search);
     let mut best = serde_json::Map::new();
     let b: Option<&Individual> = record.best.as_ref();
@@ -234,7 +239,7 @@ impl Observer for RunDirectory {
     fn on_generation(
         &mut self,
         ctx: &RunContext,
-        _search: &Search,
+        _search: &dyn Search,
         _report: &GenerationReport,
         record: &RunRecord,
     ) -> Result<(), RunError> {
@@ -247,7 +252,7 @@ impl Observer for RunDirectory {
     fn on_finish(
         &mut self,
         ctx: &RunContext,
-        search: &Search,
+        search: &dyn Search,
         record: &RunRecord,
         _: Outcome,
     ) -> Result<(), RunError> {

@@ -73,7 +73,7 @@ impl Observer for Progress {
     fn on_generation(
         &mut self,
         ctx: &RunContext,
-        _search: &Search,
+        _search: &dyn Search,
         report: &GenerationReport,
         record: &RunRecord,
     ) -> Result<(), RunError> {
@@ -104,7 +104,7 @@ impl Observer for Progress {
     fn on_finish(
         &mut self,
         _: &RunContext,
-        search: &Search,
+        search: &dyn Search,
         _: &RunRecord,
         outcome: Outcome,
     ) -> Result<(), RunError> {

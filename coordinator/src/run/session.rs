@@ -18,7 +18,7 @@ use super::progress::Progress;
 use super::record::RunRecord;
 use crate::backend::Backend;
 use crate::search::problem::ProblemError;
-use crate::search::{Problem, Search};
+use crate::search::{self, Problem};
 
 /// Fresh run or continuation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -82,7 +82,7 @@ pub fn execute(
         Start::Fresh => {
             prepare_fresh_dir(dir)?;
             outputs::write_config(dir, &config.to_toml())?;
-            let search = Search::new(search_config, problem.clone(), task.seed_genome())
+            let search = search::start(search_config, problem.clone(), task.seed_genome())
                 .map_err(|e| source.search_error(e))?;
             (search, RunRecord::default())
         }
@@ -95,14 +95,14 @@ pub fn execute(
                 "{}: no generation was finished before the stop; starting from the beginning",
                 dir.display()
             );
-            let search = Search::new(search_config, problem.clone(), task.seed_genome())
+            let search = search::start(search_config, problem.clone(), task.seed_genome())
                 .map_err(|e| source.search_error(e))?;
             (search, RunRecord::default())
         }
         Start::Resume => {
             let cp = checkpoint::read(dir, identity.config_hash, identity.task_hash)
                 .map_err(SessionError::Checkpoint)?;
-            let search = Search::resume(search_config, problem.clone(), cp.search)
+            let search = search::resume(search_config, problem.clone(), &cp.search)
                 .map_err(|e| source.search_error(e))?;
             (search, cp.record)
         }
@@ -119,13 +119,16 @@ pub fn execute(
     let outcome = drive(
         &ctx,
         identity,
-        &mut search,
+        search.as_mut(),
         backend,
         &mut record,
         &mut observers,
         options.stop_after,
     )?;
-    Ok((outcome, outputs::summary(&ctx, &search, &record, outcome)))
+    Ok((
+        outcome,
+        outputs::summary(&ctx, search.as_ref(), &record, outcome),
+    ))
 }
 
 /// Creates `dir` if needed; refuses a directory that already holds a run.

@@ -1,9 +1,11 @@
-//! The generation loop of a search: K islands of one algorithm (GA, MOGA or
-//! NSGA-II), all their offspring evaluated as one batch by a [`Backend`],
+//! The generation loop of a search: K islands of one [`Algorithm`] (GA, MOGA
+//! or NSGA-II), all their offspring evaluated as one batch by a [`Backend`],
 //! survival per island, migration, the archive. Deterministic: the result
 //! depends only on the config, the problem and the seed (one ChaCha8 stream,
 //! drawn in a fixed order). Does no I/O; observers report on
-//! [`GenerationReport`]s and checkpoint [`SearchState`]s.
+//! [`GenerationReport`]s and checkpoint [`SavedSearch`]es. The run sees a
+//! search as a [`Search`] (made by [`start`] or [`resume`]), whatever its
+//! algorithm; [`Evolution`] is the engine generic over the algorithm.
 //!
 //! Generation 0 is the initial population; each later generation breeds,
 //! evaluates and survives once, so a run of `generations` G evaluates
@@ -13,13 +15,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::algorithm::{Algorithm, Ga, Moga, Nsga2};
 use super::archive::Archive;
-use super::dominance::crowded_order;
-use super::ga::{self, GaConfig};
+use super::ga::GaConfig;
 use super::hypervolume::hypervolume_of_costs;
 use super::island::{self, MigrationConfig, in_degree};
-use super::moga::{self, MogaConfig};
-use super::nsga2;
+use super::moga::MogaConfig;
 use super::operators::{CrossoverConfig, MutationConfig, standard_normal};
 use super::problem::{Individual, Problem, ViolationClass};
 use crate::backend::{Backend, BackendError};
@@ -220,16 +221,29 @@ impl RngState {
     }
 }
 
-/// Everything that evolves during a search: what a checkpoint holds.
+/// Everything that evolves during a search under algorithm state `S`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SearchState {
+pub struct SearchState<S> {
     /// Generations completed (0: the initial population is evaluated). None: not started.
     pub generation: Option<usize>,
     /// Genomes evaluated so far.
     pub evaluations: u64,
     pub islands: Vec<Vec<Individual>>,
+    /// The algorithm's state of each island (see [`Algorithm::State`]).
+    pub island_states: Vec<S>,
     pub archive: Archive,
     pub rng: RngState,
+}
+
+/// A search saved between generations, whatever its algorithm: what a
+/// checkpoint holds. `state` is the bincode encoding of the algorithm's
+/// [`SearchState`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SavedSearch {
+    pub algorithm: AlgorithmKind,
+    /// Generations completed (see [`SearchState::generation`]).
+    pub generation: Option<usize>,
+    pub state: Vec<u8>,
 }
 
 /// One island after a generation.
@@ -267,18 +281,78 @@ pub struct GenerationReport {
     pub migrated: bool,
 }
 
-/// A search in progress.
-pub struct Search {
-    pub config: SearchConfig,
-    pub problem: Problem,
+/// A search in progress, as the run drives it, whatever its algorithm.
+pub trait Search {
+    /// Runs the next generation (the initial population first). On a backend
+    /// error nothing changes: the state stays that of the last generation.
+    fn step(&mut self, backend: &mut dyn Backend) -> Result<GenerationReport, BackendError>;
+    /// Generations completed; None before the initial population.
+    fn generation(&self) -> Option<usize>;
+    fn is_finished(&self) -> bool;
+    /// Genomes evaluated so far.
+    fn evaluations(&self) -> u64;
+    /// Every island's population.
+    fn islands(&self) -> &[Vec<Individual>];
+    fn archive(&self) -> &Archive;
+    /// The state to checkpoint (consistent between generations).
+    fn save(&self) -> SavedSearch;
+}
+
+/// A fresh search of `config.algorithm`. `seed_genome` (the task's base
+/// motion) seeds the initial population.
+pub fn start(
+    config: SearchConfig,
+    problem: Problem,
     seed_genome: Option<Vec<f64>>,
-    state: SearchState,
+) -> Result<Box<dyn Search>, SearchError> {
+    let c = &config;
+    Ok(match config.algorithm {
+        AlgorithmKind::Ga => Box::new(Evolution::new(Ga::of(c), config, problem, seed_genome)?),
+        AlgorithmKind::Moga => Box::new(Evolution::new(Moga::of(c), config, problem, seed_genome)?),
+        AlgorithmKind::Nsga2 => {
+            Box::new(Evolution::new(Nsga2::of(c), config, problem, seed_genome)?)
+        }
+    })
+}
+
+/// A search continued from a saved one.
+pub fn resume(
+    config: SearchConfig,
+    problem: Problem,
+    saved: &SavedSearch,
+) -> Result<Box<dyn Search>, SearchError> {
+    if saved.algorithm != config.algorithm {
+        return Err(config_error(
+            "algorithm",
+            format!(
+                "the saved search ran {}, the configuration asks for {}",
+                saved.algorithm.name(),
+                config.algorithm.name()
+            ),
+        ));
+    }
+    let c = &config;
+    Ok(match config.algorithm {
+        AlgorithmKind::Ga => Box::new(Evolution::resume(Ga::of(c), config, problem, saved)?),
+        AlgorithmKind::Moga => Box::new(Evolution::resume(Moga::of(c), config, problem, saved)?),
+        AlgorithmKind::Nsga2 => Box::new(Evolution::resume(Nsga2::of(c), config, problem, saved)?),
+    })
+}
+
+/// The engine: K islands of one [`Algorithm`].
+pub struct Evolution<A: Algorithm> {
+    algorithm: A,
+    config: SearchConfig,
+    problem: Problem,
+    seed_genome: Option<Vec<f64>>,
+    state: SearchState<A::State>,
     rng: ChaCha8Rng,
 }
 
-impl Search {
-    /// A fresh search. `seed_genome` (the task's base motion) seeds the initial population.
+impl<A: Algorithm> Evolution<A> {
+    /// A fresh search.
     pub fn new(
+        algorithm: A,
         config: SearchConfig,
         problem: Problem,
         seed_genome: Option<Vec<f64>>,
@@ -301,10 +375,12 @@ impl Search {
             generation: None,
             evaluations: 0,
             islands: Vec::new(),
+            island_states: Vec::new(),
             archive: Archive::new(config.archive_capacity),
             rng: RngState::of(&rng),
         };
-        Ok(Search {
+        Ok(Evolution {
+            algorithm,
             config,
             problem,
             seed_genome,
@@ -313,105 +389,32 @@ impl Search {
         })
     }
 
-    /// A search continued from a saved state.
+    /// A search continued from a saved one.
     pub fn resume(
+        algorithm: A,
         config: SearchConfig,
         problem: Problem,
-        state: SearchState,
+        saved: &SavedSearch,
     ) -> Result<Self, SearchError> {
         config.validate(&problem)?;
+        let (state, _): (SearchState<A::State>, usize) =
+            bincode::serde::decode_from_slice(&saved.state, bincode::config::standard()).map_err(
+                |e| {
+                    config_error(
+                        "checkpoint",
+                        format!("the saved search does not decode: {e}"),
+                    )
+                },
+            )?;
         let rng = state.rng.restore();
-        Ok(Search {
+        Ok(Evolution {
+            algorithm,
             config,
             problem,
             seed_genome: None,
             state,
             rng,
         })
-    }
-
-    /// The state to checkpoint (consistent between generations).
-    pub fn state(&self) -> SearchState {
-        let mut s = self.state.clone();
-        s.rng = RngState::of(&self.rng);
-        s
-    }
-
-    pub fn generation(&self) -> Option<usize> {
-        self.state.generation
-    }
-
-    pub fn is_finished(&self) -> bool {
-        self.state
-            .generation
-            .is_some_and(|g| g >= self.config.generations)
-    }
-
-    pub fn islands(&self) -> &[Vec<Individual>] {
-        &self.state.islands
-    }
-
-    pub fn archive(&self) -> &Archive {
-        &self.state.archive
-    }
-
-    /// Runs the next generation (the initial population first). On a backend
-    /// error nothing changes: the state stays that of the last generation.
-    pub fn step(&mut self, backend: &mut dyn Backend) -> Result<GenerationReport, BackendError> {
-        let mut rng = self.rng.clone();
-        let (genomes, owners) = match self.state.generation {
-            None => self.initial_genomes(&mut rng),
-            Some(_) => self.offspring_genomes(&mut rng),
-        };
-        let evaluations = backend.evaluate_batch(&genomes)?;
-        if evaluations.len() != genomes.len() {
-            return Err(BackendError::Failed(format!(
-                "backend answered {} of {} genomes",
-                evaluations.len(),
-                genomes.len()
-            )));
-        }
-        let k = self.config.islands;
-        let mut offspring: Vec<Vec<Individual>> = vec![Vec::new(); k];
-        let mut evaluated = Vec::with_capacity(genomes.len());
-        for ((genes, evaluation), &island) in genomes.into_iter().zip(evaluations).zip(&owners) {
-            let ind = self.problem.individual(genes, evaluation);
-            evaluated.push((island, ind.clone()));
-            offspring[island].push(ind);
-        }
-        let generation = match self.state.generation {
-            None => {
-                self.state.islands = offspring;
-                0
-            }
-            Some(g) => {
-                let parents = std::mem::take(&mut self.state.islands);
-                self.state.islands = parents
-                    .into_iter()
-                    .zip(offspring)
-                    .map(|(p, o)| self.survive(p, o))
-                    .collect();
-                g + 1
-            }
-        };
-        let m = &self.config.migration;
-        let migrated = generation > 0 && k > 1 && m.interval > 0 && generation % m.interval == 0;
-        if migrated {
-            let algorithm = self.config.algorithm;
-            island::migrate(
-                m,
-                &mut self.state.islands,
-                |pop| quality_order(algorithm, pop),
-                &mut rng,
-            );
-        }
-        self.state
-            .archive
-            .insert_all(evaluated.iter().map(|(_, i)| i));
-        self.state.evaluations += evaluated.len() as u64;
-        self.state.generation = Some(generation);
-        self.rng = rng;
-        Ok(self.report(generation, evaluated, migrated))
     }
 
     fn initial_genomes(&self, rng: &mut ChaCha8Rng) -> (Vec<Vec<f64>>, Vec<usize>) {
@@ -443,27 +446,15 @@ impl Search {
     }
 
     fn offspring_genomes(&self, rng: &mut ChaCha8Rng) -> (Vec<Vec<f64>>, Vec<usize>) {
-        let c = &self.config;
         let mut genomes = Vec::new();
         let mut owners = Vec::new();
-        for (island, pop) in self.state.islands.iter().enumerate() {
-            let children = match c.algorithm {
-                AlgorithmKind::Ga => ga::breed(&c.ga, &c.crossover, &c.mutation, pop, rng),
-                AlgorithmKind::Moga => moga::breed(&c.moga, &c.crossover, &c.mutation, pop, rng),
-                AlgorithmKind::Nsga2 => nsga2::breed(&c.crossover, &c.mutation, pop, rng),
-            };
+        let islands = self.state.islands.iter().zip(&self.state.island_states);
+        for (island, (pop, state)) in islands.enumerate() {
+            let children = self.algorithm.breed(pop, state, rng);
             owners.extend(std::iter::repeat_n(island, children.len()));
             genomes.extend(children);
         }
         (genomes, owners)
-    }
-
-    fn survive(&self, parents: Vec<Individual>, offspring: Vec<Individual>) -> Vec<Individual> {
-        match self.config.algorithm {
-            AlgorithmKind::Ga => ga::survive(&self.config.ga, parents, offspring),
-            AlgorithmKind::Moga => moga::survive(parents, offspring),
-            AlgorithmKind::Nsga2 => nsga2::survive(parents, offspring),
-        }
     }
 
     fn report(
@@ -503,11 +494,101 @@ impl Search {
     }
 }
 
-/// An island's individuals from best to worst, as the algorithm sees them.
-pub fn quality_order(algorithm: AlgorithmKind, pop: &[Individual]) -> Vec<usize> {
-    match algorithm {
-        AlgorithmKind::Ga => ga::order(pop),
-        AlgorithmKind::Moga | AlgorithmKind::Nsga2 => crowded_order(pop),
+impl<A: Algorithm> Search for Evolution<A> {
+    fn step(&mut self, backend: &mut dyn Backend) -> Result<GenerationReport, BackendError> {
+        let mut rng = self.rng.clone();
+        let (genomes, owners) = match self.state.generation {
+            None => self.initial_genomes(&mut rng),
+            Some(_) => self.offspring_genomes(&mut rng),
+        };
+        let evaluations = backend.evaluate_batch(&genomes)?;
+        if evaluations.len() != genomes.len() {
+            return Err(BackendError::Failed(format!(
+                "backend answered {} of {} genomes",
+                evaluations.len(),
+                genomes.len()
+            )));
+        }
+        let k = self.config.islands;
+        let mut offspring: Vec<Vec<Individual>> = vec![Vec::new(); k];
+        let mut evaluated = Vec::with_capacity(genomes.len());
+        for ((genes, evaluation), &island) in genomes.into_iter().zip(evaluations).zip(&owners) {
+            let ind = self.problem.individual(genes, evaluation);
+            evaluated.push((island, ind.clone()));
+            offspring[island].push(ind);
+        }
+        let generation = match self.state.generation {
+            None => {
+                self.state.island_states = offspring
+                    .iter()
+                    .map(|pop| self.algorithm.start(pop))
+                    .collect();
+                self.state.islands = offspring;
+                0
+            }
+            Some(g) => {
+                let parents = std::mem::take(&mut self.state.islands);
+                let states = self.state.island_states.iter_mut();
+                self.state.islands = parents
+                    .into_iter()
+                    .zip(offspring)
+                    .zip(states)
+                    .map(|((p, o), state)| self.algorithm.survive(p, o, state))
+                    .collect();
+                g + 1
+            }
+        };
+        let m = &self.config.migration;
+        let migrated = generation > 0 && k > 1 && m.interval > 0 && generation % m.interval == 0;
+        if migrated {
+            let algorithm = &self.algorithm;
+            island::migrate(
+                m,
+                &mut self.state.islands,
+                |pop| algorithm.order(pop),
+                &mut rng,
+            );
+        }
+        self.state
+            .archive
+            .insert_all(evaluated.iter().map(|(_, i)| i));
+        self.state.evaluations += evaluated.len() as u64;
+        self.state.generation = Some(generation);
+        self.rng = rng;
+        Ok(self.report(generation, evaluated, migrated))
+    }
+
+    fn generation(&self) -> Option<usize> {
+        self.state.generation
+    }
+
+    fn is_finished(&self) -> bool {
+        self.state
+            .generation
+            .is_some_and(|g| g >= self.config.generations)
+    }
+
+    fn evaluations(&self) -> u64 {
+        self.state.evaluations
+    }
+
+    fn islands(&self) -> &[Vec<Individual>] {
+        &self.state.islands
+    }
+
+    fn archive(&self) -> &Archive {
+        &self.state.archive
+    }
+
+    fn save(&self) -> SavedSearch {
+        let mut state = self.state.clone();
+        state.rng = RngState::of(&self.rng);
+        SavedSearch {
+            algorithm: self.config.algorithm,
+            generation: state.generation,
+            state: bincode::serde::encode_to_vec(&state, bincode::config::standard())
+                .expect("a search state is always encodable"),
+        }
     }
 }
 

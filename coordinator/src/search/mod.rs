@@ -1,5 +1,6 @@
 //! The search core: problems, operators, GA, MOGA, NSGA-II and the island model. No I/O.
 
+pub mod algorithm;
 pub mod archive;
 pub mod dominance;
 pub mod engine;
@@ -12,5 +13,9 @@ pub mod operators;
 pub mod problem;
 pub mod selection;
 
-pub use engine::{AlgorithmKind, GenerationReport, Search, SearchConfig, SearchError, SearchState};
+pub use algorithm::Algorithm;
+pub use engine::{
+    AlgorithmKind, Evolution, GenerationReport, SavedSearch, Search, SearchConfig, SearchError,
+    SearchState, resume, start,
+};
 pub use problem::{Individual, Problem};
