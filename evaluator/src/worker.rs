@@ -2,8 +2,8 @@
 //!
 //! Start-up order matters (REFERENCE §5): the node first, then one
 //! `node.wait(0)` so iceoryx2's SIGINT/SIGTERM handler is installed, then the
-//! wake-up listener *before* the request subscriber, then the reply
-//! publisher, the ready notifier and finally the [`Hello`]. The loop sleeps in
+//! run's services ([`hoap_protocol::services::open_evaluator`]: the wake-up
+//! listener *before* the request subscriber) and finally the [`Hello`]. The loop sleeps in
 //! `Listener::timed_wait` (no WaitSet: 0.10 can miss a wake-up there) with a
 //! short tick and drains every request on each wake, so a missed or merged
 //! notification costs at most one tick.
@@ -17,9 +17,9 @@ pub mod wire;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use hoap_protocol::services::{self, EvaluatorEnds, ServiceError};
 use hoap_protocol::{
-    COORDINATOR_NODE_NAME, Hello, RefusalCode, Reply, Request, WIRE_VERSION, announce_service,
-    ready_event, replies_service, requests_service, run_config, wake_event,
+    COORDINATOR_NODE_NAME, Hello, RefusalCode, Reply, Request, WIRE_VERSION, run_config,
 };
 use iceoryx2::node::NodeView;
 use iceoryx2::prelude::*;
@@ -78,10 +78,6 @@ fn ipc<E: std::fmt::Debug>(what: &str) -> impl FnOnce(E) -> WorkerError + '_ {
     move |e| WorkerError::Ipc(format!("{what}: {e:?}"))
 }
 
-fn service_name(name: &str) -> Result<ServiceName, WorkerError> {
-    ServiceName::new(name).map_err(ipc("service name"))
-}
-
 /// Joins the run and serves jobs until the coordinator goes away or a signal arrives.
 pub fn run(args: &WorkerArgs) -> Result<Exit, WorkerError> {
     let task = wire::read_task_file(&args.task_file)?;
@@ -89,69 +85,28 @@ pub fn run(args: &WorkerArgs) -> Result<Exit, WorkerError> {
     let id = args.evaluator_id;
     let config = run_config(&args.run_id, &args.iceoryx2_root)
         .map_err(|e| WorkerError::BadArgument(e.to_string()))?;
-    let node_name = NodeName::new(&format!("hoap-evaluator-{id}")).map_err(ipc("node name"))?;
-    let node = NodeBuilder::new()
-        .name(&node_name)
-        .config(&config)
-        .create::<ipc_threadsafe::Service>()
-        .map_err(ipc("create node"))?;
+    let node = services::create_node(&config, &services::evaluator_node_name(id))
+        .map_err(|e| WorkerError::Ipc(e.to_string()))?;
     // The first wait installs iceoryx2's SIGINT/SIGTERM handler.
     if node.wait(Duration::ZERO).is_err() {
         return Ok(Exit::Signal);
     }
-
-    let wake = node
-        .service_builder(&service_name(&wake_event(&args.run_id, id))?)
-        .event()
-        .open()
-        .map_err(|e| {
-            WorkerError::Ipc(format!(
-                "run {} has no evaluator {id} ({e:?}): is its coordinator running, and is \
-                 --iceoryx2-root {} the coordinator's?",
-                args.run_id,
-                args.iceoryx2_root.display()
-            ))
-        })?;
-    let listener = wake
-        .listener_builder()
-        .create()
-        .map_err(ipc("create listener"))?;
-    let requests = node
-        .service_builder(&service_name(&requests_service(&args.run_id, id))?)
-        .publish_subscribe::<Request>()
-        .open()
-        .map_err(ipc("open requests"))?;
-    let subscriber = requests
-        .subscriber_builder()
-        .create()
-        .map_err(ipc("create subscriber"))?;
-    let replies = node
-        .service_builder(&service_name(&replies_service(&args.run_id, id))?)
-        .publish_subscribe::<Reply>()
-        .open()
-        .map_err(ipc("open replies"))?;
-    let publisher = replies
-        .publisher_builder()
-        .create()
-        .map_err(ipc("create publisher"))?;
-    let ready = node
-        .service_builder(&service_name(&ready_event(&args.run_id))?)
-        .event()
-        .open()
-        .map_err(ipc("open ready event"))?;
-    let notifier = ready
-        .notifier_builder()
-        .create()
-        .map_err(ipc("create notifier"))?;
-    let announce = node
-        .service_builder(&service_name(&announce_service(&args.run_id))?)
-        .publish_subscribe::<Hello>()
-        .open()
-        .map_err(ipc("open announce"))?;
-    let hello_publisher = announce
-        .publisher_builder()
-        .create()
-        .map_err(ipc("create announcer"))?;
+    let ends = services::open_evaluator(&node, &args.run_id, id).map_err(|e| match e {
+        ServiceError::NoSuchEvaluator { detail, .. } => WorkerError::Ipc(format!(
+            "run {} has no evaluator {id} ({detail}): is its coordinator running, and is \
+             --iceoryx2-root {} the coordinator's?",
+            args.run_id,
+            args.iceoryx2_root.display()
+        )),
+        e => WorkerError::Ipc(e.to_string()),
+    })?;
+    let EvaluatorEnds {
+        wake: listener,
+        requests: subscriber,
+        replies: publisher,
+        ready: notifier,
+        announce: hello_publisher,
+    } = ends;
     let hello = Hello {
         wire_version: args.faults.wire_version.unwrap_or(WIRE_VERSION),
         evaluator_id: id,
@@ -209,7 +164,7 @@ pub fn run(args: &WorkerArgs) -> Result<Exit, WorkerError> {
 /// Whether the run's coordinator node exists and is alive.
 fn coordinator_alive(config: &Config) -> bool {
     let mut alive = false;
-    let listed = Node::<ipc_threadsafe::Service>::list(config, |state| {
+    let listed = Node::<services::Ipc>::list(config, |state| {
         if let NodeState::Alive(view) = &state
             && view
                 .details()

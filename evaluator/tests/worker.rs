@@ -19,7 +19,7 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 
-type Ipc = ipc_threadsafe::Service;
+use hoap_protocol::services::{self, Ipc};
 
 /// The coordinator's side of one evaluator, built by hand.
 struct MiniCoordinator {
@@ -34,10 +34,6 @@ struct MiniCoordinator {
     child: Child,
 }
 
-fn name(s: &str) -> ServiceName {
-    ServiceName::new(s).unwrap()
-}
-
 impl MiniCoordinator {
     fn start(tag: &str, task: &TaskSpec) -> MiniCoordinator {
         let run_id = format!("w{tag}{:x}", std::process::id());
@@ -46,53 +42,18 @@ impl MiniCoordinator {
         let task_file = dir.join("task.bin");
         wire::write_task_file(&task_file, task).unwrap();
         let config = run_config(&run_id, &dir.join("iox")).unwrap();
-        let node = NodeBuilder::new()
-            .name(&NodeName::new(COORDINATOR_NODE_NAME).unwrap())
-            .config(&config)
-            .create::<Ipc>()
-            .unwrap();
-        let announce = node
-            .service_builder(&name(&announce_service(&run_id)))
-            .publish_subscribe::<Hello>()
-            .create()
-            .unwrap()
-            .subscriber_builder()
-            .create()
-            .unwrap();
-        let ready = node
-            .service_builder(&name(&ready_event(&run_id)))
-            .event()
-            .create()
-            .unwrap()
-            .listener_builder()
-            .create()
-            .unwrap();
-        let requests = node
-            .service_builder(&name(&requests_service(&run_id, 0)))
-            .publish_subscribe::<Request>()
-            .subscriber_max_buffer_size(4)
-            .create()
-            .unwrap()
-            .publisher_builder()
-            .create()
-            .unwrap();
-        let replies = node
-            .service_builder(&name(&replies_service(&run_id, 0)))
-            .publish_subscribe::<Reply>()
-            .subscriber_max_buffer_size(4)
-            .create()
-            .unwrap()
-            .subscriber_builder()
-            .create()
-            .unwrap();
-        let wake = node
-            .service_builder(&name(&wake_event(&run_id, 0)))
-            .event()
-            .create()
-            .unwrap()
-            .notifier_builder()
-            .create()
-            .unwrap();
+        let node = services::create_node(&config, COORDINATOR_NODE_NAME).unwrap();
+        let limits = services::RunLimits {
+            evaluators: 1,
+            in_flight: 2,
+        };
+        let services::CoordinatorRun { announce, ready } =
+            services::create_run(&node, &run_id, limits).unwrap();
+        let services::CoordinatorChannel {
+            requests,
+            replies,
+            wake,
+        } = services::create_evaluator(&node, &run_id, 0, limits).unwrap();
         let child = Command::new(env!("CARGO_BIN_EXE_hoap-evaluator"))
             .args(["--run-id", &run_id, "--evaluator-id", "0", "--task"])
             .arg(&task_file)

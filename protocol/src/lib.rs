@@ -11,26 +11,15 @@
 //! Every run has a run id (see [`validate_run_id`]); all of its iceoryx2
 //! resources carry the prefix [`iceoryx2_prefix`] and live under a root
 //! directory private to the run ([`run_config`]), so two runs on one machine
-//! never meet. Per run:
-//!
-//! - [`announce_service`]: publish-subscribe of [`Hello`]; every evaluator
-//!   publishes one when it is ready, the coordinator checks its wire version
-//!   and task hash.
-//! - [`ready_event`]: one event every evaluator notifies after it published a
-//!   reply (or its hello); the coordinator sleeps on it.
-//!
-//! Per evaluator id (ids are never reused within a run, a replacement gets a
-//! fresh one):
-//!
-//! - [`requests_service`]: publish-subscribe of [`Request`], coordinator to
-//!   evaluator, one publisher and one subscriber.
-//! - [`replies_service`]: publish-subscribe of [`Reply`], evaluator to
-//!   coordinator, one publisher and one subscriber.
-//! - [`wake_event`]: the coordinator notifies it after sending requests; the
-//!   evaluator sleeps on it.
+//! never meet. Its services (names, payloads, limits, and the ends each side
+//! holds) are defined once, in [`services`].
 //!
 //! The coordinator's node is named [`COORDINATOR_NODE_NAME`]; an evaluator
 //! that no longer finds it alive exits.
+
+pub mod services;
+
+pub use services::{announce_service, ready_event, replies_service, requests_service, wake_event};
 
 use iceoryx2::prelude::*;
 
@@ -275,31 +264,6 @@ impl std::fmt::Display for RunConfigError {
 }
 
 impl std::error::Error for RunConfigError {}
-
-/// Service of the [`Hello`]s of a run.
-pub fn announce_service(run_id: &str) -> String {
-    format!("hoap-evo/{run_id}/announce")
-}
-
-/// Event every evaluator of a run notifies when it has published something.
-pub fn ready_event(run_id: &str) -> String {
-    format!("hoap-evo/{run_id}/ready")
-}
-
-/// Service of the [`Request`]s to one evaluator.
-pub fn requests_service(run_id: &str, evaluator_id: u32) -> String {
-    format!("hoap-evo/{run_id}/evaluator/{evaluator_id}/requests")
-}
-
-/// Service of the [`Reply`]s of one evaluator.
-pub fn replies_service(run_id: &str, evaluator_id: u32) -> String {
-    format!("hoap-evo/{run_id}/evaluator/{evaluator_id}/replies")
-}
-
-/// Event the coordinator notifies when it sent requests to one evaluator.
-pub fn wake_event(run_id: &str, evaluator_id: u32) -> String {
-    format!("hoap-evo/{run_id}/evaluator/{evaluator_id}/wake")
-}
 
 #[cfg(test)]
 mod tests {
