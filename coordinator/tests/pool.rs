@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use hoap_coordinator::backend::Backend;
 use std::time::{Duration, Instant};
 
-use hoap_coordinator::backend::pool::{PoolConfig, PoolError, ProcessPool, TimeoutPolicy, run_dir};
+use hoap_coordinator::backend::pool::runtime_dir::shm_files;
+use hoap_coordinator::backend::pool::{PoolConfig, PoolError, ProcessPool, TimeoutPolicy};
 use hoap_evaluator::task::null::NullTask;
 use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
 use hoap_evaluator::{ErrorKind, Status};
@@ -121,7 +122,7 @@ fn assert_clean(pids: &[u32], run_id: &str, run_dir: &std::path::Path) {
     for &pid in pids {
         assert!(!process_exists(pid), "evaluator pid {pid} still running");
     }
-    let shm = run_dir::shm_files(run_id);
+    let shm = shm_files(run_id);
     assert!(shm.is_empty(), "shared memory left: {shm:?}");
     assert!(
         !run_dir.exists(),
@@ -146,10 +147,10 @@ fn pool_results_equal_in_process_results_and_nothing_is_left() {
     let mut pool = ProcessPool::start(task.clone(), config("equal", 2)).unwrap();
     let pids = pool.evaluator_pids();
     let run_id = pool.run_id().to_string();
-    let dir = pool.run_dir().to_path_buf();
+    let dir = pool.runtime_dir().to_path_buf();
     assert_eq!(pids.len(), 2);
     assert!(
-        !run_dir::shm_files(&run_id).is_empty(),
+        !shm_files(&run_id).is_empty(),
         "the run's shared memory carries its prefix"
     );
     let first = pool.evaluate_batch(&batch).unwrap();
@@ -210,7 +211,7 @@ fn two_sigkills_mid_batch_lose_nothing_and_change_no_result() {
     assert_same(&faulty, &clean);
     let survivors = pool.evaluator_pids();
     assert!(survivors.iter().all(|p| !killed.contains(p)));
-    let (run_id, dir) = (pool.run_id().to_string(), pool.run_dir().to_path_buf());
+    let (run_id, dir) = (pool.run_id().to_string(), pool.runtime_dir().to_path_buf());
     drop(pool);
     assert_clean(&[killed, survivors].concat(), &run_id, &dir);
     let _ = std::fs::remove_dir_all(runtime_dir("kill"));
@@ -365,8 +366,8 @@ fn two_pools_at_once_never_meet() {
     let mut b = ProcessPool::start(task_b.clone(), config("two", 2)).unwrap();
     assert_ne!(a.run_id(), b.run_id());
     let expected = vec!["hoap-coordinator", "hoap-evaluator-0", "hoap-evaluator-1"];
-    assert_eq!(node_names(a.run_id(), a.run_dir()), expected);
-    assert_eq!(node_names(b.run_id(), b.run_dir()), expected);
+    assert_eq!(node_names(a.run_id(), a.runtime_dir()), expected);
+    assert_eq!(node_names(b.run_id(), b.runtime_dir()), expected);
     let batch_a = genomes(200, 30, 6);
     let batch_b = genomes(200, 12, 7);
     // Interleave the two runs' batches.
@@ -478,7 +479,7 @@ fn sigkill_coordinator(tag: &str, parent_death_signal: bool) {
         "the crashed run's directory was not cleaned"
     );
     assert!(
-        run_dir::shm_files(&run_id).is_empty(),
+        shm_files(&run_id).is_empty(),
         "the crashed run's shared memory was not cleaned"
     );
     let batch = genomes(10, 4, 9);
@@ -508,7 +509,7 @@ fn interrupted_pool_process() {
     };
     let mut pool = ProcessPool::start(null(20_000), config_in(PathBuf::from(base), 2)).unwrap();
     let pids = pool.evaluator_pids();
-    let (run_id, dir) = (pool.run_id().to_string(), pool.run_dir().to_path_buf());
+    let (run_id, dir) = (pool.run_id().to_string(), pool.runtime_dir().to_path_buf());
     println!("READY");
     use std::io::Write;
     std::io::stdout().flush().unwrap();

@@ -1,4 +1,6 @@
-//! The private directory of one pool run and the cleanup of crashed runs.
+//! The pool's runtime directory (not the user's run directory, which is
+//! `run::outputs::RunDirectory`): the private files of one pool run, and the
+//! cleanup of crashed pool runs.
 //!
 //! Every pool gets a fresh run id and a directory `<base>/<run id>/` holding
 //! `owner` (the coordinator's pid), `task.bin` (the task file every evaluator
@@ -16,14 +18,14 @@ use std::sync::atomic::{AtomicU32, Ordering};
 /// Where iceoryx2 puts shared memory on Linux.
 pub const SHM_DIR: &str = "/dev/shm";
 
-/// The default base directory of pool runs.
+/// The default base directory of pool runtime directories.
 pub fn default_base() -> PathBuf {
     std::env::temp_dir().join("hoap-evo-pool")
 }
 
 /// A fresh run id, short because it ends up in socket paths: pid, a few bits
 /// of the clock and a per-process counter, in hex. Uniqueness on the machine
-/// comes from creating its directory (see [`RunDir::create`]).
+/// comes from creating its directory (see [`PoolRuntimeDir::create`]).
 pub fn fresh_run_id() -> String {
     static COUNTER: AtomicU32 = AtomicU32::new(0);
     let millis = std::time::SystemTime::now()
@@ -34,16 +36,17 @@ pub fn fresh_run_id() -> String {
     format!("{:x}x{:x}x{n:x}", std::process::id(), millis & 0xfffff)
 }
 
-/// One run's directory; [`RunDir::remove`] deletes it with the run's shared memory.
+/// One pool run's runtime directory; [`PoolRuntimeDir::remove`] deletes it
+/// with the run's shared memory.
 #[derive(Debug)]
-pub struct RunDir {
-    pub run_id: String,
-    pub dir: PathBuf,
+pub struct PoolRuntimeDir {
+    run_id: String,
+    dir: PathBuf,
 }
 
-impl RunDir {
+impl PoolRuntimeDir {
     /// Creates `<base>/<run id>/` for a fresh run id, with its owner file.
-    pub fn create(base: &Path) -> std::io::Result<RunDir> {
+    pub fn create(base: &Path) -> std::io::Result<PoolRuntimeDir> {
         std::fs::create_dir_all(base)?;
         let mut attempts = 0;
         let (run_id, dir) = loop {
@@ -59,7 +62,17 @@ impl RunDir {
         };
         std::fs::write(dir.join("owner"), std::process::id().to_string())?;
         std::fs::create_dir(dir.join("iox"))?;
-        Ok(RunDir { run_id, dir })
+        Ok(PoolRuntimeDir { run_id, dir })
+    }
+
+    /// The run id (the run's iceoryx2 prefix is derived from it).
+    pub fn run_id(&self) -> &str {
+        &self.run_id
+    }
+
+    /// The directory itself.
+    pub fn path(&self) -> &Path {
+        &self.dir
     }
 
     pub fn task_file(&self) -> PathBuf {

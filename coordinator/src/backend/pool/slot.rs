@@ -1,57 +1,28 @@
-//! One evaluator process of the pool and the coordinator's ends of its
-//! channels: the request publisher, the reply subscriber and the wake-up
-//! notifier, plus the jobs it holds.
+//! One evaluator of the iceoryx2 transport: its process (own process group,
+//! `PR_SET_PDEATHSIG`, started from the pool's [`Spawner`] thread) and the
+//! coordinator's ends of its channels ([`CoordinatorChannel`]). What it is
+//! doing is the scheduler's business, not the slot's.
 
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use hoap_protocol::{Reply, Request, replies_service, requests_service, wake_event};
-use iceoryx2::port::notifier::Notifier;
-use iceoryx2::port::publisher::Publisher;
-use iceoryx2::port::subscriber::Subscriber;
+use hoap_protocol::services::{self, CoordinatorChannel, Ipc, RunLimits};
+use hoap_protocol::{Reply, Request};
 use iceoryx2::prelude::*;
 
 use super::PoolError;
 use super::spawner::Spawner;
 
-pub type Ipc = ipc_threadsafe::Service;
-
-/// A job on its way through one evaluator.
-#[derive(Debug, Clone, Copy)]
-pub struct InFlight {
-    pub job_id: u64,
-    /// Index of the job in the current batch.
-    pub job: usize,
-}
-
-/// Where an evaluator is in its life.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SlotState {
-    /// Spawned, its hello not yet seen.
-    Starting,
-    /// Announced and accepted: takes jobs.
-    Ready,
-}
-
 /// One evaluator process and its channels.
-pub struct Slot {
-    pub evaluator_id: u32,
-    pub child: Child,
-    pub state: SlotState,
-    pub started_at: Instant,
-    pub in_flight: Vec<InFlight>,
-    /// A suspect job (one that was on an evaluator that failed) runs alone.
-    pub solo: bool,
-    /// Last time the evaluator answered, or was given work while idle.
-    pub last_progress: Instant,
-    pub publisher: Publisher<Ipc, Request, ()>,
-    pub subscriber: Subscriber<Ipc, Reply, ()>,
-    pub wake: Notifier<Ipc>,
+pub(crate) struct Slot {
+    evaluator_id: u32,
+    child: Child,
+    channel: CoordinatorChannel,
 }
 
 /// What a slot needs to know to start its process.
-pub struct SpawnSpec<'a> {
+pub(crate) struct SpawnSpec<'a> {
     pub spawner: &'a Spawner,
     pub bin: &'a Path,
     pub run_id: &'a str,
@@ -59,11 +30,7 @@ pub struct SpawnSpec<'a> {
     pub iceoryx2_root: &'a Path,
     pub extra_args: &'a [String],
     pub parent_death_signal: bool,
-    pub in_flight: usize,
-}
-
-fn name(text: &str) -> Result<ServiceName, PoolError> {
-    ServiceName::new(text).map_err(|e| PoolError::Ipc(format!("service name {text}: {e:?}")))
+    pub limits: RunLimits,
 }
 
 fn ipc_err<E: std::fmt::Debug>(what: &'static str) -> impl FnOnce(E) -> PoolError {
@@ -72,98 +39,70 @@ fn ipc_err<E: std::fmt::Debug>(what: &'static str) -> impl FnOnce(E) -> PoolErro
 
 impl Slot {
     /// Creates the evaluator's services, then starts its process.
-    pub fn start(node: &Node<Ipc>, evaluator_id: u32, spec: &SpawnSpec) -> Result<Slot, PoolError> {
-        let buffer = spec.in_flight + 2;
-        let requests = node
-            .service_builder(&name(&requests_service(spec.run_id, evaluator_id))?)
-            .publish_subscribe::<Request>()
-            .max_publishers(1)
-            .max_subscribers(1)
-            .max_nodes(4)
-            .history_size(0)
-            .subscriber_max_buffer_size(buffer)
-            .create()
-            .map_err(ipc_err("create requests service"))?;
-        let replies = node
-            .service_builder(&name(&replies_service(spec.run_id, evaluator_id))?)
-            .publish_subscribe::<Reply>()
-            .max_publishers(1)
-            .max_subscribers(1)
-            .max_nodes(4)
-            .history_size(0)
-            .subscriber_max_buffer_size(buffer)
-            .create()
-            .map_err(ipc_err("create replies service"))?;
-        let wake = node
-            .service_builder(&name(&wake_event(spec.run_id, evaluator_id))?)
-            .event()
-            .max_notifiers(1)
-            .max_listeners(1)
-            .max_nodes(4)
-            .create()
-            .map_err(ipc_err("create wake event"))?;
-        let publisher = requests
-            .publisher_builder()
-            .create()
-            .map_err(ipc_err("create publisher"))?;
-        let subscriber = replies
-            .subscriber_builder()
-            .create()
-            .map_err(ipc_err("create subscriber"))?;
-        let wake = wake
-            .notifier_builder()
-            .create()
-            .map_err(ipc_err("create notifier"))?;
+    pub(crate) fn start(
+        node: &Node<Ipc>,
+        evaluator_id: u32,
+        spec: &SpawnSpec,
+    ) -> Result<Slot, PoolError> {
+        let channel = services::create_evaluator(node, spec.run_id, evaluator_id, spec.limits)
+            .map_err(|e| PoolError::Ipc(e.to_string()))?;
         let child = spawn(evaluator_id, spec)?;
-        let now = Instant::now();
         Ok(Slot {
             evaluator_id,
             child,
-            state: SlotState::Starting,
-            started_at: now,
-            in_flight: Vec::new(),
-            solo: false,
-            last_progress: now,
-            publisher,
-            subscriber,
-            wake,
+            channel,
         })
     }
 
-    pub fn pid(&self) -> u32 {
+    pub(crate) fn evaluator_id(&self) -> u32 {
+        self.evaluator_id
+    }
+
+    pub(crate) fn pid(&self) -> u32 {
         self.child.id()
     }
 
     /// Sends one request (does not wake the evaluator).
-    pub fn send(&mut self, request: Request, job: usize) -> Result<(), PoolError> {
-        let sample = self.publisher.loan_uninit().map_err(ipc_err("loan"))?;
+    pub(crate) fn send(&mut self, request: &Request) -> Result<(), PoolError> {
+        let sample = self
+            .channel
+            .requests
+            .loan_uninit()
+            .map_err(ipc_err("loan"))?;
         sample
-            .write_payload(request)
+            .write_payload(*request)
             .send()
             .map_err(ipc_err("send"))?;
-        if self.in_flight.is_empty() {
-            self.last_progress = Instant::now();
-        }
-        self.in_flight.push(InFlight {
-            job_id: request.job_id,
-            job,
-        });
         Ok(())
     }
 
+    /// Wakes the evaluator after requests were sent.
+    pub(crate) fn wake(&self) -> Result<(), PoolError> {
+        self.channel.wake.notify().map_err(ipc_err("wake"))?;
+        Ok(())
+    }
+
+    /// The next reply that arrived, if any.
+    pub(crate) fn receive(&self) -> Result<Option<Reply>, PoolError> {
+        match self.channel.replies.receive() {
+            Ok(sample) => Ok(sample.map(|s| *s)),
+            Err(e) => Err(PoolError::Ipc(format!("receive: {e:?}"))),
+        }
+    }
+
     /// Whether the process has exited (reaps it if so).
-    pub fn exited(&mut self) -> Option<std::process::ExitStatus> {
+    pub(crate) fn exited(&mut self) -> Option<std::process::ExitStatus> {
         self.child.try_wait().ok().flatten()
     }
 
     /// Kills the process at once and reaps it.
-    pub fn kill(&mut self) {
+    pub(crate) fn kill(&mut self) {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
 
     /// Asks the process to exit (SIGTERM); see [`Slot::reap_by`].
-    pub fn terminate(&mut self) {
+    pub(crate) fn terminate(&mut self) {
         if self.exited().is_none() {
             // SAFETY: signalling our own child by pid; it is not reaped yet, so the pid is still ours.
             unsafe {
@@ -173,7 +112,7 @@ impl Slot {
     }
 
     /// Waits for the process to exit until `deadline`, then kills it.
-    pub fn reap_by(&mut self, deadline: Instant) {
+    pub(crate) fn reap_by(&mut self, deadline: Instant) {
         while Instant::now() < deadline {
             if self.exited().is_some() {
                 return;

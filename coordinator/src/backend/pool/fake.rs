@@ -1,0 +1,329 @@
+//! A fake transport for the scheduler's unit tests: workers that evaluate
+//! in-process, synchronously, on a virtual clock, and misbehave on request.
+//!
+//! A worker answers its requests in order; each evaluation takes
+//! [`FakeTransport::eval_time`] of virtual time, after which its reply is
+//! delivered. [`Transport::wait`] advances the clock to the next delivery (or
+//! by its timeout), so timeouts cost no real time and every run is
+//! reproducible. Faults ([`JobFault`], [`StartFault`]) are injected by
+//! trigger: the n-th request sent, every request whose first gene has a
+//! value, or the n-th worker started.
+
+use std::time::{Duration, Instant};
+
+use hoap_evaluator::TaskSpec;
+use hoap_evaluator::worker::wire;
+use hoap_protocol::{Hello, RefusalCode, Request, WIRE_VERSION};
+
+use super::PoolError;
+use super::transport::{Event, Transport, WorkerId};
+
+/// A misbehaviour on one job.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum JobFault {
+    /// The reply is lost; the worker goes on with its next job.
+    DropReply,
+    /// The evaluation takes this much longer.
+    Delay(Duration),
+    /// The reply is delivered twice.
+    Duplicate,
+    /// The reply carries a job id that was never sent.
+    WrongJobId,
+    /// The reply carries another task's hash.
+    WrongTaskHash,
+    /// The reply carries an unknown status code.
+    BadStatus,
+    /// The reply claims to come from another worker.
+    WrongEvaluatorId,
+    /// The worker dies (SIGKILL) when it gets to the job.
+    Die,
+}
+
+/// A misbehaviour of a worker starting.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum StartFault {
+    /// Never says hello (and never exits).
+    NeverStarts,
+    /// Exits before saying hello.
+    ExitsAtStart,
+    /// Says hello with wire version 999.
+    WrongWireVersion,
+    /// Says hello holding another task.
+    WrongTask,
+}
+
+/// Which requests a [`JobFault`] hits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Trigger {
+    /// The n-th request sent (from 0), whichever worker it goes to.
+    Request(usize),
+    /// Every request whose first gene is this value.
+    FirstGene(f64),
+}
+
+/// What happened, for the tests' assertions.
+#[derive(Debug, Default, Clone, PartialEq)]
+pub(crate) struct Log {
+    /// Workers started, in order.
+    pub started: Vec<WorkerId>,
+    /// Workers killed, in order.
+    pub killed: Vec<WorkerId>,
+    /// Every request sent: (worker, job id, first gene).
+    pub sent: Vec<(WorkerId, u64, f64)>,
+    /// Faults committed: (request number, fault).
+    pub faults: Vec<(usize, JobFault)>,
+}
+
+#[derive(Debug)]
+struct FakeWorker {
+    id: WorkerId,
+    /// When the worker is done with everything it was given.
+    busy_until: Instant,
+    /// When it dies (it processes nothing from then on).
+    dies_at: Option<Instant>,
+}
+
+/// In-process workers of one task on a virtual clock.
+pub(crate) struct FakeTransport {
+    task: TaskSpec,
+    task_hash: u64,
+    clock: Instant,
+    /// Virtual time one evaluation takes.
+    pub eval_time: Duration,
+    /// Virtual time from start to hello.
+    pub startup_time: Duration,
+    pub job_faults: Vec<(Trigger, JobFault)>,
+    /// Faults of the n-th worker started (from 0).
+    pub start_faults: Vec<(usize, StartFault)>,
+    pub log: Log,
+    workers: Vec<FakeWorker>,
+    /// Events on their way: (delivery time, event), in scheduling order.
+    outbox: Vec<(Instant, Event)>,
+    requests: usize,
+}
+
+impl FakeTransport {
+    pub(crate) fn new(task: &TaskSpec) -> FakeTransport {
+        FakeTransport {
+            task: task.clone(),
+            task_hash: task.hash(),
+            clock: Instant::now(),
+            eval_time: Duration::from_millis(10),
+            startup_time: Duration::from_millis(20),
+            job_faults: Vec::new(),
+            start_faults: Vec::new(),
+            log: Log::default(),
+            workers: Vec::new(),
+            outbox: Vec::new(),
+            requests: 0,
+        }
+    }
+
+    /// Adds a fault of the requests `trigger` selects.
+    pub(crate) fn with(mut self, trigger: Trigger, fault: JobFault) -> Self {
+        self.job_faults.push((trigger, fault));
+        self
+    }
+
+    /// Adds a fault of the `n`-th worker started.
+    pub(crate) fn with_start(mut self, n: usize, fault: StartFault) -> Self {
+        self.start_faults.push((n, fault));
+        self
+    }
+
+    fn fault_for(&self, n: usize, genes: &[f64]) -> Option<JobFault> {
+        self.job_faults.iter().find_map(|(trigger, fault)| {
+            let hit = match *trigger {
+                Trigger::Request(k) => k == n,
+                Trigger::FirstGene(g) => genes.first() == Some(&g),
+            };
+            hit.then_some(*fault)
+        })
+    }
+
+    fn worker(&mut self, id: WorkerId) -> Option<&mut FakeWorker> {
+        self.workers.iter_mut().find(|w| w.id == id)
+    }
+
+    fn deliver(&mut self, at: Instant, event: Event) {
+        self.outbox.push((at, event));
+    }
+}
+
+impl Transport for FakeTransport {
+    fn start(&mut self, worker: WorkerId) -> Result<(), PoolError> {
+        let n = self.log.started.len();
+        self.log.started.push(worker);
+        let fault = self
+            .start_faults
+            .iter()
+            .find_map(|&(k, f)| (k == n).then_some(f));
+        let hello_at = self.clock + self.startup_time;
+        let mut hello = Hello {
+            wire_version: WIRE_VERSION,
+            evaluator_id: worker,
+            pid: 1000 + worker,
+            _reserved: 0,
+            task_hash: self.task_hash,
+        };
+        let mut dies_at = None;
+        match fault {
+            None => {}
+            Some(StartFault::NeverStarts) => {}
+            Some(StartFault::ExitsAtStart) => dies_at = Some(hello_at),
+            Some(StartFault::WrongWireVersion) => hello.wire_version = 999,
+            Some(StartFault::WrongTask) => hello.task_hash ^= 1,
+        }
+        if !matches!(
+            fault,
+            Some(StartFault::NeverStarts | StartFault::ExitsAtStart)
+        ) {
+            self.deliver(hello_at, Event::Hello(hello));
+        }
+        self.workers.push(FakeWorker {
+            id: worker,
+            busy_until: hello_at,
+            dies_at,
+        });
+        Ok(())
+    }
+
+    fn send(&mut self, worker: WorkerId, request: &Request) -> Result<(), PoolError> {
+        let n = self.requests;
+        self.requests += 1;
+        let genes = request.genes().expect("the scheduler sends valid requests");
+        self.log.sent.push((
+            worker,
+            request.job_id,
+            genes.first().copied().unwrap_or(0.0),
+        ));
+        let fault = self.fault_for(n, genes);
+        let (clock, eval_time) = (self.clock, self.eval_time);
+        let Some(w) = self.worker(worker) else {
+            return Err(PoolError::Ipc(format!("no worker {worker}")));
+        };
+        if w.dies_at.is_some() {
+            // Sent to a dead or dying worker: "succeeds", and is never processed.
+            return Ok(());
+        }
+        let begin = w.busy_until.max(clock);
+        if fault == Some(JobFault::Die) {
+            w.dies_at = Some(begin);
+            self.log.faults.push((n, JobFault::Die));
+            return Ok(());
+        }
+        let delay = match fault {
+            Some(JobFault::Delay(d)) => d,
+            _ => Duration::ZERO,
+        };
+        let done = begin + eval_time + delay;
+        w.busy_until = done;
+        let mut reply = if request.task_hash != self.task_hash {
+            wire::refusal(
+                request.job_id,
+                request.task_hash,
+                worker,
+                RefusalCode::WrongTask,
+            )
+        } else {
+            let evaluation = self.task.evaluate(genes);
+            wire::reply_for(
+                request.job_id,
+                self.task_hash,
+                worker,
+                &evaluation,
+                (eval_time + delay).as_secs_f64(),
+            )
+            .expect("few objectives")
+        };
+        match fault {
+            Some(JobFault::WrongJobId) => reply.job_id ^= 0x5555_0000_0000_0000,
+            Some(JobFault::WrongTaskHash) => reply.task_hash ^= 1,
+            Some(JobFault::BadStatus) => reply.status = 77,
+            Some(JobFault::WrongEvaluatorId) => reply.evaluator_id += 100,
+            _ => {}
+        }
+        if let Some(f) = fault {
+            self.log.faults.push((n, f));
+        }
+        let event = Event::Reply { worker, reply };
+        match fault {
+            Some(JobFault::DropReply) => {}
+            Some(JobFault::Duplicate) => {
+                self.deliver(done, event);
+                self.deliver(done, event);
+            }
+            _ => self.deliver(done, event),
+        }
+        Ok(())
+    }
+
+    fn wake(&mut self, worker: WorkerId) -> Result<(), PoolError> {
+        match self.worker(worker) {
+            Some(_) => Ok(()),
+            None => Err(PoolError::Ipc(format!("no worker {worker}"))),
+        }
+    }
+
+    fn receive(&mut self, events: &mut Vec<Event>) -> Result<(), PoolError> {
+        let now = self.clock;
+        let mut due: Vec<(Instant, Event)> = Vec::new();
+        self.outbox.retain(|&(at, event)| {
+            if at <= now {
+                due.push((at, event));
+                false
+            } else {
+                true
+            }
+        });
+        // In delivery order; a stable sort keeps the order of simultaneous ones.
+        due.sort_by_key(|&(at, _)| at);
+        events.extend(due.into_iter().map(|(_, e)| e));
+        Ok(())
+    }
+
+    fn wait(&mut self, timeout: Duration) -> Result<(), PoolError> {
+        let limit = self.clock + timeout;
+        let next = self.outbox.iter().map(|&(at, _)| at).min();
+        match next {
+            Some(at) if at <= self.clock => {}
+            Some(at) => self.clock = at.min(limit),
+            None => self.clock = limit,
+        }
+        Ok(())
+    }
+
+    fn stop_requested(&self) -> bool {
+        false
+    }
+
+    fn exited(&mut self, worker: WorkerId) -> Option<String> {
+        let clock = self.clock;
+        let w = self.worker(worker)?;
+        w.dies_at
+            .filter(|&t| t <= clock)
+            .map(|_| "signal: 9 (SIGKILL)".to_string())
+    }
+
+    fn kill(&mut self, worker: WorkerId) {
+        self.log.killed.push(worker);
+        self.workers.retain(|w| w.id != worker);
+        self.outbox.retain(|(_, e)| match e {
+            Event::Reply { worker: w, .. } => *w != worker,
+            Event::Hello(h) => h.evaluator_id != worker,
+        });
+    }
+
+    fn shutdown(&mut self) {
+        self.workers.clear();
+        self.outbox.clear();
+    }
+
+    fn describe(&self, worker: WorkerId) -> String {
+        format!("pid {}", 1000 + worker)
+    }
+
+    fn now(&self) -> Instant {
+        self.clock
+    }
+}

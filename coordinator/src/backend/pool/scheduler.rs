@@ -1,0 +1,1010 @@
+//! The pool's scheduler: which job goes to which worker, and what happens
+//! when a worker fails. It knows workers only through a [`Transport`] and
+//! nothing of iceoryx2, so every transport shares one fault policy:
+//!
+//! - **Credit.** A ready worker holds up to `in_flight` jobs, so none idles
+//!   while its answer travels. A *suspect* job (one that was running on a
+//!   worker that failed) goes alone to an otherwise idle worker, so that a job
+//!   that kills workers is identified.
+//! - **Results by job id.** Every request gets a fresh job id; a reply is
+//!   placed by the batch index its job id was sent for, never by arrival order.
+//! - **Faults.** A worker that exits, holds work past the job timeout
+//!   ([`JobTimeout`]), never announces itself within the start-up timeout,
+//!   or answers garbage (a job it does not hold, a wrong task hash or
+//!   evaluator id, a malformed or refused reply) is killed and replaced. Only
+//!   the job it was running (the oldest it holds, or the one it garbled) is
+//!   charged a try; the jobs queued behind it go back to the queue uncharged.
+//!   A job charged [`SchedulerConfig::max_tries`] times is marked
+//!   `Error(Failed)` and counted lost. A duplicate of a reply already taken is
+//!   dropped. Replies that arrived before a worker's death are taken before
+//!   its jobs are re-queued.
+//! - **Respawn.** Every retired worker is replaced by a fresh one;
+//!   [`MAX_FAILED_STARTS`] workers in a row that fail before announcing
+//!   themselves stop the pool.
+//! - **Joining.** A worker's hello must carry the coordinator's
+//!   [`WIRE_VERSION`] and the run's task hash, or the pool stops with an error.
+//!
+//! Evaluation is a pure function of (task, genes), so none of this changes a
+//! result: only costs and counters.
+
+use std::collections::VecDeque;
+use std::time::{Duration, Instant};
+
+use hoap_evaluator::worker::wire;
+use hoap_evaluator::{ErrorKind, Evaluation, Status, TaskSpec};
+use hoap_protocol::{Hello, MAX_GENES, Reply, Request, WIRE_VERSION};
+
+use super::timeout::{JobTimeout, TimeoutPolicy};
+use super::transport::{Event, Transport, WorkerId};
+use super::{PoolConfig, PoolError};
+use crate::backend::BackendStats;
+
+/// How often the scheduler checks its workers and timeouts while waiting.
+pub(crate) const LIVENESS_TICK: Duration = Duration::from_millis(100);
+
+/// Consecutive failed worker starts after which the pool gives up.
+pub(crate) const MAX_FAILED_STARTS: u32 = 5;
+
+/// Answered job ids a worker remembers, to tell a duplicate from garbage.
+const REMEMBERED_ANSWERS: usize = 64;
+
+/// The scheduler's part of a pool's configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SchedulerConfig {
+    /// Workers kept running.
+    pub workers: usize,
+    /// Jobs in flight per worker.
+    pub in_flight: usize,
+    /// Tries of one job before it is marked failed.
+    pub max_tries: u32,
+    /// How long a worker may take to announce itself.
+    pub startup_timeout: Duration,
+    /// The per-job timeout.
+    pub job_timeout: TimeoutPolicy,
+}
+
+impl From<&PoolConfig> for SchedulerConfig {
+    fn from(c: &PoolConfig) -> Self {
+        SchedulerConfig {
+            workers: c.evaluators,
+            in_flight: c.in_flight,
+            max_tries: c.max_tries,
+            startup_timeout: c.startup_timeout,
+            job_timeout: c.job_timeout,
+        }
+    }
+}
+
+/// Where a worker is in its life.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum WorkerState {
+    /// Started, its hello not yet seen.
+    Starting,
+    /// Announced and accepted: takes jobs.
+    Ready,
+}
+
+/// A job on its way through one worker.
+#[derive(Debug, Clone, Copy)]
+struct InFlight {
+    job_id: u64,
+    /// Index of the job in the current batch.
+    job: usize,
+}
+
+/// The scheduler's view of one worker.
+#[derive(Debug)]
+struct Worker {
+    id: WorkerId,
+    state: WorkerState,
+    started_at: Instant,
+    /// Oldest first: a worker answers in order, so the first is the one running.
+    in_flight: Vec<InFlight>,
+    /// Holds a suspect job: takes no other until it is answered.
+    solo: bool,
+    /// Last time the worker answered, or was given work while idle.
+    last_progress: Instant,
+    /// The job ids it answered last (bounded).
+    answered: VecDeque<u64>,
+}
+
+/// One job of the current batch.
+#[derive(Debug, Clone)]
+struct Job {
+    /// Tries charged so far.
+    tries: u32,
+    /// Given up: its result is `Error(Failed)`.
+    lost: bool,
+    result: Option<Evaluation>,
+}
+
+/// The state of one batch.
+struct Batch<'a> {
+    genomes: &'a [Vec<f64>],
+    jobs: Vec<Job>,
+    queue: VecDeque<usize>,
+    /// Jobs without a final result.
+    remaining: usize,
+}
+
+impl<'a> Batch<'a> {
+    fn new(genomes: &'a [Vec<f64>]) -> Self {
+        Batch {
+            genomes,
+            jobs: vec![
+                Job {
+                    tries: 0,
+                    lost: false,
+                    result: None,
+                };
+                genomes.len()
+            ],
+            queue: (0..genomes.len()).collect(),
+            remaining: genomes.len(),
+        }
+    }
+}
+
+/// Why a worker is taken out of service.
+#[derive(Debug, Clone)]
+enum Fault {
+    Exited(String),
+    Hung(Duration),
+    /// A bad reply, and the job id it answered if the worker held that job.
+    Garbage {
+        what: String,
+        job_id: Option<u64>,
+    },
+    StartTimeout,
+}
+
+/// Schedules batches of jobs over the workers of a transport `T`.
+pub(crate) struct Scheduler<T: Transport> {
+    transport: T,
+    config: SchedulerConfig,
+    task_hash: u64,
+    objective_count: usize,
+    workers: Vec<Worker>,
+    next_worker_id: WorkerId,
+    next_job_id: u64,
+    failed_starts: u32,
+    timeout: JobTimeout,
+    stats: BackendStats,
+    /// Reused buffer of [`Transport::receive`].
+    events: Vec<Event>,
+    closed: bool,
+}
+
+impl<T: Transport> Scheduler<T> {
+    /// Starts `config.workers` workers on `transport` and waits until every
+    /// one has announced itself. On failure the transport is dropped with
+    /// the scheduler, which cleans up whatever was started.
+    pub(crate) fn start(
+        transport: T,
+        task: &TaskSpec,
+        config: SchedulerConfig,
+    ) -> Result<Scheduler<T>, PoolError> {
+        let mut scheduler = Scheduler {
+            transport,
+            config,
+            task_hash: task.hash(),
+            objective_count: task.objectives().len(),
+            workers: Vec::new(),
+            next_worker_id: 0,
+            next_job_id: 0,
+            failed_starts: 0,
+            timeout: JobTimeout::new(config.job_timeout),
+            stats: BackendStats::default(),
+            events: Vec::new(),
+            closed: false,
+        };
+        for _ in 0..config.workers {
+            scheduler.spawn()?;
+        }
+        let deadline = scheduler.transport.now() + config.startup_timeout;
+        let mut nothing = Batch::new(&[]);
+        while scheduler
+            .workers
+            .iter()
+            .any(|w| w.state == WorkerState::Starting)
+        {
+            scheduler.check_stop()?;
+            scheduler.take_events(&mut nothing)?;
+            for i in 0..scheduler.workers.len() {
+                let id = scheduler.workers[i].id;
+                if let Some(status) = scheduler.transport.exited(id) {
+                    return Err(PoolError::StartFailed(format!(
+                        "evaluator {id} exited during start-up ({status})"
+                    )));
+                }
+            }
+            if scheduler.transport.now() > deadline {
+                return Err(PoolError::StartFailed(format!(
+                    "not every evaluator announced itself within {:?}",
+                    config.startup_timeout
+                )));
+            }
+            scheduler.wait(LIVENESS_TICK)?;
+        }
+        Ok(scheduler)
+    }
+
+    /// The transport underneath.
+    pub(crate) fn transport(&self) -> &T {
+        &self.transport
+    }
+
+    /// Counters so far.
+    pub(crate) fn stats(&self) -> BackendStats {
+        self.stats
+    }
+
+    /// The per-job timeout in force now.
+    pub(crate) fn job_timeout(&self) -> Duration {
+        self.timeout.current()
+    }
+
+    /// Stops every worker and the transport. Idempotent.
+    pub(crate) fn shutdown(&mut self) {
+        if self.closed {
+            return;
+        }
+        self.closed = true;
+        self.workers.clear();
+        self.transport.shutdown();
+    }
+
+    /// Evaluates one batch: the i-th result belongs to the i-th genome.
+    pub(crate) fn run_batch(&mut self, genomes: &[Vec<f64>]) -> Result<Vec<Evaluation>, PoolError> {
+        if self.closed {
+            return Err(PoolError::Config("the pool is shut down".into()));
+        }
+        if let Some(g) = genomes.iter().find(|g| g.len() > MAX_GENES) {
+            return Err(PoolError::TooManyGenes(g.len()));
+        }
+        let mut batch = Batch::new(genomes);
+        let mut last_liveness = self.transport.now();
+        self.check_stop()?;
+        while batch.remaining > 0 {
+            if crate::interrupt::requested() {
+                return Err(PoolError::Interrupted);
+            }
+            self.take_events(&mut batch)?;
+            if self.transport.now().duration_since(last_liveness) >= LIVENESS_TICK {
+                last_liveness = self.transport.now();
+                // iceoryx2's handler swallows SIGINT/SIGTERM outside a wait; its flag is read here.
+                self.check_stop()?;
+                self.check_liveness(&mut batch)?;
+            }
+            self.fill(&mut batch)?;
+            if batch.remaining == 0 {
+                break;
+            }
+            self.wait(LIVENESS_TICK)?;
+        }
+        self.stats.evaluations += batch.jobs.iter().filter(|j| !j.lost).count() as u64;
+        Ok(batch
+            .jobs
+            .into_iter()
+            .map(|j| j.result.expect("every job is answered"))
+            .collect())
+    }
+
+    /// Fails if a stop was requested (Ctrl-C, SIGTERM, or the transport's report of one).
+    fn check_stop(&self) -> Result<(), PoolError> {
+        if crate::interrupt::requested() || self.transport.stop_requested() {
+            crate::interrupt::request();
+            return Err(PoolError::Interrupted);
+        }
+        Ok(())
+    }
+
+    /// Sleeps on the transport; a stop it reports is made the process's.
+    fn wait(&mut self, timeout: Duration) -> Result<(), PoolError> {
+        self.transport.wait(timeout).inspect_err(|e| {
+            if matches!(e, PoolError::Interrupted) {
+                crate::interrupt::request();
+            }
+        })
+    }
+
+    fn spawn(&mut self) -> Result<(), PoolError> {
+        let id = self.next_worker_id;
+        self.next_worker_id += 1;
+        self.transport.start(id)?;
+        let now = self.transport.now();
+        self.workers.push(Worker {
+            id,
+            state: WorkerState::Starting,
+            started_at: now,
+            in_flight: Vec::new(),
+            solo: false,
+            last_progress: now,
+            answered: VecDeque::new(),
+        });
+        Ok(())
+    }
+
+    /// Takes every event that arrived; retires workers that answered garbage.
+    fn take_events(&mut self, batch: &mut Batch) -> Result<(), PoolError> {
+        let mut events = std::mem::take(&mut self.events);
+        events.clear();
+        self.transport.receive(&mut events)?;
+        let mut faulty: Vec<(WorkerId, Fault)> = Vec::new();
+        for event in events.drain(..) {
+            match event {
+                Event::Hello(hello) => self.hello(&hello)?,
+                Event::Reply { worker, reply } => {
+                    // Nothing more is taken from a worker once it answered garbage.
+                    if faulty.iter().any(|(w, _)| *w == worker) {
+                        continue;
+                    }
+                    if let Some(fault) = self.reply(worker, &reply, batch) {
+                        faulty.push((worker, fault));
+                    }
+                }
+            }
+        }
+        self.events = events;
+        for (worker, fault) in faulty {
+            self.retire(worker, fault, batch)?;
+        }
+        Ok(())
+    }
+
+    /// Accepts a worker that speaks our wire version and holds our task.
+    fn hello(&mut self, hello: &Hello) -> Result<(), PoolError> {
+        let now = self.transport.now();
+        let Some(worker) = self.workers.iter_mut().find(|w| w.id == hello.evaluator_id) else {
+            tracing::warn!(
+                "pool: hello from unknown evaluator {} ignored",
+                hello.evaluator_id
+            );
+            return Ok(());
+        };
+        if hello.wire_version != WIRE_VERSION {
+            tracing::error!(
+                "pool: evaluator {} (pid {}) speaks wire version {}, the coordinator {WIRE_VERSION}: refused",
+                hello.evaluator_id,
+                hello.pid,
+                hello.wire_version
+            );
+            return Err(PoolError::WireVersion {
+                evaluator_id: hello.evaluator_id,
+                found: hello.wire_version,
+            });
+        }
+        if hello.task_hash != self.task_hash {
+            tracing::error!(
+                "pool: evaluator {} holds task {:016x}, the run's task is {:016x}: refused",
+                hello.evaluator_id,
+                hello.task_hash,
+                self.task_hash
+            );
+            return Err(PoolError::TaskMismatch {
+                evaluator_id: hello.evaluator_id,
+                found: hello.task_hash,
+                expected: self.task_hash,
+            });
+        }
+        if worker.state == WorkerState::Starting {
+            worker.state = WorkerState::Ready;
+            worker.last_progress = now;
+            self.failed_starts = 0;
+        }
+        Ok(())
+    }
+
+    /// Places one reply; the fault, if it is garbage.
+    fn reply(&mut self, id: WorkerId, reply: &Reply, batch: &mut Batch) -> Option<Fault> {
+        let now = self.transport.now();
+        let Some(worker) = self.workers.iter_mut().find(|w| w.id == id) else {
+            tracing::debug!("pool: a reply of retired evaluator {id} ignored");
+            return None;
+        };
+        let Some(pos) = worker
+            .in_flight
+            .iter()
+            .position(|f| f.job_id == reply.job_id)
+        else {
+            if worker.answered.contains(&reply.job_id) {
+                tracing::debug!(
+                    "pool: evaluator {id} answered job {} twice; the duplicate is dropped",
+                    reply.job_id
+                );
+                return None;
+            }
+            return Some(Fault::Garbage {
+                what: format!("a reply to job {} it does not hold", reply.job_id),
+                job_id: None,
+            });
+        };
+        if reply.task_hash != self.task_hash || reply.evaluator_id != id {
+            return Some(Fault::Garbage {
+                what: format!(
+                    "a reply to job {} with task hash {:016x} and evaluator id {}",
+                    reply.job_id, reply.task_hash, reply.evaluator_id
+                ),
+                job_id: Some(reply.job_id),
+            });
+        }
+        let evaluation = match wire::evaluation_from_reply(reply, self.objective_count) {
+            Ok(e) => e,
+            Err(e) => {
+                return Some(Fault::Garbage {
+                    what: format!("a malformed reply to job {}: {e}", reply.job_id),
+                    job_id: Some(reply.job_id),
+                });
+            }
+        };
+        let flight = worker.in_flight.remove(pos);
+        worker.last_progress = now;
+        if worker.in_flight.is_empty() {
+            worker.solo = false;
+        }
+        if worker.answered.len() == REMEMBERED_ANSWERS {
+            worker.answered.pop_front();
+        }
+        worker.answered.push_back(reply.job_id);
+        self.timeout.record(reply.eval_time_s);
+        let job = &mut batch.jobs[flight.job];
+        if job.result.is_none() {
+            job.result = Some(evaluation);
+            batch.remaining -= 1;
+        }
+        None
+    }
+
+    /// Finds workers that exited, hung or never started, and retires them.
+    fn check_liveness(&mut self, batch: &mut Batch) -> Result<(), PoolError> {
+        let mut exited: Vec<(WorkerId, String)> = Vec::new();
+        for i in 0..self.workers.len() {
+            let id = self.workers[i].id;
+            if let Some(status) = self.transport.exited(id) {
+                exited.push((id, status));
+            }
+        }
+        if !exited.is_empty() {
+            // A dead worker's last replies count: take them before its jobs are re-queued.
+            self.take_events(batch)?;
+        }
+        let now = self.transport.now();
+        let timeout = self.timeout.current();
+        let mut faulty = Vec::new();
+        for worker in &self.workers {
+            if let Some((_, status)) = exited.iter().find(|(id, _)| *id == worker.id) {
+                faulty.push((worker.id, Fault::Exited(status.clone())));
+            } else if worker.state == WorkerState::Starting {
+                if now.duration_since(worker.started_at) > self.config.startup_timeout {
+                    faulty.push((worker.id, Fault::StartTimeout));
+                }
+            } else if !worker.in_flight.is_empty()
+                && now.duration_since(worker.last_progress) > timeout
+            {
+                faulty.push((worker.id, Fault::Hung(timeout)));
+            }
+        }
+        for (id, fault) in faulty {
+            self.retire(id, fault, batch)?;
+        }
+        Ok(())
+    }
+
+    /// Kills worker `id`, charges a try to the job it was running (failing it
+    /// when out of tries), re-queues the others, and starts a replacement.
+    fn retire(&mut self, id: WorkerId, fault: Fault, batch: &mut Batch) -> Result<(), PoolError> {
+        let Some(i) = self.workers.iter().position(|w| w.id == id) else {
+            return Ok(());
+        };
+        let worker = self.workers.remove(i);
+        let what = match &fault {
+            Fault::Exited(status) => format!("died ({status})"),
+            Fault::Hung(t) => format!("hung (no answer for {t:?})"),
+            Fault::Garbage { what, .. } => format!("answered garbage: {what}"),
+            Fault::StartTimeout => format!(
+                "did not announce itself within {:?}",
+                self.config.startup_timeout
+            ),
+        };
+        // The culprit: the job it garbled, else the one it was running.
+        let culprit = match fault {
+            Fault::Garbage {
+                job_id: Some(job_id),
+                ..
+            } => Some(job_id),
+            _ => worker.in_flight.first().map(|f| f.job_id),
+        };
+        tracing::warn!(
+            "pool: evaluator {} ({}) {what}; re-sending its {} job(s) and starting a replacement",
+            worker.id,
+            self.transport.describe(worker.id),
+            worker.in_flight.len()
+        );
+        self.transport.kill(worker.id);
+        for flight in worker.in_flight.iter().rev() {
+            let job = &mut batch.jobs[flight.job];
+            if job.result.is_some() {
+                continue;
+            }
+            if Some(flight.job_id) == culprit {
+                job.tries += 1;
+                if job.tries >= self.config.max_tries {
+                    tracing::warn!(
+                        "pool: job {} failed on {} evaluators in a row; marked failed (Error(Failed)), its result is lost",
+                        flight.job,
+                        job.tries
+                    );
+                    job.result = Some(Evaluation::rejected(
+                        Status::Error(ErrorKind::Failed),
+                        self.objective_count,
+                    ));
+                    job.lost = true;
+                    batch.remaining -= 1;
+                    self.stats.lost_evaluations += 1;
+                    continue;
+                }
+            }
+            batch.queue.push_front(flight.job);
+            self.stats.retried_evaluations += 1;
+        }
+        if worker.state == WorkerState::Starting {
+            self.failed_starts += 1;
+        }
+        if self.failed_starts >= MAX_FAILED_STARTS {
+            return Err(PoolError::StartFailed(format!(
+                "{MAX_FAILED_STARTS} evaluators in a row failed: last {what}"
+            )));
+        }
+        self.spawn()?;
+        self.stats.evaluator_restarts += 1;
+        Ok(())
+    }
+
+    /// Sends queued jobs to ready workers with room; a suspect job goes alone.
+    fn fill(&mut self, batch: &mut Batch) -> Result<(), PoolError> {
+        let limit = self.config.in_flight;
+        for i in 0..self.workers.len() {
+            if batch.queue.is_empty() {
+                break;
+            }
+            let id = self.workers[i].id;
+            let mut sent = false;
+            loop {
+                let worker = &self.workers[i];
+                if worker.state != WorkerState::Ready
+                    || worker.solo
+                    || worker.in_flight.len() >= limit
+                {
+                    break;
+                }
+                let Some(&job) = batch.queue.front() else {
+                    break;
+                };
+                let suspect = batch.jobs[job].tries > 0;
+                if suspect && !worker.in_flight.is_empty() {
+                    break;
+                }
+                batch.queue.pop_front();
+                let job_id = self.next_job_id;
+                self.next_job_id += 1;
+                let request = Request::new(job_id, self.task_hash, &batch.genomes[job])
+                    .expect("gene count checked");
+                self.transport.send(id, &request)?;
+                let now = self.transport.now();
+                let worker = &mut self.workers[i];
+                if worker.in_flight.is_empty() {
+                    worker.last_progress = now;
+                }
+                worker.in_flight.push(InFlight { job_id, job });
+                sent = true;
+                if suspect {
+                    worker.solo = true;
+                }
+            }
+            if sent {
+                self.transport.wake(id)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The scheduler over the fake transport: results, faults of replies
+    //! (dropped, delayed, duplicated, garbled), dying and never-starting
+    //! workers, without starting a process and in virtual time.
+
+    use super::*;
+    use crate::backend::pool::fake::{FakeTransport, JobFault, StartFault, Trigger};
+    use hoap_evaluator::task::null::NullTask;
+    use hoap_evaluator::task::zdt::{Zdt, ZdtTask};
+
+    fn zdt() -> TaskSpec {
+        TaskSpec::Zdt(ZdtTask {
+            problem: Zdt::Zdt1,
+            genes: 30,
+        })
+    }
+
+    fn null() -> TaskSpec {
+        TaskSpec::Null(NullTask {
+            genes: 4,
+            spin_us: 0,
+        })
+    }
+
+    /// Deterministic genomes in [0, 1].
+    fn genomes(count: usize, genes: usize, seed: u64) -> Vec<Vec<f64>> {
+        let mut state = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (0..count)
+            .map(|_| {
+                (0..genes)
+                    .map(|_| {
+                        state = state
+                            .wrapping_mul(6364136223846793005)
+                            .wrapping_add(1442695040888963407);
+                        (state >> 11) as f64 / (1u64 << 53) as f64
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn config(workers: usize, in_flight: usize) -> SchedulerConfig {
+        SchedulerConfig {
+            workers,
+            in_flight,
+            max_tries: 3,
+            startup_timeout: Duration::from_secs(5),
+            job_timeout: TimeoutPolicy {
+                fixed: Some(Duration::from_secs(1)),
+                ..TimeoutPolicy::default()
+            },
+        }
+    }
+
+    fn start(
+        transport: FakeTransport,
+        task: &TaskSpec,
+        config: SchedulerConfig,
+    ) -> Scheduler<FakeTransport> {
+        Scheduler::start(transport, task, config).expect("the fake workers start")
+    }
+
+    /// The parts of an evaluation that are results (cpu_s is a cost).
+    fn result_bits(e: &Evaluation) -> (String, Vec<u64>, Vec<u64>, u64) {
+        (
+            format!("{:?}", e.status),
+            e.objectives.iter().map(|v| v.to_bits()).collect(),
+            e.metrics.values().iter().map(|v| v.to_bits()).collect(),
+            e.sim_steps,
+        )
+    }
+
+    fn assert_same(a: &[Evaluation], b: &[Evaluation]) {
+        assert_eq!(a.len(), b.len());
+        for (i, (x, y)) in a.iter().zip(b).enumerate() {
+            assert_eq!(result_bits(x), result_bits(y), "job {i} differs");
+        }
+    }
+
+    fn in_process(task: &TaskSpec, genomes: &[Vec<f64>]) -> Vec<Evaluation> {
+        genomes.iter().map(|g| task.evaluate(g)).collect()
+    }
+
+    /// (lost, retried, restarts).
+    fn faults(s: &Scheduler<FakeTransport>) -> (u64, u64, u64) {
+        let s = s.stats();
+        (
+            s.lost_evaluations,
+            s.retried_evaluations,
+            s.evaluator_restarts,
+        )
+    }
+
+    /// Runs one batch of `task` on a scheduler over `transport`; checks it
+    /// against in-process evaluation and returns the scheduler.
+    fn run_one(
+        transport: FakeTransport,
+        task: &TaskSpec,
+        config: SchedulerConfig,
+        batch: &[Vec<f64>],
+    ) -> Scheduler<FakeTransport> {
+        let mut s = start(transport, task, config);
+        let results = s.run_batch(batch).unwrap();
+        assert_same(&results, &in_process(task, batch));
+        s
+    }
+
+    #[test]
+    fn fault_free_batches_equal_in_process_results() {
+        let task = zdt();
+        let batch = genomes(50, 30, 1);
+        for (workers, in_flight) in [(1, 1), (2, 3), (3, 8)] {
+            let mut s = run_one(
+                FakeTransport::new(&task),
+                &task,
+                config(workers, in_flight),
+                &batch,
+            );
+            assert_same(&s.run_batch(&batch).unwrap(), &in_process(&task, &batch));
+            assert!(s.run_batch(&[]).unwrap().is_empty());
+            assert_eq!(s.stats().evaluations, 100);
+            assert_eq!(faults(&s), (0, 0, 0));
+            let log = &s.transport().log;
+            assert_eq!(log.started.len(), workers);
+            assert!(log.killed.is_empty());
+            // Every request got a fresh job id.
+            let mut ids: Vec<u64> = log.sent.iter().map(|&(_, id, _)| id).collect();
+            ids.dedup();
+            assert_eq!(ids.len(), 100);
+        }
+    }
+
+    #[test]
+    fn a_dropped_reply_times_out_and_its_job_is_retried() {
+        let task = zdt();
+        let batch = genomes(40, 30, 2);
+        let fake = FakeTransport::new(&task).with(Trigger::Request(4), JobFault::DropReply);
+        let begin = fake.now();
+        let s = run_one(fake, &task, config(2, 3), &batch);
+        let (lost, retried, restarts) = faults(&s);
+        assert_eq!((lost, restarts), (0, 1));
+        assert!(retried >= 1);
+        let log = &s.transport().log;
+        let victim = log.sent[4].0;
+        assert_eq!(log.killed, vec![victim]);
+        assert!(
+            s.transport().now().duration_since(begin) >= Duration::from_secs(1),
+            "the drop must have cost a timeout"
+        );
+    }
+
+    #[test]
+    fn a_reply_delayed_past_the_timeout_is_retried_and_one_within_it_is_not() {
+        let task = zdt();
+        let batch = genomes(40, 30, 3);
+        let late = FakeTransport::new(&task).with(
+            Trigger::Request(2),
+            JobFault::Delay(Duration::from_secs(30)),
+        );
+        let s = run_one(late, &task, config(2, 3), &batch);
+        let (lost, retried, restarts) = faults(&s);
+        assert_eq!((lost, restarts), (0, 1));
+        assert!(retried >= 1);
+
+        let slow = FakeTransport::new(&task).with(
+            Trigger::Request(2),
+            JobFault::Delay(Duration::from_millis(800)),
+        );
+        let s = run_one(slow, &task, config(2, 3), &batch);
+        assert_eq!(faults(&s), (0, 0, 0));
+    }
+
+    #[test]
+    fn a_duplicated_reply_is_dropped_and_costs_nothing() {
+        let task = zdt();
+        let batch = genomes(40, 30, 4);
+        let fake = FakeTransport::new(&task)
+            .with(Trigger::Request(0), JobFault::Duplicate)
+            .with(Trigger::Request(7), JobFault::Duplicate)
+            .with(Trigger::Request(39), JobFault::Duplicate);
+        let mut s = run_one(fake, &task, config(2, 3), &batch);
+        assert_eq!(faults(&s), (0, 0, 0));
+        assert_eq!(s.transport().log.faults.len(), 3);
+        assert!(s.transport().log.killed.is_empty());
+        // The last duplicate may arrive in the next batch: still dropped.
+        let next = genomes(10, 30, 5);
+        assert_same(&s.run_batch(&next).unwrap(), &in_process(&task, &next));
+        assert_eq!(faults(&s), (0, 0, 0));
+    }
+
+    #[test]
+    fn garbled_replies_retire_the_worker_and_their_jobs_are_retried() {
+        let task = zdt();
+        let batch = genomes(40, 30, 6);
+        for fault in [
+            JobFault::WrongJobId,
+            JobFault::WrongTaskHash,
+            JobFault::BadStatus,
+            JobFault::WrongEvaluatorId,
+        ] {
+            let fake = FakeTransport::new(&task).with(Trigger::Request(5), fault);
+            let s = run_one(fake, &task, config(2, 3), &batch);
+            let (lost, retried, restarts) = faults(&s);
+            assert_eq!((lost, restarts), (0, 1), "{fault:?}");
+            assert!(retried >= 1, "{fault:?}");
+            let log = &s.transport().log;
+            assert_eq!(log.killed, vec![log.sent[5].0], "{fault:?}");
+        }
+    }
+
+    #[test]
+    fn a_worker_dying_mid_job_loses_nothing() {
+        let task = zdt();
+        let batch = genomes(60, 30, 7);
+        let fake = FakeTransport::new(&task)
+            .with(Trigger::Request(5), JobFault::Die)
+            .with(Trigger::Request(30), JobFault::Die);
+        let s = run_one(fake, &task, config(2, 3), &batch);
+        let (lost, retried, restarts) = faults(&s);
+        assert_eq!((lost, restarts), (0, 2));
+        assert!(retried >= 2);
+        assert_eq!(s.transport().log.killed.len(), 2);
+    }
+
+    #[test]
+    fn a_dead_worker_charges_only_the_job_it_was_running() {
+        // One try only: a charged job is lost at once. Worker 0 holds jobs
+        // 0-3; it answers job 0 and dies on job 1, with jobs 2 and 3 queued
+        // behind it: those go back uncharged and are answered elsewhere.
+        let task = zdt();
+        let batch = genomes(20, 30, 8);
+        let fake = FakeTransport::new(&task).with(Trigger::Request(1), JobFault::Die);
+        let mut cfg = config(2, 4);
+        cfg.max_tries = 1;
+        let mut s = start(fake, &task, cfg);
+        let results = s.run_batch(&batch).unwrap();
+        assert_eq!(s.transport().log.sent[1].0, 0, "job 1 went to worker 0");
+        let (lost, retried, restarts) = faults(&s);
+        assert_eq!((lost, restarts), (1, 1), "only job 1 is lost");
+        // Jobs 2 and 3, and the one sent after job 0's answer, if it was.
+        assert!((2..=3).contains(&retried), "{retried}");
+        assert_eq!(s.stats().evaluations, 19);
+        assert_eq!(results[1].status, Status::Error(ErrorKind::Failed));
+        let expected = in_process(&task, &batch);
+        for i in (0..20).filter(|&i| i != 1) {
+            assert_eq!(
+                result_bits(&results[i]),
+                result_bits(&expected[i]),
+                "job {i}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_job_that_kills_every_worker_is_marked_failed() {
+        let task = null();
+        let mut batch = genomes(30, 4, 9);
+        batch[5][0] = 0.75;
+        let fake = FakeTransport::new(&task).with(Trigger::FirstGene(0.75), JobFault::Die);
+        let mut s = start(fake, &task, config(2, 3));
+        let results = s.run_batch(&batch).unwrap();
+        let stats = s.stats();
+        assert_eq!(stats.lost_evaluations, 1, "{stats:?}");
+        assert_eq!(stats.evaluations, 29, "{stats:?}");
+        assert_eq!(stats.evaluator_restarts, 3, "{stats:?}");
+        assert_eq!(results[5].status, Status::Error(ErrorKind::Failed));
+        let expected = in_process(&task, &batch);
+        for i in (0..30).filter(|&i| i != 5) {
+            assert_eq!(
+                result_bits(&results[i]),
+                result_bits(&expected[i]),
+                "job {i}"
+            );
+        }
+        // After its first death the poison job ran alone on each worker it killed.
+        let log = &s.transport().log;
+        let poison_sends: Vec<usize> = (0..log.sent.len())
+            .filter(|&n| log.sent[n].2 == 0.75)
+            .collect();
+        assert_eq!(poison_sends.len(), 3);
+        // The pool goes on working afterwards.
+        assert_same(&s.run_batch(&batch[6..]).unwrap(), &expected[6..]);
+    }
+
+    #[test]
+    fn a_replacement_that_never_starts_is_replaced_in_turn() {
+        let task = zdt();
+        let batch = genomes(60, 30, 10);
+        let fake = FakeTransport::new(&task)
+            .with(Trigger::Request(3), JobFault::Die)
+            .with_start(2, StartFault::NeverStarts);
+        let mut cfg = config(2, 3);
+        cfg.startup_timeout = Duration::from_millis(300);
+        let s = run_one(fake, &task, cfg, &batch);
+        let (lost, _, restarts) = faults(&s);
+        assert_eq!((lost, restarts), (0, 2));
+        let log = &s.transport().log;
+        assert_eq!(log.started, vec![0, 1, 2, 3]);
+        assert!(log.killed.contains(&2), "{log:?}");
+    }
+
+    #[test]
+    fn replacements_that_keep_failing_to_start_stop_the_pool() {
+        let task = null();
+        let mut fake = FakeTransport::new(&task).with(Trigger::Request(0), JobFault::Die);
+        for n in 2..10 {
+            fake = fake.with_start(n, StartFault::ExitsAtStart);
+        }
+        let mut s = start(fake, &task, config(2, 2));
+        // Long enough for the surviving worker that the failures come first.
+        match s.run_batch(&genomes(500, 4, 11)) {
+            Err(PoolError::StartFailed(message)) => {
+                assert!(message.contains("in a row"), "{message}")
+            }
+            other => panic!("expected a start failure, got {:?}", other.map(|r| r.len())),
+        }
+        assert_eq!(
+            s.transport().log.started.len(),
+            2 + MAX_FAILED_STARTS as usize
+        );
+    }
+
+    #[test]
+    fn a_pool_whose_workers_do_not_start_is_an_error() {
+        let task = null();
+        let never = FakeTransport::new(&task).with_start(1, StartFault::NeverStarts);
+        match Scheduler::start(never, &task, config(2, 1)) {
+            Err(PoolError::StartFailed(m)) => assert!(m.contains("within"), "{m}"),
+            other => panic!("expected a start failure, got {:?}", other.err()),
+        }
+        let exits = FakeTransport::new(&task).with_start(0, StartFault::ExitsAtStart);
+        match Scheduler::start(exits, &task, config(2, 1)) {
+            Err(PoolError::StartFailed(m)) => assert!(m.contains("exited"), "{m}"),
+            other => panic!("expected a start failure, got {:?}", other.err()),
+        }
+    }
+
+    #[test]
+    fn a_wrong_wire_version_or_task_is_refused() {
+        let task = null();
+        let wire = FakeTransport::new(&task).with_start(1, StartFault::WrongWireVersion);
+        match Scheduler::start(wire, &task, config(2, 1)) {
+            Err(PoolError::WireVersion {
+                evaluator_id: 1,
+                found: 999,
+            }) => {}
+            other => panic!("expected a wire version error, got {:?}", other.err()),
+        }
+        let wrong = FakeTransport::new(&task).with_start(0, StartFault::WrongTask);
+        match Scheduler::start(wrong, &task, config(2, 1)) {
+            Err(PoolError::TaskMismatch {
+                evaluator_id: 0, ..
+            }) => {}
+            other => panic!("expected a task mismatch, got {:?}", other.err()),
+        }
+    }
+
+    #[test]
+    fn results_are_identical_whatever_the_faults() {
+        let task = zdt();
+        let batches = [genomes(150, 30, 12), genomes(150, 30, 13)];
+        let faulty = || {
+            let mut fake = FakeTransport::new(&task);
+            for (n, fault) in [
+                (3, JobFault::DropReply),
+                (10, JobFault::Delay(Duration::from_secs(20))),
+                (15, JobFault::Duplicate),
+                (20, JobFault::WrongJobId),
+                (30, JobFault::WrongTaskHash),
+                (40, JobFault::BadStatus),
+                (50, JobFault::WrongEvaluatorId),
+                (60, JobFault::Die),
+                (61, JobFault::Die),
+                (170, JobFault::Die),
+                (200, JobFault::DropReply),
+            ] {
+                fake = fake.with(Trigger::Request(n), fault);
+            }
+            fake.with_start(4, StartFault::NeverStarts)
+        };
+        for (workers, in_flight) in [(3, 4), (2, 1)] {
+            let mut calm = start(FakeTransport::new(&task), &task, config(workers, in_flight));
+            let mut stormy = start(faulty(), &task, config(workers, in_flight));
+            for batch in &batches {
+                let a = calm.run_batch(batch).unwrap();
+                let b = stormy.run_batch(batch).unwrap();
+                assert_same(&a, &b);
+                assert_same(&a, &in_process(&task, batch));
+            }
+            let (lost, retried, restarts) = faults(&stormy);
+            assert_eq!(lost, 0);
+            assert!(retried >= 5 && restarts >= 5, "{:?}", stormy.stats());
+            assert_eq!(faults(&calm), (0, 0, 0));
+        }
+    }
+}

@@ -1,0 +1,70 @@
+//! What the pool's scheduler needs from the world: a [`Transport`] moves
+//! requests to workers and their hellos and replies back, starts and kills
+//! workers and reports whether they are alive. It decides nothing: which job
+//! goes where, what a reply is worth, when a worker is hung or garbage and
+//! what then happens is the scheduler's business (`scheduler`), so a second
+//! transport (zenoh, for other hosts) reuses that policy instead of copying it.
+//!
+//! Transports: `iceoryx2` (local evaluator processes over shared memory) and,
+//! in unit tests, `fake` (in-process workers with injectable faults on a
+//! virtual clock).
+
+use std::time::{Duration, Instant};
+
+use hoap_protocol::{Hello, Reply, Request};
+
+use super::PoolError;
+
+/// A worker's id: fresh for every worker started, never reused within a run
+/// (the evaluator id of the wire types).
+pub(crate) type WorkerId = u32;
+
+/// Something that arrived from the workers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Event {
+    /// A worker announced itself (its id is inside).
+    Hello(Hello),
+    /// A reply came through `worker`'s channel.
+    Reply { worker: WorkerId, reply: Reply },
+}
+
+/// The moving parts under a scheduler. Every call returns promptly except
+/// [`Transport::wait`].
+pub(crate) trait Transport {
+    /// Starts worker `worker`; its [`Event::Hello`] comes later, or never.
+    fn start(&mut self, worker: WorkerId) -> Result<(), PoolError>;
+
+    /// Sends one request to `worker`, without waking it (see [`Transport::wake`]).
+    fn send(&mut self, worker: WorkerId, request: &Request) -> Result<(), PoolError>;
+
+    /// Tells `worker` that requests are waiting.
+    fn wake(&mut self, worker: WorkerId) -> Result<(), PoolError>;
+
+    /// Appends every event that has arrived, in arrival order per worker,
+    /// without blocking.
+    fn receive(&mut self, events: &mut Vec<Event>) -> Result<(), PoolError>;
+
+    /// Sleeps until an event may have arrived or `timeout` passed.
+    /// [`PoolError::Interrupted`] when a stop was requested meanwhile.
+    fn wait(&mut self, timeout: Duration) -> Result<(), PoolError>;
+
+    /// Whether a stop (Ctrl-C, SIGTERM) was reported through the transport.
+    fn stop_requested(&self) -> bool;
+
+    /// Why `worker` is gone (its exit status), or `None` while it lives.
+    fn exited(&mut self, worker: WorkerId) -> Option<String>;
+
+    /// Ends `worker` at once and forgets it: no event of it arrives afterwards.
+    fn kill(&mut self, worker: WorkerId);
+
+    /// Stops every worker and releases everything the transport holds. Idempotent.
+    fn shutdown(&mut self);
+
+    /// How log lines name `worker` besides its id (`pid 1234`).
+    fn describe(&self, worker: WorkerId) -> String;
+
+    /// The time now: the scheduler's only clock (virtual in unit tests).
+    fn now(&self) -> Instant {
+        Instant::now()
+    }
+}
