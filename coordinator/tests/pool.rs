@@ -408,14 +408,17 @@ fn two_pools_at_once_never_meet() {
     let _ = std::fs::remove_dir_all(runtime_dir("two"));
 }
 
-/// Not a test on its own: the body of the child process of
-/// `a_sigkilled_coordinator_leaves_no_evaluator_behind`, which runs this test
-/// binary with HOAP_POOL_VICTIM set. Prints the run id and evaluator pids, then waits to be killed.
+/// The body of the child process of `sigkill_coordinator` (ignored: not a
+/// test on its own): `sigkill_coordinator` runs this test binary with
+/// `--ignored --exact victim_pool_process` and HOAP_POOL_VICTIM set, reads
+/// the run id and evaluator pids it prints, and SIGKILLs it.
 #[test]
+#[ignore = "the child process of a_sigkilled_coordinator_leaves_no_evaluator_behind, run by it"]
 fn victim_pool_process() {
-    let Ok(base) = std::env::var("HOAP_POOL_VICTIM") else {
-        return;
-    };
+    let base = std::env::var("HOAP_POOL_VICTIM").expect(
+        "HOAP_POOL_VICTIM unset: this is the child process of \
+         a_sigkilled_coordinator_leaves_no_evaluator_behind, not a test on its own",
+    );
     let mut cfg = config_in(PathBuf::from(base), 2);
     cfg.parent_death_signal = std::env::var("HOAP_POOL_VICTIM_PDEATHSIG").as_deref() == Ok("1");
     let mut pool = ProcessPool::start(null(0), cfg).unwrap();
@@ -432,6 +435,7 @@ fn sigkill_coordinator(tag: &str, parent_death_signal: bool) {
     let base = runtime_dir(tag);
     let mut victim = std::process::Command::new(std::env::current_exe().unwrap())
         .args([
+            "--ignored",
             "--exact",
             "victim_pool_process",
             "--nocapture",
@@ -501,12 +505,18 @@ fn evaluators_notice_a_dead_coordinator_without_the_parent_death_signal() {
     sigkill_coordinator("vnod", false);
 }
 
-/// Not a test on its own: the child process of `ctrl_c_interrupts_a_batch_and_cleans_up`.
+/// The body of the child process of `ctrl_c_interrupts_a_batch_and_cleans_up`
+/// (ignored: not a test on its own), which runs this test binary with
+/// `--ignored --exact interrupted_pool_process` and HOAP_POOL_INTERRUPT set,
+/// SIGINTs it and checks that it exits successfully and prints
+/// "INTERRUPTED CLEAN".
 #[test]
+#[ignore = "the child process of ctrl_c_interrupts_a_batch_and_cleans_up, run by it"]
 fn interrupted_pool_process() {
-    let Ok(base) = std::env::var("HOAP_POOL_INTERRUPT") else {
-        return;
-    };
+    let base = std::env::var("HOAP_POOL_INTERRUPT").expect(
+        "HOAP_POOL_INTERRUPT unset: this is the child process of \
+         ctrl_c_interrupts_a_batch_and_cleans_up, not a test on its own",
+    );
     let mut pool = ProcessPool::start(null(20_000), config_in(PathBuf::from(base), 2)).unwrap();
     let pids = pool.evaluator_pids();
     let (run_id, dir) = (pool.run_id().to_string(), pool.runtime_dir().to_path_buf());
@@ -530,6 +540,7 @@ fn ctrl_c_interrupts_a_batch_and_cleans_up() {
     let base = runtime_dir("intr");
     let mut child = std::process::Command::new(std::env::current_exe().unwrap())
         .args([
+            "--ignored",
             "--exact",
             "interrupted_pool_process",
             "--nocapture",
