@@ -233,7 +233,10 @@ pub fn answer(
         }
     }
     let start = Instant::now();
-    let evaluation = task.evaluate(genes);
+    let cpu_start = crate::cpu::thread_cpu_seconds();
+    let mut evaluation = task.evaluate(genes);
+    // Thread CPU time, as in process (a task that does not measure reports 0 there).
+    evaluation.cpu_s = crate::cpu::thread_cpu_seconds() - cpu_start;
     let elapsed = start.elapsed().as_secs_f64();
     let mut reply = match wire::reply_for(request.job_id, task_hash, id, &evaluation, elapsed) {
         Some(r) => r,

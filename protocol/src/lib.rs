@@ -26,7 +26,7 @@ use iceoryx2::prelude::*;
 /// Version of everything in this crate as it appears on the wire. Bump it on
 /// any change of a wire type's layout or meaning, and the `vN` suffix of the
 /// type names with it.
-pub const WIRE_VERSION: u32 = 1;
+pub const WIRE_VERSION: u32 = 2;
 
 /// Most genes a [`Request`] carries. The real tasks have well under 64 genes
 /// (a kick has a few keyframes of a dozen joints); ZDT uses 30.
@@ -44,7 +44,7 @@ pub const COORDINATOR_NODE_NAME: &str = "hoap-coordinator";
 
 /// One evaluation job, coordinator to evaluator.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("hoap_evo.Request.v1")]
+#[type_name("hoap_evo.Request.v2")]
 #[repr(C)]
 pub struct Request {
     /// Unique within a run; a re-sent job gets a new id.
@@ -133,7 +133,7 @@ impl RefusalCode {
 
 /// The answer to one [`Request`], evaluator to coordinator.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("hoap_evo.Reply.v1")]
+#[type_name("hoap_evo.Reply.v2")]
 #[repr(C)]
 pub struct Reply {
     /// The `job_id` of the request answered.
@@ -154,8 +154,12 @@ pub struct Reply {
     /// The evaluation's metrics in the evaluator's documented order.
     pub metrics: [f64; METRIC_COUNT],
     pub sim_steps: u64,
-    /// Wall time the evaluator spent on the evaluation [s] (a cost, not a result).
+    /// Wall time the evaluator spent on the evaluation [s] (a cost, not a
+    /// result; the pool's job timeout follows it).
     pub eval_time_s: f64,
+    /// CPU time of the evaluating thread [s] (a cost, not a result): what
+    /// `Evaluation::cpu_s` means in process too. New in wire version 2.
+    pub eval_cpu_s: f64,
 }
 
 /// An evaluator's announcement that it joined the run and is ready for work.

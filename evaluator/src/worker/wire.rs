@@ -68,6 +68,7 @@ pub fn reply_for(
         metrics: metrics_to_wire(&evaluation.metrics),
         sim_steps: evaluation.sim_steps,
         eval_time_s,
+        eval_cpu_s: evaluation.cpu_s,
     })
 }
 
@@ -85,6 +86,7 @@ pub fn refusal(job_id: u64, task_hash: u64, evaluator_id: u32, why: RefusalCode)
         metrics: [0.0; METRIC_COUNT],
         sim_steps: 0,
         eval_time_s: 0.0,
+        eval_cpu_s: 0.0,
     }
 }
 
@@ -104,7 +106,7 @@ pub enum ReplyError {
 }
 
 /// Decodes a reply into the evaluation it carries. `objective_count` is the
-/// task's number of objectives. `cpu_s` is the evaluator's measured time.
+/// task's number of objectives. `cpu_s` is the evaluator's measured CPU time.
 pub fn evaluation_from_reply(
     reply: &Reply,
     objective_count: usize,
@@ -146,7 +148,7 @@ pub fn evaluation_from_reply(
         objectives,
         metrics: metrics_from_wire(&reply.metrics),
         sim_steps: reply.sim_steps,
-        cpu_s: reply.eval_time_s,
+        cpu_s: reply.eval_cpu_s,
     })
 }
 

@@ -92,6 +92,8 @@ pub(crate) struct FakeTransport {
     pub eval_time: Duration,
     /// Virtual time from start to hello.
     pub startup_time: Duration,
+    /// The CPU time a worker reports for every evaluation [s].
+    pub cpu_time_s: f64,
     pub job_faults: Vec<(Trigger, JobFault)>,
     /// Faults of the n-th worker started (from 0).
     pub start_faults: Vec<(usize, StartFault)>,
@@ -110,6 +112,7 @@ impl FakeTransport {
             clock: Instant::now(),
             eval_time: Duration::from_millis(10),
             startup_time: Duration::from_millis(20),
+            cpu_time_s: 0.004,
             job_faults: Vec::new(),
             start_faults: Vec::new(),
             log: Log::default(),
@@ -226,7 +229,8 @@ impl Transport for FakeTransport {
                 RefusalCode::WrongTask,
             )
         } else {
-            let evaluation = self.task.evaluate(genes);
+            let mut evaluation = self.task.evaluate(genes);
+            evaluation.cpu_s = self.cpu_time_s;
             wire::reply_for(
                 request.job_id,
                 self.task_hash,

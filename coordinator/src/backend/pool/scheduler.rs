@@ -745,6 +745,16 @@ mod tests {
     }
 
     #[test]
+    fn cpu_s_is_the_workers_cpu_time_not_the_time_waited() {
+        let task = zdt();
+        let mut s = start(FakeTransport::new(&task), &task, config(2, 3));
+        let results = s.run_batch(&genomes(20, 30, 14)).unwrap();
+        // Each evaluation takes 10 ms of (virtual) wall time, 4 ms of CPU.
+        assert!(results.iter().all(|e| e.cpu_s == 0.004));
+        assert!(s.transport().eval_time > Duration::from_millis(4));
+    }
+
+    #[test]
     fn a_dropped_reply_times_out_and_its_job_is_retried() {
         let task = zdt();
         let batch = genomes(40, 30, 2);
