@@ -1017,4 +1017,83 @@ mod tests {
             assert_eq!(faults(&calm), (0, 0, 0));
         }
     }
+
+    /// The scheduler over the fake transport as a [`Backend`].
+    struct FakePool(Scheduler<FakeTransport>);
+
+    impl crate::backend::Backend for FakePool {
+        fn evaluate_batch(
+            &mut self,
+            genomes: &[Vec<f64>],
+        ) -> Result<Vec<Evaluation>, crate::backend::BackendError> {
+            self.0.run_batch(genomes).map_err(Into::into)
+        }
+
+        fn stats(&self) -> BackendStats {
+            self.0.stats()
+        }
+    }
+
+    #[test]
+    fn a_stormy_pool_writes_the_front_json_of_a_calm_run() {
+        use crate::backend::threads::ThreadsBackend;
+        use crate::run::config::{BackendKind, ConfigSource, RunConfig, TaskKind};
+        use crate::run::session::{self, SessionOptions, Start};
+        use crate::search::AlgorithmKind;
+
+        let task = zdt();
+        let mut run = RunConfig {
+            task: TaskKind::Zdt1,
+            algorithm: AlgorithmKind::Nsga2,
+            backend: BackendKind::Processes,
+            ..RunConfig::default()
+        };
+        run.islands = 2;
+        run.population = 12;
+        run.generations = 8;
+        run.seed = 3;
+        let root = std::env::temp_dir().join(format!("hoap-sched-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let execute = |dir: &std::path::Path, backend: &mut dyn crate::backend::Backend| {
+            let options = SessionOptions {
+                stop_after: None,
+                quiet: true,
+            };
+            session::execute(
+                dir,
+                &run,
+                &ConfigSource::default(),
+                &task,
+                backend,
+                Start::Fresh,
+                options,
+            )
+            .unwrap()
+            .1
+        };
+        let mut calm = ThreadsBackend::new(task.clone(), 2).unwrap();
+        execute(&root.join("calm"), &mut calm);
+        let mut fake = FakeTransport::new(&task).with_start(3, StartFault::NeverStarts);
+        for (n, fault) in [
+            (2, JobFault::Die),
+            (20, JobFault::DropReply),
+            (40, JobFault::Duplicate),
+            (60, JobFault::Delay(Duration::from_secs(30))),
+            (80, JobFault::WrongJobId),
+            (100, JobFault::BadStatus),
+            (120, JobFault::WrongTaskHash),
+            (140, JobFault::Die),
+        ] {
+            fake = fake.with(Trigger::Request(n), fault);
+        }
+        let mut stormy = FakePool(start(fake, &task, config(3, 2)));
+        let summary = execute(&root.join("stormy"), &mut stormy);
+        let (lost, retried, restarts) = faults(&stormy.0);
+        assert_eq!(lost, 0);
+        assert!(retried >= 7 && restarts >= 7, "{:?}", stormy.0.stats());
+        assert_eq!(summary.evaluations, 2 * 12 * 9);
+        let front = |run: &str| std::fs::read(root.join(run).join("front.json")).unwrap();
+        assert_eq!(front("stormy"), front("calm"));
+        let _ = std::fs::remove_dir_all(&root);
+    }
 }
