@@ -231,8 +231,14 @@ fn throughput(args: &[String]) {
         let pr = batch.len() as f64 / wall;
         drop(p);
         // Evaluator time not spent evaluating, over the time spent evaluating
-        // (each evaluator measures its own evaluations: cpu_s).
-        let busy: f64 = results.iter().map(|r| r.cpu_s).sum();
+        // (each evaluation's own CPU time, cpu_s; a task that measures none,
+        // such as null, spends its reference time on each).
+        let measured: f64 = results.iter().map(|r| r.cpu_s).sum();
+        let busy = if measured > 0.0 {
+            measured
+        } else {
+            eval_s * batch.len() as f64
+        };
         overheads.push((e as f64 * wall - busy) / busy);
         let mut threads = threads_backend(&task, e);
         threads.evaluate_batch(&batch[..e]).unwrap();

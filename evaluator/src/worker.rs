@@ -233,10 +233,11 @@ pub fn answer(
         }
     }
     let start = Instant::now();
-    let cpu_start = crate::cpu::thread_cpu_seconds();
-    let mut evaluation = task.evaluate(genes);
-    // Thread CPU time, as in process (a task that does not measure reports 0 there).
-    evaluation.cpu_s = crate::cpu::thread_cpu_seconds() - cpu_start;
+    // Its `cpu_s` is the task's own measure of its thread CPU time (0 for a
+    // task that does not measure), exactly as in process; it goes on the wire
+    // as is. (Measuring here too would cost two clock_gettime system calls per
+    // job, about 6 us of a null job's dispatch on a 2-vCPU VM.)
+    let evaluation = task.evaluate(genes);
     let elapsed = start.elapsed().as_secs_f64();
     let mut reply = match wire::reply_for(request.job_id, task_hash, id, &evaluation, elapsed) {
         Some(r) => r,

@@ -157,8 +157,9 @@ pub struct Reply {
     /// Wall time the evaluator spent on the evaluation [s] (a cost, not a
     /// result; the pool's job timeout follows it).
     pub eval_time_s: f64,
-    /// CPU time of the evaluating thread [s] (a cost, not a result): what
-    /// `Evaluation::cpu_s` means in process too. New in wire version 2.
+    /// The evaluation's `cpu_s` [s]: the CPU time of the evaluating thread
+    /// as the task measures it, 0 for a task that does not (a cost, not a
+    /// result), the same number as in process. New in wire version 2.
     pub eval_cpu_s: f64,
 }
 
