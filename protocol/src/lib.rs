@@ -12,26 +12,15 @@
 //! Every run has a run id (see [`validate_run_id`]); all of its iceoryx2
 //! resources carry the prefix [`iceoryx2_prefix`] and live under a root
 //! directory private to the run ([`run_config`]), so two runs on one machine
-//! never meet. Per run:
-//!
-//! - [`announce_service`]: publish-subscribe of [`Hello`]; every evaluator
-//!   publishes one when it is ready, the coordinator checks its wire version
-//!   and task hash.
-//! - [`ready_event`]: one event every evaluator notifies after it published a
-//!   reply (or its hello); the coordinator sleeps on it.
-//!
-//! Per evaluator id (ids are never reused within a run, a replacement gets a
-//! fresh one):
-//!
-//! - [`requests_service`]: publish-subscribe of [`Request`], coordinator to
-//!   evaluator, one publisher and one subscriber.
-//! - [`replies_service`]: publish-subscribe of [`Reply`], evaluator to
-//!   coordinator, one publisher and one subscriber.
-//! - [`wake_event`]: the coordinator notifies it after sending requests; the
-//!   evaluator sleeps on it.
+//! never meet. Its services (names, payloads, limits, and the ends each side
+//! holds) are defined once, in [`services`].
 //!
 //! The coordinator's node is named [`COORDINATOR_NODE_NAME`]; an evaluator
 //! that no longer finds it alive exits.
+
+pub mod services;
+
+pub use services::{announce_service, ready_event, replies_service, requests_service, wake_event};
 
 use iceoryx2::prelude::*;
 
@@ -40,7 +29,7 @@ pub mod wire;
 /// Version of everything in this crate as it appears on the wire. Bump it on
 /// any change of a wire type's layout or meaning, and the `vN` suffix of the
 /// type names with it.
-pub const WIRE_VERSION: u32 = 1;
+pub const WIRE_VERSION: u32 = 2;
 
 /// Most genes a [`Request`] carries. The real tasks have well under 64 genes
 /// (a kick has a few keyframes of a dozen joints); ZDT uses 30.
@@ -50,7 +39,7 @@ pub const MAX_GENES: usize = 64;
 pub const MAX_OBJECTIVES: usize = 4;
 
 /// Number of metric slots in a [`Reply`]. Their order is fixed by the
-/// evaluator (see `hoap_evaluator::worker::wire`).
+/// evaluator (see `wire`).
 pub const METRIC_COUNT: usize = 8;
 
 /// Name of the coordinator's iceoryx2 node in every run.
@@ -58,7 +47,7 @@ pub const COORDINATOR_NODE_NAME: &str = "hoap-coordinator";
 
 /// One evaluation job, coordinator to evaluator.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("hoap_evo.Request.v1")]
+#[type_name("hoap_evo.Request.v2")]
 #[repr(C)]
 pub struct Request {
     /// Unique within a run; a re-sent job gets a new id.
@@ -147,7 +136,7 @@ impl RefusalCode {
 
 /// The answer to one [`Request`], evaluator to coordinator.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("hoap_evo.Reply.v1")]
+#[type_name("hoap_evo.Reply.v2")]
 #[repr(C)]
 pub struct Reply {
     /// The `job_id` of the request answered.
@@ -168,8 +157,13 @@ pub struct Reply {
     /// The evaluation's metrics in the evaluator's documented order.
     pub metrics: [f64; METRIC_COUNT],
     pub sim_steps: u64,
-    /// Wall time the evaluator spent on the evaluation [s] (a cost, not a result).
+    /// Wall time the evaluator spent on the evaluation [s] (a cost, not a
+    /// result; the pool's job timeout follows it).
     pub eval_time_s: f64,
+    /// The evaluation's `cpu_s` [s]: the CPU time of the evaluating thread
+    /// as the task measures it, 0 for a task that does not (a cost, not a
+    /// result), the same number as in process. New in wire version 2.
+    pub eval_cpu_s: f64,
 }
 
 /// An evaluator's announcement that it joined the run and is ready for work.
@@ -278,31 +272,6 @@ impl std::fmt::Display for RunConfigError {
 }
 
 impl std::error::Error for RunConfigError {}
-
-/// Service of the [`Hello`]s of a run.
-pub fn announce_service(run_id: &str) -> String {
-    format!("hoap-evo/{run_id}/announce")
-}
-
-/// Event every evaluator of a run notifies when it has published something.
-pub fn ready_event(run_id: &str) -> String {
-    format!("hoap-evo/{run_id}/ready")
-}
-
-/// Service of the [`Request`]s to one evaluator.
-pub fn requests_service(run_id: &str, evaluator_id: u32) -> String {
-    format!("hoap-evo/{run_id}/evaluator/{evaluator_id}/requests")
-}
-
-/// Service of the [`Reply`]s of one evaluator.
-pub fn replies_service(run_id: &str, evaluator_id: u32) -> String {
-    format!("hoap-evo/{run_id}/evaluator/{evaluator_id}/replies")
-}
-
-/// Event the coordinator notifies when it sent requests to one evaluator.
-pub fn wake_event(run_id: &str, evaluator_id: u32) -> String {
-    format!("hoap-evo/{run_id}/evaluator/{evaluator_id}/wake")
-}
 
 #[cfg(test)]
 mod tests {
