@@ -275,13 +275,9 @@ impl RunConfig {
         if self.seed > i64::MAX as u64 {
             return Err(source.invalid("seed", format!("must be at most {}", i64::MAX)));
         }
-        if self.zdt.genes < 2 {
-            return Err(source.invalid("zdt.genes", "must be at least 2"));
-        }
-        if !(self.kick.v_limit_mps > 0.0 && self.kick.v_limit_mps.is_finite()) {
-            return Err(source.invalid("kick.v_limit_mps", "must be positive"));
-        }
-        Ok(())
+        self.task_options()
+            .validate()
+            .map_err(|(field, message)| source.invalid(field, message))
     }
 
     /// The options of every task (its `[kick]`, `[sit]`, `[zdt]` tables).

@@ -72,17 +72,6 @@ pub fn non_dominated_fronts(pop: &[Individual]) -> Vec<Vec<usize>> {
     fronts
 }
 
-/// The front index (0 = non-dominated) of every individual.
-pub fn front_ranks(pop: &[Individual]) -> Vec<usize> {
-    let mut rank = vec![0; pop.len()];
-    for (r, front) in non_dominated_fronts(pop).iter().enumerate() {
-        for &i in front {
-            rank[i] = r;
-        }
-    }
-    rank
-}
-
 /// Crowding distance of the members `front` (indices into `pop`), in the
 /// order of `front`: boundary points get infinity, the rest the sum over
 /// objectives of the normalised gap between their neighbours.

@@ -10,16 +10,16 @@ use hoap_models::{JointVector, Robot};
 use nalgebra::Isometry3;
 use rapier3d::prelude::*;
 
-use crate::robot::{BodyPlan, PlanError};
+use crate::robot::{BodyError, BodyModel};
 use crate::scene::Props;
-use crate::simulation::{self, RollParams, RunOutcome, SimSettings, Simulation};
+use crate::simulation::{self, RollParams, SimOutcome, SimSettings, Simulation};
 
 /// The built-in HOAP-1 model and its simulation plan, built once per process.
-pub fn hoap1() -> &'static (Robot, BodyPlan) {
-    static MODEL: OnceLock<(Robot, BodyPlan)> = OnceLock::new();
+pub fn hoap1() -> &'static (Robot, BodyModel) {
+    static MODEL: OnceLock<(Robot, BodyModel)> = OnceLock::new();
     MODEL.get_or_init(|| {
         let robot = Robot::hoap1();
-        let plan = BodyPlan::from_robot(&robot);
+        let plan = BodyModel::from_robot(&robot);
         (robot, plan)
     })
 }
@@ -27,7 +27,7 @@ pub fn hoap1() -> &'static (Robot, BodyPlan) {
 /// A simulated motion, summarised for scoring.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Simulated {
-    pub outcome: RunOutcome,
+    pub outcome: SimOutcome,
     /// Horizontal distance from the ball's start to where it came to rest [m]
     /// (0 without a ball, after a fall or an error).
     pub ball_distance_m: f64,
@@ -51,13 +51,13 @@ pub fn simulate(
     q0: &JointVector,
     frames: &[JointVector],
     record: bool,
-) -> Result<Simulated, PlanError> {
+) -> Result<Simulated, BodyError> {
     let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         simulate_unguarded(settings, root, q0, frames, record)
     }));
     caught.unwrap_or_else(|_| {
         Ok(Simulated {
-            outcome: simulation::RunOutcome {
+            outcome: simulation::SimOutcome {
                 fell: None,
                 error: Some(ErrorKind::Exploded),
                 steps: 0,
@@ -81,7 +81,7 @@ fn simulate_unguarded(
     q0: &JointVector,
     frames: &[JointVector],
     record: bool,
-) -> Result<Simulated, PlanError> {
+) -> Result<Simulated, BodyError> {
     let (_, plan) = hoap1();
     let mut sim = Simulation::new(plan, settings, root, q0)?;
     let outcome = simulation::run(&mut sim, frames.iter().map(|f| &f[..]), record);

@@ -14,7 +14,7 @@ pub mod simulation;
 
 pub use episode::{Simulated, hoap1, simulate};
 pub use fall::{FallCause, FallParams};
-pub use robot::{BodyPlan, PlanError};
+pub use robot::{BodyError, BodyModel};
 pub use scene::SceneParams;
 pub use servo::ServoParams;
-pub use simulation::{RunOutcome, SimSettings, Simulation};
+pub use simulation::{SimOutcome, SimSettings, Simulation};

@@ -62,7 +62,7 @@ pub struct JointPlan {
 /// order (the order of a trajectory's joint vector), each joint's parent comes
 /// before it in the tree.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BodyPlan {
+pub struct BodyModel {
     pub links: Vec<LinkPlan>,
     pub joints: Vec<JointPlan>,
     /// The floating root link (the waist).
@@ -80,7 +80,7 @@ const MIN_LINK_INERTIA: f64 = 1e-7;
 
 /// Why a model cannot be simulated.
 #[derive(Debug, thiserror::Error, PartialEq)]
-pub enum PlanError {
+pub enum BodyError {
     #[error("the model has no root link (every link has a parent joint)")]
     NoRoot,
     #[error("joint {0} refers to a link that does not exist")]
@@ -95,7 +95,7 @@ pub enum PlanError {
     BadLinkData(String, String),
 }
 
-impl BodyPlan {
+impl BodyModel {
     /// World poses of every link for a root pose and joint vector (forward kinematics).
     pub fn link_poses(&self, root: &Isometry3<f64>, q: &[f64]) -> Vec<Isometry3<f64>> {
         let mut poses = vec![Isometry3::identity(); self.links.len()];
@@ -140,28 +140,28 @@ impl BodyPlan {
     }
 
     /// Checks the tree order and the link data.
-    pub fn validate(&self) -> Result<(), PlanError> {
+    pub fn validate(&self) -> Result<(), BodyError> {
         let n = self.links.len();
         let mut reached = vec![false; n];
         reached[self.root] = true;
         for j in &self.joints {
             if j.parent >= n || j.child >= n {
-                return Err(PlanError::BadLink(j.name.clone()));
+                return Err(BodyError::BadLink(j.name.clone()));
             }
             if !reached[j.parent] {
-                return Err(PlanError::NotTreeOrder(j.name.clone()));
+                return Err(BodyError::NotTreeOrder(j.name.clone()));
             }
             reached[j.child] = true;
         }
         for l in &self.links {
             if !(l.mass.is_finite() && l.mass >= 0.0) {
-                return Err(PlanError::BadLinkData(
+                return Err(BodyError::BadLinkData(
                     l.name.clone(),
                     format!("mass {}", l.mass),
                 ));
             }
             if l.inertia.iter().any(|v| !v.is_finite()) || l.com.iter().any(|v| !v.is_finite()) {
-                return Err(PlanError::BadLinkData(
+                return Err(BodyError::BadLinkData(
                     l.name.clone(),
                     "non-finite inertia or com".into(),
                 ));
@@ -214,14 +214,14 @@ impl SimRobot {
     /// lifted or lowered along z so that its lowest sole point touches z = 0.
     pub fn insert(
         world: &mut PhysicsWorld,
-        plan: &BodyPlan,
+        plan: &BodyModel,
         servo: &ServoParams,
         root: &Isometry3<f64>,
         q: &[f64],
-    ) -> Result<SimRobot, PlanError> {
+    ) -> Result<SimRobot, BodyError> {
         plan.validate()?;
         if q.len() != plan.joints.len() {
-            return Err(PlanError::JointCount {
+            return Err(BodyError::JointCount {
                 expected: plan.joints.len(),
                 got: q.len(),
             });
@@ -296,7 +296,7 @@ impl SimRobot {
             let handle = world
                 .multibody_joints
                 .insert(bodies[joint.parent], bodies[joint.child], data, true)
-                .ok_or_else(|| PlanError::NotTreeOrder(joint.name.clone()))?;
+                .ok_or_else(|| BodyError::NotTreeOrder(joint.name.clone()))?;
             joints.push(handle);
         }
 
@@ -400,11 +400,11 @@ fn world_link_id(mb: &Multibody, body: RigidBodyHandle) -> usize {
         .expect("every robot body is a multibody link")
 }
 
-impl BodyPlan {
+impl BodyModel {
     /// The simulation's view of a model: links with their boxes and collision
     /// families (leg links by side, everything else upper body), the root
     /// (waist) as the chest link, and the two foot links.
-    pub fn from_robot(robot: &hoap_models::Robot) -> BodyPlan {
+    pub fn from_robot(robot: &hoap_models::Robot) -> BodyModel {
         use hoap_models::Side;
         let mut groups = vec![LinkGroup::UpperBody; robot.links.len()];
         for side in Side::BOTH {
@@ -449,12 +449,12 @@ impl BodyPlan {
                 upper: j.upper,
             })
             .collect();
-        BodyPlan {
+        BodyModel {
             links,
             joints,
             root: robot.root_link(),
             chest: robot.root_link(),
-            feet: [robot.foot_link(Side::Left), robot.foot_link(Side::Right)],
+            feet: Side::BOTH.map(|side| robot.foot_link(side)),
         }
     }
 }

@@ -208,56 +208,6 @@ impl SceneParams {
             ..Self::plain()
         }
     }
-
-    /// Checks that every parameter is physically possible.
-    pub fn validate(&self) -> Result<(), String> {
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(format!("{name} must be > 0, got {v}"))
-            }
-        };
-        let non_negative = |name: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(format!("{name} must be >= 0, got {v}"))
-            }
-        };
-        positive("step.dt", self.step.dt)?;
-        if self.step.dt > 0.02 {
-            return Err(format!(
-                "step.dt must be at most 0.02 s, got {}",
-                self.step.dt
-            ));
-        }
-        if self.step.solver_iterations == 0 || self.step.pgs_iterations == 0 {
-            return Err("step.solver_iterations and step.pgs_iterations must be >= 1".into());
-        }
-        non_negative("floor.friction", self.floor.friction)?;
-        positive("floor.half_size_m", self.floor.half_size_m)?;
-        match self.props {
-            Props::None => {}
-            Props::Ball(b) => {
-                positive("ball.radius_m", b.radius_m)?;
-                positive("ball.mass_kg", b.mass_kg)?;
-                non_negative("ball.friction", b.friction)?;
-                non_negative("ball.restitution", b.restitution)?;
-                non_negative("ball.rolling_damping", b.rolling_damping)?;
-                non_negative("ball.toe_gap_m", b.toe_gap_m)?;
-            }
-            Props::Box(b) => {
-                for (i, h) in b.half_extents_m.iter().enumerate() {
-                    positive(&format!("box.half_extents_m[{i}]"), *h)?;
-                }
-                positive("box.top_height_m", b.top_height_m)?;
-                non_negative("box.behind_ankles_m", b.behind_ankles_m)?;
-                non_negative("box.friction", b.friction)?;
-            }
-        }
-        Ok(())
-    }
 }
 
 /// Inserts the floor; returns its collider.

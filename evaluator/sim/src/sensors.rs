@@ -6,7 +6,7 @@
 use nalgebra::{Point2, Point3, Vector3};
 use rapier3d::prelude::*;
 
-use super::convert::{point_from_rapier, vec_from_rapier};
+use super::convert::point_from_rapier;
 
 /// One step's readings.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -146,11 +146,6 @@ pub fn polygon_margin(hull: &[Point2<f64>], p: &Point2<f64>) -> Option<f64> {
         margin = margin.min(d);
     }
     Some(margin)
-}
-
-/// Velocity of a rigid body [m/s].
-pub fn body_velocity(world: &PhysicsWorld, body: RigidBodyHandle) -> Vector3<f64> {
-    vec_from_rapier(world.bodies[body].linvel())
 }
 
 #[cfg(test)]

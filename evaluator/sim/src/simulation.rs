@@ -9,11 +9,12 @@ use serde::{Deserialize, Serialize};
 
 use super::convert::{point_from_rapier, vec_from_rapier};
 use super::fall::{FallCause, FallDetector, FallParams};
-use super::robot::{BodyPlan, PlanError, SimRobot};
+use super::robot::{BodyError, BodyModel, SimRobot};
 use super::scene::{self, BallParams, Props, SceneParams, StepParams};
 use super::sensors::{self, Reading};
 use super::servo::ServoParams;
 use hoap_evaluation::ErrorKind;
+use hoap_models::Side;
 
 /// Speeds and distances past which the state is declared exploded.
 const EXPLODED_SPEED_MPS: f64 = 100.0;
@@ -41,37 +42,6 @@ impl SimSettings {
             hold_s: 0.5,
         }
     }
-
-    /// Checks every parameter.
-    pub fn validate(&self) -> Result<(), String> {
-        self.scene.validate()?;
-        let s = &self.servo;
-        for (name, v) in [
-            ("servo.stiffness", s.stiffness),
-            ("servo.max_torque_nm", s.max_torque_nm),
-            ("servo.max_speed_rps", s.max_speed_rps),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{name} must be > 0, got {v}"));
-            }
-        }
-        if !(s.damping.is_finite() && s.damping >= 0.0) {
-            return Err(format!("servo.damping must be >= 0, got {}", s.damping));
-        }
-        if !(self.fall.max_tilt_rad.is_finite() && self.fall.max_tilt_rad > 0.0) {
-            return Err(format!(
-                "fall.max_tilt_rad must be > 0, got {}",
-                self.fall.max_tilt_rad
-            ));
-        }
-        if !self.fall.min_waist_height_m.is_finite() {
-            return Err("fall.min_waist_height_m must be finite".into());
-        }
-        if !(self.hold_s.is_finite() && self.hold_s >= 0.0) {
-            return Err(format!("hold_s must be >= 0, got {}", self.hold_s));
-        }
-        Ok(())
-    }
 }
 
 /// One row of a recorded run.
@@ -85,7 +55,7 @@ pub struct TraceRow {
 /// A live simulation.
 pub struct Simulation {
     pub world: PhysicsWorld,
-    pub plan: BodyPlan,
+    pub plan: BodyModel,
     pub robot: SimRobot,
     pub floor: ColliderHandle,
     pub ball: Option<(RigidBodyHandle, ColliderHandle)>,
@@ -103,11 +73,11 @@ pub struct Simulation {
 impl Simulation {
     /// Builds the world with the robot at `root` and `q` (lowered onto the floor).
     pub fn new(
-        plan: &BodyPlan,
+        plan: &BodyModel,
         settings: &SimSettings,
         root: &Isometry3<f64>,
         q: &[f64],
-    ) -> Result<Simulation, PlanError> {
+    ) -> Result<Simulation, BodyError> {
         let mut world = scene::new_world(&settings.scene.step);
         let floor = scene::insert_floor(&mut world, &settings.scene.floor);
         let robot = SimRobot::insert(&mut world, plan, &settings.servo, root, q)?;
@@ -264,12 +234,12 @@ fn check_state(r: &Reading) -> Result<(), ErrorKind> {
 /// Where the ball starts: on the floor, in front of the right foot's toe by
 /// the scene's gap, level with the foot's centre line.
 fn ball_start(
-    plan: &BodyPlan,
+    plan: &BodyModel,
     robot: &SimRobot,
     world: &PhysicsWorld,
     ball: &BallParams,
 ) -> Point3<f64> {
-    let right = plan.feet[1];
+    let right = plan.feet[Side::Right.index()];
     let corners = plan.box_corners(right, &robot.link_pose(world, right));
     let toe_x = corners
         .iter()
@@ -281,7 +251,7 @@ fn ball_start(
 
 /// The summary of one run.
 #[derive(Clone, Debug, PartialEq)]
-pub struct RunOutcome {
+pub struct SimOutcome {
     /// First fall (time, cause), if any.
     pub fell: Option<(f64, FallCause)>,
     /// The evaluation failed (non-finite or exploded state).
@@ -316,11 +286,11 @@ pub fn run<'a>(
     sim: &mut Simulation,
     frames: impl IntoIterator<Item = &'a [f64]>,
     record: bool,
-) -> RunOutcome {
+) -> SimOutcome {
     let ball_start = sim
         .ball
         .map(|(b, _)| point_from_rapier(sim.world.bodies[b].translation()));
-    let mut out = RunOutcome {
+    let mut out = SimOutcome {
         fell: None,
         error: None,
         steps: 0,

@@ -112,6 +112,19 @@ pub struct TaskOptions<'a> {
     pub zdt: &'a ZdtOptions,
 }
 
+impl TaskOptions<'_> {
+    /// Checks the options' values; an error names the field (`zdt.genes`).
+    pub fn validate(&self) -> Result<(), (&'static str, &'static str)> {
+        if self.zdt.genes < 2 {
+            return Err(("zdt.genes", "must be at least 2"));
+        }
+        if !(self.kick.v_limit_mps > 0.0 && self.kick.v_limit_mps.is_finite()) {
+            return Err(("kick.v_limit_mps", "must be positive"));
+        }
+        Ok(())
+    }
+}
+
 impl TaskSpec {
     /// The task `kind` with `options`: ZDT from its gene count; kick and sit
     /// from their base motion (the built-in one unless the options name a

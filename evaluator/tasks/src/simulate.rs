@@ -3,7 +3,7 @@
 //! are all finite, and the gene <-> value maps.
 
 use hoap_evaluation::{ErrorKind, Evaluation, Metrics, Status};
-use hoap_sim::{RunOutcome, hoap1};
+use hoap_sim::{SimOutcome, hoap1};
 
 /// Builds an evaluation, downgrading any non-finite number to `Error(NonFinite)`.
 pub fn finish(
@@ -34,7 +34,7 @@ pub fn finish(
 }
 
 /// The status of a finished run: an error first, then a fall, else Ok.
-pub fn run_status(outcome: &RunOutcome) -> Status {
+pub fn run_status(outcome: &SimOutcome) -> Status {
     if let Some(e) = outcome.error {
         Status::Error(e)
     } else if let Some((at_s, _)) = outcome.fell {

@@ -108,7 +108,7 @@ pub fn zmp_trial(genes: &[f64]) -> (SupportType, TrialOutcome) {
     )
 }
 
-fn outcome_of(sim: Result<hoap_sim::Simulated, hoap_sim::PlanError>) -> TrialOutcome {
+fn outcome_of(sim: Result<hoap_sim::Simulated, hoap_sim::BodyError>) -> TrialOutcome {
     match sim {
         Ok(s) if s.outcome.error.is_some() => TrialOutcome::Error,
         Ok(s) => match s.outcome.fell {

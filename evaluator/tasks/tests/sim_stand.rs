@@ -2,14 +2,14 @@
 
 use hoap_models::{Robot, Side};
 use hoap_sim::SceneParams;
-use hoap_sim::robot::BodyPlan;
+use hoap_sim::robot::BodyModel;
 use hoap_sim::simulation::{self, SimSettings, Simulation};
 use nalgebra::Point3;
 
 #[test]
 fn multibody_matches_the_model_forward_kinematics() {
     let robot = Robot::hoap1();
-    let plan = BodyPlan::from_robot(&robot);
+    let plan = BodyModel::from_robot(&robot);
     let mut pose = robot.standing_pose();
     pose.q[2] = -0.3; // r_hip_pitch
     pose.q[3] = 0.6;
@@ -45,7 +45,7 @@ fn multibody_matches_the_model_forward_kinematics() {
 #[test]
 fn zero_pose_stands_five_seconds_without_slipping() {
     let robot = Robot::hoap1();
-    let plan = BodyPlan::from_robot(&robot);
+    let plan = BodyModel::from_robot(&robot);
     let pose = robot.standing_pose();
     let settings = SimSettings::new(SceneParams::plain());
     let mut sim = Simulation::new(&plan, &settings, &pose.waist, &pose.q).unwrap();
