@@ -117,17 +117,18 @@ fn sit_and_dance_do_not_fall() {
 
 #[test]
 fn sit_seed_genome_is_scored_by_eq_2() {
+    // The seed genome (sit.toml's squat) stands, ends 5.9 cm in front of
+    // the box without touching it, and scores eq. 2 on its three objectives.
     let sit = SitTask::builtin();
     let seed = sit.seed_genome().unwrap();
     assert_eq!(seed.len(), 8);
     let e = TaskSpec::Sit(sit).evaluate(&seed);
-    assert!(e.objectives.iter().all(|v| v.is_finite()));
-    if e.status == Status::Ok {
-        let [t, v, r] = [e.objectives[0], e.objectives[1], e.objectives[2]];
-        let f = (-t.sin()).exp() + (-v).exp() + 2.0 * (-r).exp();
-        assert!((e.metrics.fitness - f).abs() < 1e-12);
-    } else {
-        assert_eq!(e.metrics.fitness, 0.0);
+    assert_eq!(e.status, Status::Ok, "{e:?}");
+    let want = [0.228687635769223, 0.042927929785697094, 0.059189390391111374];
+    for (got, want) in e.objectives.iter().zip(want) {
+        assert!((got - want).abs() < 1e-9, "objectives {:?}", e.objectives);
     }
-    eprintln!("sit seed: {:?} {:?}", e.status, e.objectives);
+    assert_eq!(e.metrics.waist_box_distance_m, e.objectives[2]);
+    // exp(-sin 0.2287) + exp(-0.0429) + 2 exp(-0.0592), worked by hand.
+    assert!((e.metrics.fitness - 3.64022).abs() < 1e-4, "fitness {}", e.metrics.fitness);
 }
