@@ -9,7 +9,7 @@ use std::path::Path;
 use anyhow::Context as _;
 use hoap_models::JOINT_NAMES;
 use hoap_pipeline::{Motion, Trajectory};
-use hoap_sim::simulation::TraceRow;
+use hoap_sim::TraceRow;
 use hoap_tasks::Status;
 use hoap_tasks::kick::{KickTask, MotionReport};
 use hoap_tasks::sit::SitTask;

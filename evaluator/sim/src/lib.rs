@@ -3,18 +3,20 @@
 //! detection (`fall`), and stepping a joint trajectory (`simulation`).
 //! `convert` is the nalgebra/glam boundary.
 
-pub mod convert;
-pub mod episode;
-pub mod fall;
-pub mod robot;
-pub mod scene;
-pub mod sensors;
-pub mod servo;
-pub mod simulation;
+mod convert;
+mod episode;
+mod fall;
+mod robot;
+mod scene;
+mod sensors;
+mod servo;
+mod simulation;
 
 pub use episode::{Simulated, hoap1, simulate};
 pub use fall::{FallCause, FallParams};
 pub use robot::{BodyError, BodyModel};
-pub use scene::SceneParams;
+pub use scene::{BallParams, BoxParams, FloorParams, Props, SceneParams, StepParams};
 pub use servo::ServoParams;
-pub use simulation::{SimOutcome, SimSettings, Simulation};
+pub use simulation::{
+    BallEnd, RollParams, SimOutcome, SimSettings, Simulation, TraceRow, roll_to_rest, run,
+};

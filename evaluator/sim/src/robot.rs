@@ -26,27 +26,27 @@ pub enum LinkGroup {
 
 /// A link box collider: pose in the link frame and half extents [m].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BoxPlan {
+pub struct BodyBox {
     pub origin: Isometry3<f64>,
     pub half_extents: Vector3<f64>,
 }
 
 /// One link as the simulation needs it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct LinkPlan {
+pub struct BodyLink {
     pub name: String,
     pub mass: f64,
     /// Centre of mass in the link frame [m].
     pub com: Vector3<f64>,
     /// Inertia about the centre of mass, link frame axes [kg m^2].
     pub inertia: Matrix3<f64>,
-    pub boxes: Vec<BoxPlan>,
+    pub boxes: Vec<BodyBox>,
     pub group: LinkGroup,
 }
 
 /// One revolute joint as the simulation needs it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct JointPlan {
+pub struct BodyJoint {
     pub name: String,
     pub parent: usize,
     pub child: usize,
@@ -63,8 +63,8 @@ pub struct JointPlan {
 /// before it in the tree.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BodyModel {
-    pub links: Vec<LinkPlan>,
-    pub joints: Vec<JointPlan>,
+    pub links: Vec<BodyLink>,
+    pub joints: Vec<BodyJoint>,
     /// The floating root link (the waist).
     pub root: usize,
     /// The link whose speed and tilt are measured (HOAP-1's waist carries the chest).
@@ -207,7 +207,7 @@ fn link_filter(group: LinkGroup) -> (Group, Group) {
 }
 
 /// Sole friction coefficient of the robot's links (rubber pads).
-pub const LINK_FRICTION: f64 = 1.0;
+pub(crate) const LINK_FRICTION: f64 = 1.0;
 
 impl SimRobot {
     /// Builds the robot in `world` with its root at `root` and joints at `q`,
@@ -420,7 +420,7 @@ impl BodyModel {
             .links
             .iter()
             .zip(&groups)
-            .map(|(l, &group)| LinkPlan {
+            .map(|(l, &group)| BodyLink {
                 name: l.name.clone(),
                 mass: l.mass,
                 com: l.com,
@@ -428,7 +428,7 @@ impl BodyModel {
                 boxes: l
                     .collision
                     .iter()
-                    .map(|b| BoxPlan {
+                    .map(|b| BodyBox {
                         origin: b.origin,
                         half_extents: b.half_extents,
                     })
@@ -439,7 +439,7 @@ impl BodyModel {
         let joints = robot
             .joints
             .iter()
-            .map(|j| JointPlan {
+            .map(|j| BodyJoint {
                 name: j.name.clone(),
                 parent: j.parent_link,
                 child: j.child_link,

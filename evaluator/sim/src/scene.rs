@@ -11,22 +11,22 @@ use serde::{Deserialize, Serialize};
 use super::convert::{point_to_rapier, vec_to_rapier};
 
 /// Collision groups: who touches whom.
-pub mod groups {
+pub(crate) mod groups {
     use rapier3d::prelude::Group;
     /// The floor.
-    pub const FLOOR: Group = Group::GROUP_1;
+    pub(crate) const FLOOR: Group = Group::GROUP_1;
     /// The kick task's ball.
-    pub const BALL: Group = Group::GROUP_2;
+    pub(crate) const BALL: Group = Group::GROUP_2;
     /// The sit task's box.
-    pub const BOX: Group = Group::GROUP_3;
+    pub(crate) const BOX: Group = Group::GROUP_3;
     /// Left leg links (thigh, shank, foot).
-    pub const LEFT_LEG: Group = Group::GROUP_4;
+    pub(crate) const LEFT_LEG: Group = Group::GROUP_4;
     /// Right leg links.
-    pub const RIGHT_LEG: Group = Group::GROUP_5;
+    pub(crate) const RIGHT_LEG: Group = Group::GROUP_5;
     /// Waist, chest, head and arms.
-    pub const UPPER_BODY: Group = Group::GROUP_6;
+    pub(crate) const UPPER_BODY: Group = Group::GROUP_6;
     /// Everything that is not the robot.
-    pub const ENVIRONMENT: Group = FLOOR.union(BALL).union(BOX);
+    pub(crate) const ENVIRONMENT: Group = FLOOR.union(BALL).union(BOX);
 }
 
 /// The rapier step settings measured to work for this robot (REFERENCE.md §4).
@@ -211,7 +211,7 @@ impl SceneParams {
 }
 
 /// Inserts the floor; returns its collider.
-pub fn insert_floor(world: &mut PhysicsWorld, floor: &FloorParams) -> ColliderHandle {
+pub(crate) fn insert_floor(world: &mut PhysicsWorld, floor: &FloorParams) -> ColliderHandle {
     let h = floor.half_size_m as Real;
     let body =
         world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.5)));
@@ -228,7 +228,7 @@ pub fn insert_floor(world: &mut PhysicsWorld, floor: &FloorParams) -> ColliderHa
 
 /// Inserts a ball resting on the floor with its centre above `ground_xy`;
 /// returns its body and collider.
-pub fn insert_ball(
+pub(crate) fn insert_ball(
     world: &mut PhysicsWorld,
     ball: &BallParams,
     centre: Point3<f64>,
@@ -262,7 +262,11 @@ pub fn insert_ball(
 
 /// Inserts the box with its front face `behind_ankles_m` behind `ankle_x`,
 /// centred on y = 0; returns its collider.
-pub fn insert_box(world: &mut PhysicsWorld, params: &BoxParams, ankle_x: f64) -> ColliderHandle {
+pub(crate) fn insert_box(
+    world: &mut PhysicsWorld,
+    params: &BoxParams,
+    ankle_x: f64,
+) -> ColliderHandle {
     let [hx, hy] = params.half_extents_m;
     let hz = params.top_height_m / 2.0;
     let centre = Vector3::new(
@@ -283,7 +287,7 @@ pub fn insert_box(world: &mut PhysicsWorld, params: &BoxParams, ankle_x: f64) ->
 }
 
 /// A fresh world with gravity along -z and the given step settings.
-pub fn new_world(step: &StepParams) -> PhysicsWorld {
+pub(crate) fn new_world(step: &StepParams) -> PhysicsWorld {
     PhysicsWorld {
         gravity: Vector::new(0.0, 0.0, -9.81),
         integration_parameters: step.integration_parameters(),

@@ -38,7 +38,7 @@ pub struct Reading {
 /// The floor contact points and normal forces of the collider pairs (floor, c)
 /// for every `c` in `colliders`. A point carries force when the solver's
 /// impulse on it is positive.
-pub fn floor_contacts(
+pub(crate) fn floor_contacts(
     world: &PhysicsWorld,
     floor: ColliderHandle,
     colliders: &[ColliderHandle],
@@ -64,7 +64,7 @@ pub fn floor_contacts(
 }
 
 /// Whether any collider of `colliders` carries a contact force from the floor.
-pub fn touches_floor(
+pub(crate) fn touches_floor(
     world: &PhysicsWorld,
     floor: ColliderHandle,
     colliders: &[ColliderHandle],
@@ -84,7 +84,7 @@ pub fn touches_floor(
 }
 
 /// Centre of pressure of weighted points (x, y), if the total force is positive.
-pub fn centre_of_pressure(points: &[(Point3<f64>, f64)]) -> Option<(Point2<f64>, f64)> {
+pub(crate) fn centre_of_pressure(points: &[(Point3<f64>, f64)]) -> Option<(Point2<f64>, f64)> {
     let total: f64 = points.iter().map(|(_, f)| f).sum();
     if total <= 0.0 {
         return None;
@@ -95,7 +95,7 @@ pub fn centre_of_pressure(points: &[(Point3<f64>, f64)]) -> Option<(Point2<f64>,
 }
 
 /// Convex hull (counter-clockwise, no collinear points) of 2D points: Andrew's monotone chain.
-pub fn convex_hull(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
+pub(crate) fn convex_hull(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
     let mut pts: Vec<Point2<f64>> = points.to_vec();
     pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     pts.dedup_by(|a, b| (a.x - b.x).abs() < 1e-9 && (a.y - b.y).abs() < 1e-9);
@@ -128,7 +128,7 @@ pub fn convex_hull(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
 /// Signed distance of `p` inside a counter-clockwise convex polygon (negative
 /// outside: then the distance to the nearest edge line, a lower bound of the
 /// true distance). Polygons of fewer than 3 points have no inside: `None`.
-pub fn polygon_margin(hull: &[Point2<f64>], p: &Point2<f64>) -> Option<f64> {
+pub(crate) fn polygon_margin(hull: &[Point2<f64>], p: &Point2<f64>) -> Option<f64> {
     if hull.len() < 3 {
         return None;
     }

@@ -4,9 +4,9 @@
 //!
 //! cargo run --release -p hoap-evaluator --example bench_sim -- [RUNS] [SOLVER_ITERATIONS] [PGS_ITERATIONS]
 
+use hoap_sim::Props;
 use hoap_sim::hoap1;
-use hoap_sim::scene::Props;
-use hoap_sim::simulation::{self, RollParams, Simulation};
+use hoap_sim::{self as simulation, RollParams, Simulation};
 use hoap_tasks::TaskSpec;
 use hoap_tasks::cpu::thread_cpu_seconds;
 use hoap_tasks::kick::{KickTask, split};

@@ -124,7 +124,7 @@ fn main() {
     let traj = hoap_tasks::simulate::plan_motion(&motion).unwrap();
     let (root, q0, _) = hoap_tasks::kick::split(&traj);
     let (_, plan) = hoap_sim::hoap1();
-    let settings = hoap_sim::simulation::SimSettings::new(hoap_sim::SceneParams::plain());
+    let settings = hoap_sim::SimSettings::new(hoap_sim::SceneParams::plain());
     for dir in [1.0, -1.0, 0.0] {
         let mut first_fall = None;
         for k in 1..=40 {
@@ -139,7 +139,7 @@ fn main() {
                 gv[0] = (dir * v) as f32;
             }
             let frames = vec![q0; 1000];
-            let out = hoap_sim::simulation::run(&mut sim, frames.iter().map(|f| &f[..]), false);
+            let out = hoap_sim::run(&mut sim, frames.iter().map(|f| &f[..]), false);
             if out.fell.is_some() {
                 first_fall = Some((v, out.chest_vmax_mps));
                 break;

@@ -21,7 +21,7 @@ use crate::kick::V_LIMIT_MPS;
 use hoap_evaluation::{Evaluation, LethalReason, Status};
 use hoap_pipeline::{Motion, Trajectory};
 use hoap_sim::SceneParams;
-use hoap_sim::simulation::SimSettings;
+use hoap_sim::SimSettings;
 
 pub const OBJECTIVES: &[Objective] = &[
     Objective {

@@ -3,7 +3,7 @@
 //! turns it into a balanced joint trajectory (infeasible -> lethal, with its
 //! reason), and the simulation scores it: r, the ball's travel from its start
 //! to where it comes to rest (rolled on alone after the motion, see
-//! `hoap_sim::simulation::roll_to_rest`), to maximise, and Vmax, the chest link's
+//! `hoap_sim::roll_to_rest`), to maximise, and Vmax, the chest link's
 //! largest speed, to minimise. A fall is infeasible (`Status::Fell`).
 //! Fitness (eq. 3): exp(-Vmax) + 1 - exp(-r), 0 for a fall.
 
@@ -19,7 +19,7 @@ use hoap_evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};
 use hoap_pipeline::{JointVector, Motion, Trajectory};
 use hoap_sim::SceneParams;
 use hoap_sim::Simulated;
-use hoap_sim::simulation::{SimSettings, TraceRow};
+use hoap_sim::{SimSettings, TraceRow};
 
 pub const OBJECTIVES: &[Objective] = &[
     Objective {

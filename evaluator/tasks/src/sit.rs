@@ -27,7 +27,7 @@ use hoap_evaluation::{Evaluation, LethalReason, Metrics, Status};
 use hoap_pipeline::spline::CubicSpline;
 use hoap_pipeline::{JointVector, Motion};
 use hoap_sim::SceneParams;
-use hoap_sim::simulation::SimSettings;
+use hoap_sim::SimSettings;
 
 pub const OBJECTIVES: &[Objective] = &[
     Objective {

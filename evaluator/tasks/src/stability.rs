@@ -26,8 +26,8 @@ use hoap_evaluation::LethalReason;
 use hoap_pipeline::spline::CubicSpline;
 use hoap_pipeline::{JointVector, SupportType, THREE_KEYFRAME_TIMES};
 use hoap_sim::SceneParams;
+use hoap_sim::SimSettings;
 use hoap_sim::hoap1;
-use hoap_sim::simulation::SimSettings;
 
 /// How a trial ended.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

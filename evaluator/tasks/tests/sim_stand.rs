@@ -1,9 +1,9 @@
 //! The simulated HOAP-1 standing still: placement, foot slip, centre of pressure.
 
 use hoap_models::{Robot, Side};
+use hoap_sim::BodyModel;
 use hoap_sim::SceneParams;
-use hoap_sim::robot::BodyModel;
-use hoap_sim::simulation::{self, SimSettings, Simulation};
+use hoap_sim::{self as simulation, SimSettings, Simulation};
 use nalgebra::Point3;
 
 #[test]

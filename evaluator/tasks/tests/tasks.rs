@@ -124,11 +124,19 @@ fn sit_seed_genome_is_scored_by_eq_2() {
     assert_eq!(seed.len(), 8);
     let e = TaskSpec::Sit(sit).evaluate(&seed);
     assert_eq!(e.status, Status::Ok, "{e:?}");
-    let want = [0.228687635769223, 0.042927929785697094, 0.059189390391111374];
+    let want = [
+        0.228687635769223,
+        0.042927929785697094,
+        0.059189390391111374,
+    ];
     for (got, want) in e.objectives.iter().zip(want) {
         assert!((got - want).abs() < 1e-9, "objectives {:?}", e.objectives);
     }
     assert_eq!(e.metrics.waist_box_distance_m, e.objectives[2]);
     // exp(-sin 0.2287) + exp(-0.0429) + 2 exp(-0.0592), worked by hand.
-    assert!((e.metrics.fitness - 3.64022).abs() < 1e-4, "fitness {}", e.metrics.fitness);
+    assert!(
+        (e.metrics.fitness - 3.64022).abs() < 1e-4,
+        "fitness {}",
+        e.metrics.fitness
+    );
 }
