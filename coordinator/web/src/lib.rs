@@ -1,0 +1,73 @@
+//! hoap-web: the browser viewer of hoap-evo, as a module of its own (the
+//! interactive evolution builds on it).
+//!
+//! - [`data`]: what crosses to the page (model, motion frames, run progress),
+//!   plain serde structs; the coordinator converts its own types into them.
+//! - [`Source`]: where the server gets that data, implemented by the caller.
+//! - [`assets`]: the page (HTML, CSS, ES modules, vendored three.js and
+//!   urdf-loader), embedded in the binary.
+//! - [`page`]: the page as served, or as one self-contained HTML file.
+//! - [`server`]: the axum server (loopback by default) and its JSON API.
+
+pub mod assets;
+pub mod data;
+pub mod page;
+pub mod server;
+
+pub use data::*;
+pub use server::{ServeOptions, serve};
+
+/// An answer the API refuses, with the HTTP status it maps to.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ApiError {
+    /// 400: the request names something malformed.
+    BadRequest(String),
+    /// 404: nothing of that name.
+    NotFound(String),
+    /// 500: the data could not be produced (a file of the run unreadable...).
+    Internal(String),
+}
+
+impl std::fmt::Display for ApiError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ApiError::BadRequest(m) | ApiError::NotFound(m) | ApiError::Internal(m) => {
+                f.write_str(m)
+            }
+        }
+    }
+}
+
+/// Where the viewer's data comes from. Calls may block (reading files,
+/// simulating a motion); the server runs them off its event loop.
+pub trait Source: Send + Sync + 'static {
+    fn view(&self) -> ViewInfo;
+    fn model(&self) -> Model;
+    /// The motion of a motion view (`NotFound` for a run view).
+    fn motion(&self) -> Result<MotionData, ApiError>;
+    /// The run's progress now (`NotFound` for a motion view).
+    fn run(&self) -> Result<RunData, ApiError>;
+    /// The motion of front member `index` (as listed by [`Source::run`]).
+    fn member(&self, index: usize) -> Result<MotionData, ApiError>;
+}
+
+/// Gathers everything a self-contained page needs; `members` are the front
+/// members whose motions to include (a run view).
+pub fn bundle(source: &dyn Source, members: &[usize]) -> Result<Bundle, ApiError> {
+    let view = source.view();
+    let (motion, run) = match view.kind {
+        ViewKind::Motion => (Some(source.motion()?), None),
+        ViewKind::Run => (None, Some(source.run()?)),
+    };
+    let members = members
+        .iter()
+        .map(|&i| source.member(i).map(|m| (i, m)))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Bundle {
+        view,
+        model: source.model(),
+        motion,
+        run,
+        members,
+    })
+}
