@@ -55,20 +55,41 @@
 -->
 
 <robot name="hoap1">
+  <!-- Visual geometry: every <visual> repeats its <collision> shape (origin and box), so a viewer
+       draws exactly what the simulation collides with. Colours are only for viewers. -->
+  <material name="hoap_body"><color rgba="0.90 0.91 0.93 1"/></material>
+  <material name="hoap_limb"><color rgba="0.78 0.80 0.84 1"/></material>
+  <material name="hoap_joint"><color rgba="0.25 0.45 0.85 1"/></material>
+  <material name="hoap_dark"><color rgba="0.22 0.24 0.28 1"/></material>
   <link name="waist">
     <inertial>
       <origin xyz="-0.027 0 0.114" rpy="0 0 0"/>
       <mass value="2.3674"/>
       <inertia ixx="8.5701e-03" iyy="1.1230e-02" izz="9.7447e-03" ixy="-1.5941e-05" ixz="4.7623e-04" iyz="-2.9889e-06"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.005 0.0 0.045" rpy="0 0 0"/>
+      <geometry><box size="0.08 0.12 0.07"/></geometry>
+      <material name="hoap_body"/>
+    </visual>
     <collision>
       <origin xyz="-0.005 0.0 0.045" rpy="0 0 0"/>
       <geometry><box size="0.08 0.12 0.07"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0.0 0.0 0.125" rpy="0 0 0"/>
+      <geometry><box size="0.09 0.14 0.09"/></geometry>
+      <material name="hoap_body"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 0.125" rpy="0 0 0"/>
       <geometry><box size="0.09 0.14 0.09"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0.0 0.0 0.205" rpy="0 0 0"/>
+      <geometry><box size="0.07 0.07 0.07"/></geometry>
+      <material name="hoap_body"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 0.205" rpy="0 0 0"/>
       <geometry><box size="0.07 0.07 0.07"/></geometry>
@@ -80,6 +101,11 @@
       <mass value="0.01"/>
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
+      <material name="hoap_joint"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
       <geometry><box size="0.008 0.008 0.008"/></geometry>
@@ -91,6 +117,11 @@
       <mass value="0.01"/>
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
+      <material name="hoap_joint"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
       <geometry><box size="0.008 0.008 0.008"/></geometry>
@@ -102,6 +133,11 @@
       <mass value="0.697"/>
       <inertia ixx="1.2973e-03" iyy="1.2900e-03" izz="2.7312e-04" ixy="-2.4385e-06" ixz="1.6826e-04" iyz="1.2193e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.0485" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.05 0.067"/></geometry>
+      <material name="hoap_limb"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.0485" rpy="0 0 0"/>
       <geometry><box size="0.05 0.05 0.067"/></geometry>
@@ -113,6 +149,11 @@
       <mass value="0.286"/>
       <inertia ixx="5.3232e-04" iyy="5.2932e-04" izz="1.1207e-04" ixy="-1.0006e-06" ixz="6.9042e-05" iyz="5.0030e-06"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.05" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.05 0.07"/></geometry>
+      <material name="hoap_limb"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.05" rpy="0 0 0"/>
       <geometry><box size="0.05 0.05 0.07"/></geometry>
@@ -124,6 +165,11 @@
       <mass value="0.01"/>
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
+      <material name="hoap_joint"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
       <geometry><box size="0.008 0.008 0.008"/></geometry>
@@ -135,6 +181,11 @@
       <mass value="0.311"/>
       <inertia ixx="1.7966e-04" iyy="3.1611e-04" izz="3.5477e-04" ixy="-0.0000e+00" ixz="-1.8193e-05" iyz="-0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.011 0.0 -0.025" rpy="0 0 0"/>
+      <geometry><box size="0.094 0.062 0.03"/></geometry>
+      <material name="hoap_dark"/>
+    </visual>
     <collision>
       <origin xyz="0.011 0.0 -0.025" rpy="0 0 0"/>
       <geometry><box size="0.094 0.062 0.03"/></geometry>
@@ -146,6 +197,11 @@
       <mass value="0.01"/>
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
+      <material name="hoap_joint"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
       <geometry><box size="0.008 0.008 0.008"/></geometry>
@@ -157,6 +213,11 @@
       <mass value="0.01"/>
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
+      <material name="hoap_joint"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
       <geometry><box size="0.008 0.008 0.008"/></geometry>
@@ -168,6 +229,11 @@
       <mass value="0.294"/>
       <inertia ixx="1.5758e-04" iyy="1.4142e-04" izz="7.5424e-05" ixy="-0.0000e+00" ixz="0.0000e+00" iyz="2.6937e-06"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.0625" rpy="0 0 0"/>
+      <geometry><box size="0.035 0.035 0.085"/></geometry>
+      <material name="hoap_limb"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.0625" rpy="0 0 0"/>
       <geometry><box size="0.035 0.035 0.085"/></geometry>
@@ -179,6 +245,11 @@
       <mass value="0.121"/>
       <inertia ixx="8.6639e-05" iyy="7.5809e-05" izz="3.1046e-05" ixy="2.1660e-06" ixz="-6.4979e-06" iyz="2.8880e-06"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.045" rpy="0 0 0"/>
+      <geometry><box size="0.03 0.03 0.06"/></geometry>
+      <material name="hoap_limb"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.045" rpy="0 0 0"/>
       <geometry><box size="0.03 0.03 0.06"/></geometry>
@@ -190,6 +261,11 @@
       <mass value="0.01"/>
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
+      <material name="hoap_joint"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
       <geometry><box size="0.008 0.008 0.008"/></geometry>
@@ -201,6 +277,11 @@
       <mass value="0.01"/>
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
+      <material name="hoap_joint"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
       <geometry><box size="0.008 0.008 0.008"/></geometry>
@@ -212,6 +293,11 @@
       <mass value="0.697"/>
       <inertia ixx="1.2973e-03" iyy="1.2900e-03" izz="2.7312e-04" ixy="2.4385e-06" ixz="1.6826e-04" iyz="-1.2193e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.0485" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.05 0.067"/></geometry>
+      <material name="hoap_limb"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.0485" rpy="0 0 0"/>
       <geometry><box size="0.05 0.05 0.067"/></geometry>
@@ -223,6 +309,11 @@
       <mass value="0.286"/>
       <inertia ixx="5.3232e-04" iyy="5.2932e-04" izz="1.1207e-04" ixy="1.0006e-06" ixz="6.9042e-05" iyz="-5.0030e-06"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.05" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.05 0.07"/></geometry>
+      <material name="hoap_limb"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.05" rpy="0 0 0"/>
       <geometry><box size="0.05 0.05 0.07"/></geometry>
@@ -234,6 +325,11 @@
       <mass value="0.01"/>
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
+      <material name="hoap_joint"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
       <geometry><box size="0.008 0.008 0.008"/></geometry>
@@ -245,6 +341,11 @@
       <mass value="0.311"/>
       <inertia ixx="1.7966e-04" iyy="3.1611e-04" izz="3.5477e-04" ixy="0.0000e+00" ixz="-1.8193e-05" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.011 0.0 -0.025" rpy="0 0 0"/>
+      <geometry><box size="0.094 0.062 0.03"/></geometry>
+      <material name="hoap_dark"/>
+    </visual>
     <collision>
       <origin xyz="0.011 0.0 -0.025" rpy="0 0 0"/>
       <geometry><box size="0.094 0.062 0.03"/></geometry>
@@ -256,6 +357,11 @@
       <mass value="0.01"/>
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
+      <material name="hoap_joint"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 0.005" rpy="0 0 0"/>
       <geometry><box size="0.008 0.008 0.008"/></geometry>
@@ -267,6 +373,11 @@
       <mass value="0.01"/>
       <inertia ixx="6.6667e-07" iyy="6.6667e-07" izz="6.6667e-07" ixy="0.0000e+00" ixz="0.0000e+00" iyz="0.0000e+00"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.008 0.008"/></geometry>
+      <material name="hoap_joint"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.005" rpy="0 0 0"/>
       <geometry><box size="0.008 0.008 0.008"/></geometry>
@@ -278,6 +389,11 @@
       <mass value="0.294"/>
       <inertia ixx="1.5758e-04" iyy="1.4142e-04" izz="7.5424e-05" ixy="0.0000e+00" ixz="0.0000e+00" iyz="-2.6937e-06"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.0625" rpy="0 0 0"/>
+      <geometry><box size="0.035 0.035 0.085"/></geometry>
+      <material name="hoap_limb"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.0625" rpy="0 0 0"/>
       <geometry><box size="0.035 0.035 0.085"/></geometry>
@@ -289,6 +405,11 @@
       <mass value="0.121"/>
       <inertia ixx="8.6639e-05" iyy="7.5809e-05" izz="3.1046e-05" ixy="-2.1660e-06" ixz="-6.4979e-06" iyz="-2.8880e-06"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0 0.0 -0.045" rpy="0 0 0"/>
+      <geometry><box size="0.03 0.03 0.06"/></geometry>
+      <material name="hoap_limb"/>
+    </visual>
     <collision>
       <origin xyz="0.0 0.0 -0.045" rpy="0 0 0"/>
       <geometry><box size="0.03 0.03 0.06"/></geometry>

@@ -432,3 +432,32 @@ fn collision_boxes_do_not_touch_in_the_zero_pose() {
         assert!(a.1.z > -EPS, "{} below the floor", a.0);
     }
 }
+
+#[test]
+fn every_link_is_drawn_as_it_collides() {
+    // The viewer draws the <visual> shapes: they must be the <collision> ones.
+    let urdf = urdf_rs::read_from_string(HOAP1_URDF).expect("the URDF parses");
+    let mut boxes = 0;
+    for link in &urdf.links {
+        assert!(!link.collision.is_empty(), "{} has no collision", link.name);
+        assert_eq!(
+            link.visual.len(),
+            link.collision.len(),
+            "{}: visuals and collisions",
+            link.name
+        );
+        for (v, c) in link.visual.iter().zip(&link.collision) {
+            assert_eq!(v.origin.xyz.0, c.origin.xyz.0, "{} origin", link.name);
+            assert_eq!(v.origin.rpy.0, c.origin.rpy.0, "{} rpy", link.name);
+            match (&v.geometry, &c.geometry) {
+                (urdf_rs::Geometry::Box { size: a }, urdf_rs::Geometry::Box { size: b }) => {
+                    assert_eq!(a.0, b.0, "{} box size", link.name);
+                    boxes += 1;
+                }
+                (a, b) => panic!("{}: visual {a:?} vs collision {b:?}", link.name),
+            }
+            assert!(v.material.is_some(), "{} visual has a colour", link.name);
+        }
+    }
+    assert_eq!(boxes, 24);
+}
