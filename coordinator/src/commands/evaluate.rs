@@ -1,7 +1,9 @@
 //! `hoap-evo evaluate MOTION.toml [--task kick|sit] [--trace DIR]`: convert one
 //! motion with the pipeline, simulate it in the task's scene and report its
-//! metrics; `--trace` writes the simulated joints, the measured and planned
-//! ZMP and the centre of mass as CSV.
+//! metrics; `--trace` writes the simulated joints, root pose, ball, the
+//! measured and planned ZMP and the centre of mass as CSV, with the motion
+//! (`motion.toml`) and the task (`trace.toml`), so `hoap-evo view DIR` can
+//! show it.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -52,6 +54,7 @@ pub fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     };
     if let Some(dir) = &args.trace {
         write_trace(dir, &report).internal()?;
+        write_trace_source(dir, task, &motion).internal()?;
     }
     let e = &report.evaluation;
     let (status, detail) = match e.status {
@@ -99,9 +102,32 @@ pub fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     }
 }
 
-/// Writes joints.csv (time, the 20 measured joint angles), zmp.csv (time,
-/// measured ZMP, planned ZMP, margin) and com.csv (time, measured and planned
-/// centre of mass, chest speed).
+/// What the trace is of: `trace.toml` (the task) and `motion.toml` (the motion).
+fn write_trace_source(dir: &Path, task: &str, motion: &Motion) -> anyhow::Result<()> {
+    let meta = format!(
+        "# What `hoap-evo evaluate --trace` simulated; `hoap-evo view {}` shows it.\ntask = \"{task}\"\nmotion = \"motion.toml\"\n",
+        dir.display()
+    );
+    for (name, text) in [
+        (TRACE_FILE, meta),
+        (TRACE_MOTION_FILE, motion.to_toml_string()),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// The file that marks a trace directory.
+pub const TRACE_FILE: &str = "trace.toml";
+/// The motion of a trace directory.
+pub const TRACE_MOTION_FILE: &str = "motion.toml";
+
+/// Writes joints.csv (time, the 20 measured joint angles), root.csv (time,
+/// root link position and quaternion x y z w, 9 decimals), ball.csv (time,
+/// ball centre; kick scene), zmp.csv (time, measured ZMP, planned ZMP,
+/// margin) and com.csv (time, measured and planned centre of mass, chest
+/// speed).
 fn write_trace(dir: &Path, report: &MotionReport) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let rows = &report.trace;
@@ -121,7 +147,19 @@ fn write_trace(dir: &Path, report: &MotionReport) -> anyhow::Result<()> {
     let mut com = String::from(
         "time,com_x,com_y,com_z,planned_com_x,planned_com_y,planned_com_z,chest_speed_mps,tilt_rad\n",
     );
-    for (i, TraceRow { reading: r, q }) in rows.iter().enumerate() {
+    let mut root = String::from("time,x,y,z,qx,qy,qz,qw\n");
+    let mut ball = String::from("time,x,y,z\n");
+    for (i, TraceRow { reading: r, q, root: pose }) in rows.iter().enumerate() {
+        let p = pose.translation.vector;
+        let o = pose.rotation.coords;
+        writeln!(
+            root,
+            "{:.3},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9}",
+            r.time_s, p.x, p.y, p.z, o.x, o.y, o.z, o.w
+        )?;
+        if let Some((c, _)) = r.ball {
+            writeln!(ball, "{:.3},{:.9},{:.9},{:.9}", r.time_s, c.x, c.y, c.z)?;
+        }
         write!(joints, "{:.3}", r.time_s)?;
         for a in q {
             write!(joints, ",{a:.6}")?;
@@ -152,7 +190,16 @@ fn write_trace(dir: &Path, report: &MotionReport) -> anyhow::Result<()> {
             r.tilt_rad
         )?;
     }
-    for (name, text) in [("joints.csv", joints), ("zmp.csv", zmp), ("com.csv", com)] {
+    let mut files = vec![
+        ("joints.csv", joints),
+        ("root.csv", root),
+        ("zmp.csv", zmp),
+        ("com.csv", com),
+    ];
+    if rows.iter().any(|r| r.reading.ball.is_some()) {
+        files.push(("ball.csv", ball));
+    }
+    for (name, text) in files {
         let path = dir.join(name);
         std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
     }

@@ -80,6 +80,8 @@ pub struct TraceRow {
     pub reading: Reading,
     /// Measured joint angles [rad], joint order.
     pub q: Vec<f64>,
+    /// World pose of the root (waist) link at the end of the step.
+    pub root: Isometry3<f64>,
 }
 
 /// A live simulation.
@@ -361,6 +363,7 @@ pub fn run<'a>(
                     out.trace.push(TraceRow {
                         reading: r,
                         q: sim.robot.joint_angles(&sim.world),
+                        root: sim.robot.link_pose(&sim.world, sim.plan.root),
                     });
                 }
                 if let Some(f) = sim.fall.check(&r) {
