@@ -34,6 +34,8 @@ pub enum Command {
     Run(RunArgs),
     /// Continue a stopped run from its last checkpoint.
     Resume(ResumeArgs),
+    /// Show a motion, a run or a trace in the browser (or write one HTML file).
+    View(ViewArgs),
 }
 
 #[derive(Debug, Args)]
@@ -147,4 +149,26 @@ pub struct ResumeArgs {
     /// Run directory holding a checkpoint.
     #[arg(value_name = "DIR")]
     pub dir: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// A motion file (TOML), a run directory, or an `evaluate --trace` directory.
+    #[arg(value_name = "TARGET")]
+    pub target: PathBuf,
+    /// Port to listen on (0: any free port; the URL is printed).
+    #[arg(long, default_value_t = 0)]
+    pub port: u16,
+    /// Address to listen on; anything but loopback exposes the view to the network.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub host: String,
+    /// Do not open the default browser.
+    #[arg(long)]
+    pub no_open: bool,
+    /// Write one self-contained HTML file of the view instead of serving it.
+    #[arg(long, value_name = "OUT.html")]
+    pub html: Option<PathBuf>,
+    /// Scene a motion file is simulated in.
+    #[arg(long, value_enum, default_value = "kick")]
+    pub task: MotionTask,
 }

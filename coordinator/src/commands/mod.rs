@@ -6,6 +6,7 @@ pub mod model;
 pub mod resume;
 pub mod run;
 pub mod stability;
+pub mod view;
 
 use crate::cli::{Cli, Command};
 use crate::error::Failure;
@@ -27,6 +28,7 @@ pub fn dispatch(cli: &Cli) -> Result<(), Failure> {
         Command::Stability(args) => stability::run(args, ctx),
         Command::Run(args) => run::run(args, ctx),
         Command::Resume(args) => resume::run(args, ctx),
+        Command::View(args) => view::run(args, ctx),
     }
 }
 

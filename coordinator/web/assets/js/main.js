@@ -35,7 +35,7 @@ function showMotion(motion) {
   $('overlay-msg').textContent = motion.infeasible ? `Infeasible: ${motion.infeasible}` : '';
   $('overlay-msg').hidden = !motion.infeasible;
   const metrics = motion.metrics.map((m) => {
-    const v = m.value === null ? '–' : Math.abs(m.value) >= 100 ? m.value.toFixed(1) : Number(m.value.toPrecision(4));
+    const v = m.value === null ? '–' : Number.isInteger(m.value) ? String(m.value) : Math.abs(m.value) >= 100 ? m.value.toFixed(1) : Number(m.value.toPrecision(4));
     return `<tr><td>${m.name}</td><td>${v} ${m.unit}</td></tr>`;
   });
   $('metrics').innerHTML = metrics.length ? `<tr class="group"><th colspan="2">Summary</th></tr>${metrics.join('')}` : '';

@@ -74,9 +74,9 @@ export class Scene3D {
 
     this.camera = new THREE.PerspectiveCamera(35, 1, 0.01, 50);
     this.camera.up.set(0, 0, 1);
-    this.camera.position.set(0.75, -0.85, 0.5);
+    this.camera.position.set(0.95, -1.15, 0.55);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
-    this.controls.target.set(0.03, 0, 0.16);
+    this.controls.target.set(0.06, 0, 0.13);
     this.controls.enableDamping = false;
     this.controls.update();
     this.controls.addEventListener('change', () => this.render());
@@ -86,6 +86,8 @@ export class Scene3D {
     sun.position.set(1.2, -0.8, 2.0);
     sun.castShadow = true;
     sun.shadow.mapSize.set(1024, 1024);
+    sun.shadow.bias = -0.0004;
+    sun.shadow.normalBias = 0.002;
     const sc = sun.shadow.camera;
     sc.left = -0.6; sc.right = 0.6; sc.top = 0.6; sc.bottom = -0.6; sc.near = 0.5; sc.far = 5;
     scene.add(sun);
@@ -136,11 +138,21 @@ export class Scene3D {
   loadRobot(urdf) {
     this.planned = parseRobot(urdf);
     this.simulated = parseRobot(urdf);
+    // The planned robot keeps the URDF's colours, and becomes a blue ghost
+    // when both are shown; the simulated one is orange.
+    this.planned.traverse((o) => {
+      if (o.isMesh) {
+        const c = o.material.color ? o.material.color.clone() : new THREE.Color(0xd8dbe0);
+        o.userData.solid = new THREE.MeshStandardMaterial({ color: c, roughness: 0.6, metalness: 0.05 });
+        o.userData.ghost = new THREE.MeshStandardMaterial({
+          color: 0x8fb3ff, roughness: 0.6, transparent: true, opacity: 0.32, depthWrite: false,
+        });
+        o.material = o.userData.solid;
+      }
+    });
     this.simulated.traverse((o) => {
       if (o.isMesh) {
-        o.material = new THREE.MeshStandardMaterial({
-          color: COLORS.sim, roughness: 0.55, metalness: 0.05, transparent: true, opacity: 1,
-        });
+        o.material = new THREE.MeshStandardMaterial({ color: COLORS.sim, roughness: 0.55, metalness: 0.05 });
       }
     });
     this.scene.add(this.planned, this.simulated);
@@ -217,14 +229,17 @@ export class Scene3D {
     }
   }
 
-  /** Which robots are drawn: 'planned', 'simulated' or 'both' (simulated translucent). */
+  /** Which robots are drawn: 'planned', 'simulated' or 'both' (the plan as a ghost). */
   setMode(mode, hasSim) {
     const sim = hasSim && mode !== 'planned';
     this.planned.visible = mode !== 'simulated' || !hasSim;
     this.simulated.visible = sim;
-    const opacity = mode === 'both' ? 0.45 : 1;
-    this.simulated.traverse((o) => {
-      if (o.isMesh) { o.material.opacity = opacity; o.material.depthWrite = opacity === 1; }
+    const ghost = sim && mode === 'both';
+    this.planned.traverse((o) => {
+      if (o.isMesh) {
+        o.material = ghost ? o.userData.ghost : o.userData.solid;
+        o.castShadow = !ghost;
+      }
     });
   }
 

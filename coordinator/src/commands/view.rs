@@ -1,0 +1,787 @@
+//! `hoap-evo view TARGET [--port P] [--host H] [--no-open] [--html OUT.html]`:
+//! shows a motion file, a run directory or an `evaluate --trace` directory in
+//! the browser (the `hoap-web` crate serves it). This file is the one place
+//! that converts the project's types (the pipeline's trajectory, the
+//! simulation's trace, a run's files) into hoap-web's plain data; every
+//! import of the evaluator stays here.
+//!
+//! TARGET is checked before anything is served: a missing path, a motion
+//! file that does not parse, a directory that is neither a run (config.toml)
+//! nor a trace (trace.toml) is bad input (exit 2).
+
+use std::collections::HashMap;
+use std::fs;
+use std::io::Write as _;
+use std::net::IpAddr;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use anyhow::anyhow;
+use hoap_evaluator::pipeline::support::support_polygon;
+use hoap_evaluator::pipeline::{self, Motion, PipelineSettings, Trajectory};
+use hoap_evaluator::sim::scene::{Props, SceneParams};
+use hoap_evaluator::sim::simulation::TraceRow;
+use hoap_evaluator::task::kick::{KickTask, MotionReport};
+use hoap_evaluator::task::sit::SitTask;
+use hoap_evaluator::{Evaluation, Metrics, Status, TaskSpec};
+use hoap_models::{HOAP1_URDF, JOINT_NAMES, Robot};
+use hoap_web::{
+    ApiError, Ball, BoxProp, FrontMember, GenerationRow, Metric, Model, MotionData, Planned,
+    RunData, Scene, ServeOptions, Simulated, Source, SupportSpan, ViewInfo, ViewKind,
+};
+
+use super::Context;
+use super::evaluate::{TRACE_FILE, TRACE_MOTION_FILE};
+use crate::cli::{MotionTask, ViewArgs};
+use crate::error::{Failure, ResultExt};
+use crate::interrupt;
+use crate::run::{checkpoint, outputs, session};
+
+pub fn run(args: &ViewArgs, _ctx: Context) -> Result<(), Failure> {
+    let source = open(&args.target, args.task)?;
+    if let Some(out) = &args.html {
+        return write_html(source.as_ref(), out);
+    }
+    let host: IpAddr = args.host.parse().map_err(|e| {
+        Failure::Input(anyhow!(
+            "--host {}: not an IP address: {e} (use 127.0.0.1, ::1 or 0.0.0.0)",
+            args.host
+        ))
+    })?;
+    interrupt::install_handler();
+    let open_browser = !args.no_open;
+    let target = args.target.display().to_string();
+    let options = ServeOptions {
+        host,
+        port: args.port,
+        on_ready: Box::new(move |url: &str| {
+            println!("hoap-evo view: serving {target} at {url} (Ctrl-C to stop)");
+            let _ = std::io::stdout().flush();
+            if open_browser {
+                open_in_browser(url);
+            }
+        }),
+        stop: Arc::new(interrupt::requested),
+    };
+    hoap_web::serve(source, options)
+        .map_err(|e| {
+            Failure::Input(anyhow!(
+                "cannot listen on {}:{}: {e}",
+                args.host,
+                args.port
+            ))
+        })?;
+    tracing::info!("viewer stopped");
+    Ok(())
+}
+
+fn open_in_browser(url: &str) {
+    let opener = if cfg!(target_os = "macos") {
+        "open"
+    } else {
+        "xdg-open"
+    };
+    match std::process::Command::new(opener)
+        .arg(url)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+    {
+        Ok(_) => tracing::info!("opened {url} with {opener}"),
+        Err(e) => eprintln!("could not open a browser ({opener}: {e}); open {url} yourself"),
+    }
+}
+
+fn write_html(source: &dyn Source, out: &Path) -> Result<(), Failure> {
+    let members: Vec<usize> = match source.view().kind {
+        ViewKind::Motion => Vec::new(),
+        ViewKind::Run => {
+            let run = source.run().map_err(api_failure)?;
+            if run.members_have_motions {
+                run.front.iter().map(|m| m.index).collect()
+            } else {
+                Vec::new()
+            }
+        }
+    };
+    if !members.is_empty() {
+        tracing::info!("simulating the {} front members for the file", members.len());
+    }
+    let bundle = hoap_web::bundle(source, &members).map_err(api_failure)?;
+    let html = hoap_web::page::standalone(&bundle);
+    fs::write(out, html)
+        .map_err(|e| anyhow!("{}: cannot write: {e}", out.display()))
+        .input()?;
+    println!("hoap-evo view: wrote {}", out.display());
+    Ok(())
+}
+
+fn api_failure(e: ApiError) -> Failure {
+    match e {
+        ApiError::Internal(m) => Failure::Internal(anyhow!(m)),
+        ApiError::BadRequest(m) | ApiError::NotFound(m) => Failure::Input(anyhow!(m)),
+    }
+}
+
+/// Opens TARGET as a motion file, a run directory or a trace directory.
+fn open(target: &Path, task: MotionTask) -> Result<Arc<dyn Source>, Failure> {
+    let name = target.display().to_string();
+    let meta = fs::metadata(target)
+        .map_err(|e| anyhow!("{name}: {e}"))
+        .input()?;
+    if meta.is_file() {
+        let motion = Motion::load(target).input()?;
+        let data = simulate_motion(&motion, task, &name);
+        return Ok(Arc::new(MotionSource::new(name, data)));
+    }
+    if target.join(outputs::CONFIG_FILE).is_file() {
+        return Ok(Arc::new(RunSource::open(target)?));
+    }
+    if target.join(TRACE_FILE).is_file() {
+        let data = read_trace(target).input()?;
+        return Ok(Arc::new(MotionSource::new(name, data)));
+    }
+    Err(Failure::Input(anyhow!(
+        "{name}: neither a motion file, nor a run directory (no {}), nor an `evaluate --trace` directory (no {TRACE_FILE})",
+        outputs::CONFIG_FILE
+    )))
+}
+
+fn model() -> Model {
+    Model {
+        name: "hoap1".into(),
+        urdf: HOAP1_URDF.to_string(),
+        joint_names: JOINT_NAMES.iter().map(|s| s.to_string()).collect(),
+        root_link: "waist".into(),
+    }
+}
+
+/// A motion view (a motion file or a trace): the data is made once, before serving.
+struct MotionSource {
+    target: String,
+    data: MotionData,
+}
+
+impl MotionSource {
+    fn new(target: String, data: MotionData) -> Self {
+        MotionSource { target, data }
+    }
+}
+
+impl Source for MotionSource {
+    fn view(&self) -> ViewInfo {
+        ViewInfo {
+            kind: ViewKind::Motion,
+            title: self.data.title.clone(),
+            target: self.target.clone(),
+        }
+    }
+    fn model(&self) -> Model {
+        model()
+    }
+    fn motion(&self) -> Result<MotionData, ApiError> {
+        Ok(self.data.clone())
+    }
+    fn run(&self) -> Result<RunData, ApiError> {
+        Err(ApiError::NotFound("this view shows a motion, not a run".into()))
+    }
+    fn member(&self, _: usize) -> Result<MotionData, ApiError> {
+        Err(ApiError::NotFound("this view shows a motion, not a run".into()))
+    }
+}
+
+// ---- a motion: plan and simulate ----
+
+fn pose7(iso: &nalgebra::Isometry3<f64>) -> [f64; 7] {
+    let p = iso.translation.vector;
+    let q = iso.rotation.coords;
+    [p.x, p.y, p.z, q.x, q.y, q.z, q.w]
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+/// Plans and simulates `motion` in `task`'s scene (about a second), logged.
+fn simulate_motion(motion: &Motion, task: MotionTask, title: &str) -> MotionData {
+    tracing::info!("{title}: planning and simulating the motion");
+    let t0 = std::time::Instant::now();
+    let (name, report, scene) = match task {
+        MotionTask::Kick => (
+            "kick",
+            KickTask::builtin().evaluate_motion(motion, true),
+            SceneParams::kick(),
+        ),
+        MotionTask::Sit => (
+            "sit",
+            SitTask::builtin().evaluate_motion(motion, true),
+            SceneParams::sit(),
+        ),
+    };
+    tracing::info!(
+        "{title}: simulated {} steps in {:.2} s",
+        report.trace.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    motion_data(motion, name, &scene, &report, title)
+}
+
+fn motion_data(
+    motion: &Motion,
+    task: &str,
+    scene: &SceneParams,
+    report: &MotionReport,
+    title: &str,
+) -> MotionData {
+    let e = &report.evaluation;
+    let planned = report.trajectory.as_ref().map(planned);
+    let simulated = (!report.trace.is_empty()).then(|| simulated(&report.trace, scene, e));
+    MotionData {
+        title: title.to_string(),
+        task: task.to_string(),
+        source_toml: Some(motion.to_toml_string()),
+        keyframes: motion.keyframes.iter().map(|k| k.time_s).collect(),
+        scene: scene_props(scene, report.trajectory.as_ref(), &report.trace),
+        infeasible: match e.status {
+            Status::Lethal(r) => Some(format!("{r:?}")),
+            _ => None,
+        },
+        planned,
+        simulated,
+        metrics: metrics(task, &e.metrics, e),
+    }
+}
+
+fn metrics(task: &str, m: &Metrics, e: &Evaluation) -> Vec<Metric> {
+    let metric = |name: &str, value: f64, unit: &str| Metric {
+        name: name.into(),
+        value: finite(value),
+        unit: unit.into(),
+    };
+    let mut v = vec![metric("fitness", m.fitness, "")];
+    if task == "kick" {
+        v.push(metric("ball distance r", m.ball_distance_m, "m"));
+    }
+    if task == "sit" {
+        v.push(metric("waist-box distance", m.waist_box_distance_m, "m"));
+    }
+    v.extend([
+        metric("chest Vmax", m.chest_vmax_mps, "m/s"),
+        metric("max tilt", m.max_tilt_rad.to_degrees(), "°"),
+        metric("min ZMP margin", m.min_zmp_margin_m * 1e3, "mm"),
+        metric("max ZMP error (plan)", m.max_zmp_error_m * 1e3, "mm"),
+        metric("duration", m.duration_s, "s"),
+        metric("sim steps", e.sim_steps as f64, ""),
+    ]);
+    v
+}
+
+fn planned(t: &Trajectory) -> Planned {
+    let robot = Robot::hoap1();
+    let mut support: Vec<SupportSpan> = Vec::new();
+    for (i, f) in t.frames.iter().enumerate() {
+        let polygon: Vec<[f64; 2]> = support_polygon(&f.support, &robot.sole).vertices;
+        match support.last_mut() {
+            Some(last) if last.polygon == polygon => last.to = i + 1,
+            _ => support.push(SupportSpan {
+                from: i,
+                to: i + 1,
+                polygon,
+            }),
+        }
+    }
+    Planned {
+        dt: t.dt,
+        time: t.frames.iter().map(|f| f.time_s).collect(),
+        q: t.frames.iter().map(|f| f.q.iter().copied().collect()).collect(),
+        root: t.frames.iter().map(|f| pose7(&f.waist)).collect(),
+        zmp_desired: t.frames.iter().map(|f| f.zmp_desired).collect(),
+        zmp_computed: t.frames.iter().map(|f| f.zmp_computed).collect(),
+        com: t.frames.iter().map(|f| f.com).collect(),
+        support,
+    }
+}
+
+fn status_text(e: &Evaluation) -> String {
+    match e.status {
+        Status::Ok => "ok".into(),
+        Status::Lethal(r) => format!("lethal: {r:?}"),
+        Status::Fell { at_s } => format!("fell at {at_s:.3} s"),
+        Status::Error(k) => format!("error: {k:?}"),
+    }
+}
+
+fn simulated(trace: &[TraceRow], scene: &SceneParams, e: &Evaluation) -> Simulated {
+    let r = |f: fn(&TraceRow) -> f64| trace.iter().map(f).collect::<Vec<f64>>();
+    Simulated {
+        dt: scene.step.dt,
+        time: r(|t| t.reading.time_s),
+        q: trace.iter().map(|t| t.q.clone()).collect(),
+        root: trace.iter().map(|t| pose7(&t.root)).collect(),
+        cop: trace
+            .iter()
+            .map(|t| t.reading.zmp.map(|p| [p.x, p.y]))
+            .collect(),
+        zmp_margin_m: trace.iter().map(|t| t.reading.zmp_margin_m).collect(),
+        chest_speed_mps: r(|t| t.reading.chest_velocity.norm()),
+        tilt_rad: r(|t| t.reading.tilt_rad),
+        com: trace
+            .iter()
+            .map(|t| [t.reading.com.x, t.reading.com.y, t.reading.com.z])
+            .collect(),
+        ball: trace
+            .iter()
+            .map(|t| t.reading.ball.map(|(c, _)| [c.x, c.y, c.z]))
+            .collect(),
+        status: status_text(e),
+    }
+}
+
+/// The ball where the simulation put it; the box where `scene::insert_box`
+/// puts it (behind the ankles of the first frame).
+fn scene_props(scene: &SceneParams, t: Option<&Trajectory>, trace: &[TraceRow]) -> Scene {
+    match scene.props {
+        Props::None => Scene::default(),
+        Props::Ball(b) => Scene {
+            ball: trace
+                .first()
+                .and_then(|r| r.reading.ball)
+                .map(|(c, _)| Ball {
+                    centre: [c.x, c.y, c.z],
+                    radius_m: b.radius_m,
+                }),
+            box_prop: None,
+        },
+        Props::Box(b) => {
+            let ankle_x = t
+                .and_then(|t| t.frames.first())
+                .map(|f| {
+                    [f.support.left, f.support.right]
+                        .iter()
+                        .flatten()
+                        .map(|s| s.translation.vector.x)
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .filter(|x| x.is_finite())
+                .unwrap_or(0.0);
+            let [hx, hy] = b.half_extents_m;
+            let hz = b.top_height_m / 2.0;
+            Scene {
+                ball: None,
+                box_prop: Some(BoxProp {
+                    centre: [ankle_x - b.behind_ankles_m - hx, 0.0, hz],
+                    half_extents_m: [hx, hy, hz],
+                }),
+            }
+        }
+    }
+}
+
+// ---- a trace directory ----
+
+/// A CSV file of numbers with a header: column name -> values (NaN -> None).
+struct Csv {
+    columns: HashMap<String, Vec<Option<f64>>>,
+    rows: usize,
+}
+
+impl Csv {
+    fn read(path: &Path) -> anyhow::Result<Csv> {
+        let text = fs::read_to_string(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        let mut lines = text.lines();
+        let header: Vec<String> = lines
+            .next()
+            .ok_or_else(|| anyhow!("{}: empty", path.display()))?
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let mut cols: Vec<Vec<Option<f64>>> = vec![Vec::new(); header.len()];
+        let mut rows = 0;
+        for (n, line) in lines.enumerate() {
+            let cells: Vec<&str> = line.split(',').collect();
+            if cells.len() != header.len() {
+                return Err(anyhow!(
+                    "{}:{}: {} fields, the header has {}",
+                    path.display(),
+                    n + 2,
+                    cells.len(),
+                    header.len()
+                ));
+            }
+            for (c, cell) in cells.iter().enumerate() {
+                let v: f64 = cell.trim().parse().map_err(|_| {
+                    anyhow!(
+                        "{}:{}: {:?} is not a number ({})",
+                        path.display(),
+                        n + 2,
+                        cell,
+                        header[c]
+                    )
+                })?;
+                cols[c].push(finite(v));
+            }
+            rows += 1;
+        }
+        Ok(Csv {
+            columns: header.into_iter().zip(cols).collect(),
+            rows,
+        })
+    }
+
+    fn col(&self, name: &str) -> anyhow::Result<&[Option<f64>]> {
+        self.columns
+            .get(name)
+            .map(Vec::as_slice)
+            .ok_or_else(|| anyhow!("no column {name}"))
+    }
+
+    fn num(&self, name: &str, i: usize) -> anyhow::Result<f64> {
+        Ok(self.col(name)?[i].unwrap_or(f64::NAN))
+    }
+}
+
+/// A trace directory: the simulation as written by `evaluate --trace`, and
+/// the plan of its motion.toml.
+fn read_trace(dir: &Path) -> anyhow::Result<MotionData> {
+    let meta_path = dir.join(TRACE_FILE);
+    let meta: toml::Table = fs::read_to_string(&meta_path)
+        .map_err(|e| anyhow!("{}: {e}", meta_path.display()))?
+        .parse()
+        .map_err(|e| anyhow!("{}: {e}", meta_path.display()))?;
+    let task = match meta.get("task").and_then(|v| v.as_str()) {
+        Some("kick") => "kick",
+        Some("sit") => "sit",
+        other => {
+            return Err(anyhow!(
+                "{}: task must be \"kick\" or \"sit\", got {other:?}",
+                meta_path.display()
+            ));
+        }
+    };
+    let scene = if task == "kick" {
+        SceneParams::kick()
+    } else {
+        SceneParams::sit()
+    };
+    let motion = Motion::load(&dir.join(TRACE_MOTION_FILE))?;
+    let plan = pipeline::plan(&Robot::hoap1(), &motion, &PipelineSettings::default()).ok();
+    let joints = Csv::read(&dir.join("joints.csv"))?;
+    let root = Csv::read(&dir.join("root.csv"))?;
+    let zmp = Csv::read(&dir.join("zmp.csv"))?;
+    let com = Csv::read(&dir.join("com.csv"))?;
+    let ball = dir
+        .join("ball.csv")
+        .is_file()
+        .then(|| Csv::read(&dir.join("ball.csv")))
+        .transpose()?;
+    let n = joints.rows;
+    for (name, c) in [("root.csv", &root), ("zmp.csv", &zmp), ("com.csv", &com)] {
+        if c.rows != n {
+            return Err(anyhow!(
+                "{}: {} rows, joints.csv has {n}",
+                dir.join(name).display(),
+                c.rows
+            ));
+        }
+    }
+    let mut sim = Simulated {
+        dt: scene.step.dt,
+        status: "from the trace".into(),
+        ..Simulated::default()
+    };
+    for i in 0..n {
+        sim.time.push(joints.num("time", i)?);
+        sim.q.push(
+            JOINT_NAMES
+                .iter()
+                .map(|j| joints.num(j, i))
+                .collect::<anyhow::Result<_>>()?,
+        );
+        let mut p = [0.0; 7];
+        for (k, c) in ["x", "y", "z", "qx", "qy", "qz", "qw"].iter().enumerate() {
+            p[k] = root.num(c, i)?;
+        }
+        sim.root.push(p);
+        let (zx, zy) = (zmp.col("zmp_x")?[i], zmp.col("zmp_y")?[i]);
+        sim.cop.push(zx.zip(zy).map(|(x, y)| [x, y]));
+        sim.zmp_margin_m.push(zmp.col("margin_m")?[i]);
+        sim.chest_speed_mps.push(com.num("chest_speed_mps", i)?);
+        sim.tilt_rad.push(com.num("tilt_rad", i)?);
+        sim.com
+            .push([com.num("com_x", i)?, com.num("com_y", i)?, com.num("com_z", i)?]);
+        sim.ball.push(match &ball {
+            Some(b) if i < b.rows => Some([b.num("x", i)?, b.num("y", i)?, b.num("z", i)?]),
+            _ => None,
+        });
+    }
+    let title = format!("{} (trace)", dir.display());
+    let mut scene_data = scene_props(&scene, plan.as_ref().map(|p| &p.trajectory), &[]);
+    if let (Some(b), Some(Some(first))) = (scene_data.ball.as_mut(), sim.ball.first()) {
+        b.centre = *first;
+    } else if let Props::Ball(b) = scene.props
+        && let Some(Some(first)) = sim.ball.first()
+    {
+        scene_data.ball = Some(Ball {
+            centre: *first,
+            radius_m: b.radius_m,
+        });
+    }
+    Ok(MotionData {
+        title,
+        task: task.into(),
+        source_toml: Some(motion.to_toml_string()),
+        keyframes: motion.keyframes.iter().map(|k| k.time_s).collect(),
+        scene: scene_data,
+        infeasible: None,
+        planned: plan.as_ref().map(|p| planned(&p.trajectory)),
+        simulated: Some(sim),
+        metrics: Vec::new(),
+    })
+}
+
+// ---- a run directory ----
+
+struct RunSource {
+    dir: PathBuf,
+    task: TaskSpec,
+    task_name: String,
+    algorithm: String,
+    objectives: Vec<String>,
+    generations: usize,
+    /// Motions of front members, by the bits of their genes.
+    cache: Mutex<HashMap<Vec<u64>, MotionData>>,
+}
+
+/// A front member as read from front.json or the checkpoint.
+struct Member {
+    genes: Vec<f64>,
+    objectives: Vec<f64>,
+    status: String,
+    metrics: Option<Metrics>,
+}
+
+impl RunSource {
+    fn open(dir: &Path) -> Result<RunSource, Failure> {
+        let (config, _) = session::read_run_config(dir).input()?;
+        let task = super::run::build_task(&config)?;
+        let objectives = match &task {
+            TaskSpec::Kick(_) => vec!["ball distance r".into(), "V_limit - Vmax".into()],
+            TaskSpec::Sit(_) => vec!["fitness".into()],
+            _ => vec!["f1".into(), "f2".into()],
+        };
+        Ok(RunSource {
+            dir: dir.to_path_buf(),
+            task_name: config.task.name().to_string(),
+            algorithm: config.algorithm.name().to_string(),
+            task,
+            objectives,
+            generations: config.generations,
+            cache: Mutex::new(HashMap::new()),
+        })
+    }
+
+    fn checkpoint(&self) -> Option<checkpoint::Checkpoint> {
+        let path = self.dir.join(checkpoint::FILE_NAME);
+        let bytes = fs::read(&path).ok()?;
+        match checkpoint::decode(&bytes, &path) {
+            Ok(c) => Some(c),
+            Err(e) => {
+                // Being replaced right now, or damaged: the next poll retries.
+                tracing::debug!("{e}");
+                None
+            }
+        }
+    }
+
+    /// The final front (front.json) if the run is over, else the checkpoint's archive.
+    fn front(&self) -> Result<(bool, Vec<Member>, Option<checkpoint::Checkpoint>), ApiError> {
+        let ckpt = self.checkpoint();
+        let path = self.dir.join("front.json");
+        if path.is_file() {
+            let text = fs::read_to_string(&path)
+                .map_err(|e| ApiError::Internal(format!("{}: {e}", path.display())))?;
+            let v: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| ApiError::Internal(format!("{}: {e}", path.display())))?;
+            let members = v["front"]
+                .as_array()
+                .map(|a| a.as_slice())
+                .unwrap_or(&[])
+                .iter()
+                .map(|m| Member {
+                    genes: floats(&m["genes"]),
+                    objectives: floats(&m["objectives"]),
+                    status: match &m["status"] {
+                        serde_json::Value::String(s) => s.to_lowercase(),
+                        serde_json::Value::Object(o) => {
+                            o.keys().next().cloned().unwrap_or_default().to_lowercase()
+                        }
+                        _ => String::new(),
+                    },
+                    metrics: serde_json::from_value(m["metrics"].clone()).ok(),
+                })
+                .collect();
+            return Ok((true, members, ckpt));
+        }
+        let members = ckpt
+            .as_ref()
+            .map(|c| {
+                c.search
+                    .archive
+                    .sorted()
+                    .into_iter()
+                    .map(|i| Member {
+                        status: status_text(&i.evaluation)
+                            .split(':')
+                            .next()
+                            .unwrap_or("")
+                            .to_string(),
+                        objectives: i.evaluation.objectives.clone(),
+                        metrics: Some(i.evaluation.metrics),
+                        genes: i.genes,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        Ok((false, members, ckpt))
+    }
+
+    fn generations(&self) -> Result<Vec<GenerationRow>, ApiError> {
+        let path = self.dir.join("generations.csv");
+        if !path.exists() {
+            return Ok(Vec::new());
+        }
+        let text = fs::read_to_string(&path)
+            .map_err(|e| ApiError::Internal(format!("{}: {e}", path.display())))?;
+        let mut rows = Vec::new();
+        for line in text.lines().skip(1) {
+            let c: Vec<&str> = line.split(',').collect();
+            // A line being written may be cut short: skip it until the next poll.
+            if c.len() < 12 {
+                continue;
+            }
+            let int = |i: usize| c[i].parse::<usize>().ok();
+            let opt = |i: usize| c[i].parse::<f64>().ok().and_then(finite);
+            let (Some(generation), Some(island), Some(evaluations)) = (int(0), int(1), int(2))
+            else {
+                continue;
+            };
+            rows.push(GenerationRow {
+                generation,
+                island,
+                evaluations,
+                best_fitness: opt(3),
+                best_ball_distance_m: opt(4),
+                least_chest_vmax_mps: opt(5),
+                hypervolume: opt(6),
+                feasible: int(7).unwrap_or(0),
+                lethal: int(8).unwrap_or(0),
+                fallen: int(9).unwrap_or(0),
+                errors: int(10).unwrap_or(0),
+            });
+        }
+        Ok(rows)
+    }
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
+        .unwrap_or_default()
+}
+
+impl Source for RunSource {
+    fn view(&self) -> ViewInfo {
+        ViewInfo {
+            kind: ViewKind::Run,
+            title: format!("{} ({} {})", self.dir.display(), self.task_name, self.algorithm),
+            target: self.dir.display().to_string(),
+        }
+    }
+
+    fn model(&self) -> Model {
+        model()
+    }
+
+    fn motion(&self) -> Result<MotionData, ApiError> {
+        Err(ApiError::NotFound(
+            "this view shows a run; ask for /api/run/member/{index}".into(),
+        ))
+    }
+
+    fn run(&self) -> Result<RunData, ApiError> {
+        let generations = self.generations()?;
+        let (finished, members, ckpt) = self.front()?;
+        let kick = matches!(self.task, TaskSpec::Kick(_));
+        let front = members
+            .iter()
+            .enumerate()
+            .map(|(index, m)| FrontMember {
+                index,
+                objectives: m.objectives.clone(),
+                status: m.status.clone(),
+                ball_distance_m: m.metrics.filter(|_| kick).map(|x| x.ball_distance_m),
+                chest_vmax_mps: m.metrics.filter(|_| kick).map(|x| x.chest_vmax_mps),
+                fitness: m.metrics.map(|x| x.fitness),
+            })
+            .collect();
+        let front_axes = if kick {
+            ["ball distance r [m]".to_string(), "chest Vmax [m/s]".to_string()]
+        } else {
+            [
+                self.objectives.first().cloned().unwrap_or_default(),
+                self.objectives.get(1).cloned().unwrap_or_default(),
+            ]
+        };
+        Ok(RunData {
+            title: self.view().title,
+            task: self.task_name.clone(),
+            algorithm: self.algorithm.clone(),
+            objectives: self.objectives.clone(),
+            finished,
+            planned_generations: self.generations,
+            generations,
+            archive_hypervolume: ckpt
+                .map(|c| c.record.archive_hypervolume)
+                .unwrap_or_default(),
+            front,
+            members_have_motions: kick,
+            front_axes,
+        })
+    }
+
+    fn member(&self, index: usize) -> Result<MotionData, ApiError> {
+        let TaskSpec::Kick(kick) = &self.task else {
+            return Err(ApiError::NotFound(format!(
+                "the {} task's genomes are not keyframe motions",
+                self.task_name
+            )));
+        };
+        let (_, members, _) = self.front()?;
+        let m = members.get(index).ok_or_else(|| {
+            ApiError::NotFound(format!(
+                "no front member {index}: the front has {}",
+                members.len()
+            ))
+        })?;
+        let key: Vec<u64> = m.genes.iter().map(|g| g.to_bits()).collect();
+        if let Some(d) = self.cache.lock().ok().and_then(|c| c.get(&key).cloned()) {
+            return Ok(d);
+        }
+        let motion = kick.decode_motion(&m.genes).map_err(|r| {
+            ApiError::Internal(format!("front member {index} does not decode: {r:?}"))
+        })?;
+        let title = format!(
+            "front member {index} of {} (r {:.3} m, Vmax {:.3} m/s)",
+            self.dir.display(),
+            m.metrics.map_or(f64::NAN, |x| x.ball_distance_m),
+            m.metrics.map_or(f64::NAN, |x| x.chest_vmax_mps)
+        );
+        tracing::info!("{title}: planning and simulating");
+        let report = kick.evaluate_motion(&motion, true);
+        let data = motion_data(&motion, "kick", &SceneParams::kick(), &report, &title);
+        if let Ok(mut c) = self.cache.lock() {
+            c.insert(key, data.clone());
+        }
+        Ok(data)
+    }
+}
