@@ -459,5 +459,6 @@ fn every_link_is_drawn_as_it_collides() {
             assert!(v.material.is_some(), "{} visual has a colour", link.name);
         }
     }
-    assert_eq!(boxes, 24);
+    // 21 links: the waist has three boxes, every other link one.
+    assert_eq!(boxes, 23);
 }
