@@ -1,0 +1,552 @@
+//! The viewer in a real browser: `hoap-evo view` of a motion, of a finished
+//! run and of a run in progress, and the `--html` file from `file://`, in
+//! headless Chromium (Debian's `chromium`; `.ci/run` installs it). The page's
+//! numbers are read through `window.hoapViewer.state()`, which reads them
+//! back from the drawn robots, and compared with what `export` and
+//! `evaluate --trace` write. Screenshots go to target/viewer-screenshots/.
+//!
+//! Crate: headless_chrome speaks the DevTools protocol to the installed
+//! browser with a synchronous API (no async runtime in the test, no
+//! chromedriver process to manage as fantoccini would need), is maintained,
+//! and builds without its download feature.
+
+use std::collections::HashMap;
+use std::ffi::OsStr;
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use headless_chrome::protocol::cdp::Page::CaptureScreenshotFormatOption;
+use headless_chrome::{Browser, LaunchOptions, Tab};
+use hoap_tests::{bin_dir, describe, hoap_evo, output, repo_root, scratch_dir};
+use serde_json::Value;
+
+const TOL: f64 = 1e-6;
+
+/// Debian's chromium, or a loud failure: this test is never skipped.
+fn chromium() -> PathBuf {
+    for p in ["/usr/bin/chromium", "/usr/bin/chromium-browser"] {
+        if Path::new(p).exists() {
+            return PathBuf::from(p);
+        }
+    }
+    panic!(
+        "chromium not found (/usr/bin/chromium): the viewer's browser test needs it. \
+         Install it with `apt-get update && apt-get install -y chromium` (.ci/run does)."
+    );
+}
+
+fn browser(tag: &str, offline: bool) -> Browser {
+    let profile = scratch_dir(&format!("chromium-{tag}"));
+    let flags = [
+        "--disable-quic",
+        "--disable-component-update",
+        "--enable-unsafe-swiftshader",
+        "--use-angle=swiftshader",
+    ];
+    let args: Vec<&OsStr> = flags.iter().map(OsStr::new).collect();
+    let options = LaunchOptions::default_builder()
+        .path(Some(chromium()))
+        .headless(true)
+        .sandbox(false)
+        .enable_gpu(false)
+        .window_size(Some((1400, 860)))
+        .user_data_dir(Some(profile))
+        .idle_browser_timeout(Duration::from_secs(600))
+        // No network: every request goes to a closed port.
+        .proxy_server(if offline {
+            Some("http://127.0.0.1:9")
+        } else {
+            None
+        })
+        .args(args)
+        .build()
+        .expect("launch options");
+    Browser::new(options).expect("chromium starts")
+}
+
+fn screenshot_dir() -> PathBuf {
+    let dir = bin_dir()
+        .parent()
+        .expect("target dir")
+        .join("viewer-screenshots");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn screenshot(tab: &Tab, name: &str) {
+    let png = tab
+        .capture_screenshot(CaptureScreenshotFormatOption::Png, None, None, true)
+        .expect("screenshot");
+    assert!(png.len() > 10_000, "{name}: a {}-byte screenshot", png.len());
+    let path = screenshot_dir().join(name);
+    std::fs::write(&path, png).unwrap();
+    eprintln!("wrote {}", path.display());
+}
+
+/// Evaluates `expr` (JSON-stringified in the page) and parses it.
+fn js(tab: &Tab, expr: &str) -> Value {
+    let wrapped = format!("(async () => JSON.stringify(await ({expr})))()");
+    let r = tab
+        .evaluate(&wrapped, true)
+        .unwrap_or_else(|e| panic!("{expr}: {e}"));
+    let text = r
+        .value
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_else(|| "null".into());
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{expr}: {e}: {text}"))
+}
+
+fn state(tab: &Tab) -> Value {
+    js(
+        tab,
+        "window.hoapViewer ? window.hoapViewer.state() : {error: null, loading_page: true}",
+    )
+}
+
+/// Polls the page's state until `ok` holds, failing after `secs` with the last state.
+fn wait_for(tab: &Tab, secs: u64, what: &str, ok: impl Fn(&Value) -> bool) -> Value {
+    let start = Instant::now();
+    loop {
+        let s = state(tab);
+        assert!(s["error"].is_null(), "the page reports an error: {s}");
+        if ok(&s) {
+            return s;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(secs),
+            "timed out after {secs} s waiting for {what}; last state {}",
+            brief(&s)
+        );
+        std::thread::sleep(Duration::from_millis(200));
+    }
+}
+
+fn brief(s: &Value) -> String {
+    let mut s = s.clone();
+    for k in ["planned", "simulated"] {
+        if let Some(o) = s.get_mut(k).and_then(Value::as_object_mut) {
+            o.remove("q");
+        }
+    }
+    s.to_string()
+}
+
+/// The viewer process; stopped with SIGINT (as Ctrl-C) on drop.
+struct Viewer {
+    child: Child,
+    url: String,
+    /// Kept open: the viewer must not write into a closed pipe.
+    _stdout: BufReader<std::process::ChildStdout>,
+}
+
+impl Viewer {
+    fn start(target: &Path) -> Viewer {
+        let mut child = hoap_evo()
+            .args(["view", "--no-open", "--port", "0"])
+            .arg(target)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("hoap-evo view starts");
+        let mut stdout = BufReader::new(child.stdout.take().unwrap());
+        let mut line = String::new();
+        stdout.read_line(&mut line).expect("view prints its URL");
+        let url = line
+            .split_whitespace()
+            .find(|w| w.starts_with("http://"))
+            .unwrap_or_else(|| panic!("no URL in {line:?}"))
+            .to_string();
+        assert!(url.starts_with("http://127.0.0.1:"), "loopback by default: {url}");
+        Viewer {
+            child,
+            url,
+            _stdout: stdout,
+        }
+    }
+
+    /// Sends SIGINT and checks the viewer exits cleanly (status 0) within 10 s.
+    fn stop(mut self) {
+        interrupt(&mut self.child);
+    }
+}
+
+fn interrupt(child: &mut Child) {
+    let ok = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(ok.success());
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            assert_eq!(status.code(), Some(0), "the viewer stops cleanly on Ctrl-C");
+            return;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "the viewer did not stop within 10 s of SIGINT"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+impl Drop for Viewer {
+    fn drop(&mut self) {
+        if self.child.try_wait().ok().flatten().is_none() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
+}
+
+/// A numeric CSV: rows keyed by their time column (in µs), header names.
+struct Csv {
+    header: Vec<String>,
+    rows: HashMap<i64, Vec<f64>>,
+}
+
+fn read_csv(path: &Path) -> Csv {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            ((v[0] * 1e6).round() as i64, v)
+        })
+        .collect();
+    Csv { header, rows }
+}
+
+impl Csv {
+    fn at(&self, t: f64) -> &[f64] {
+        self.rows
+            .get(&((t * 1e6).round() as i64))
+            .unwrap_or_else(|| panic!("no row at t = {t}"))
+    }
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+fn assert_close(what: &str, got: &[f64], want: &[f64]) {
+    assert_eq!(got.len(), want.len(), "{what}: lengths");
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(
+            (g - w).abs() <= TOL,
+            "{what}[{i}]: page shows {g}, file says {w} (|diff| {:e})",
+            (g - w).abs()
+        );
+    }
+}
+
+/// The quaternion may be written with either sign.
+fn assert_pose_close(what: &str, got: &[f64], want: &[f64]) {
+    assert_close(&format!("{what} position"), &got[..3], &want[..3]);
+    let dot: f64 = got[3..].iter().zip(&want[3..]).map(|(a, b)| a * b).sum();
+    let q: Vec<f64> = got[3..].iter().map(|x| x * dot.signum()).collect();
+    assert_close(&format!("{what} orientation"), &q, &want[3..]);
+}
+
+fn export(motion: &Path, out: &Path) -> Csv {
+    let o = output(hoap_evo().arg("export").arg(motion).arg("--out").arg(out));
+    assert!(o.status.success(), "export: {}", describe(&o));
+    read_csv(&out.join("joints.csv"))
+}
+
+/// Seeks the page to each time and checks the planned joints against
+/// export's joints.csv.
+fn check_planned(tab: &Tab, joints: &Csv, times: &[f64]) {
+    assert_eq!(joints.header.len(), 21);
+    for &t in times {
+        let s = js(tab, &format!("window.hoapViewer.seek({t})"));
+        let p = &s["planned"];
+        assert!(p.is_object(), "no planned robot at {t}: {}", brief(&s));
+        assert!((p["frame_time"].as_f64().unwrap() - t).abs() < 1e-9, "{}", brief(&s));
+        assert_close(&format!("planned q at {t} s"), &floats(&p["q"]), &joints.at(t)[1..]);
+    }
+}
+
+/// Seeks to each time and checks the simulated root pose and joints against
+/// `evaluate --trace`'s root.csv and joints.csv.
+fn check_simulated(tab: &Tab, trace: &Path, times: &[f64]) {
+    let root = read_csv(&trace.join("root.csv"));
+    let joints = read_csv(&trace.join("joints.csv"));
+    assert_eq!(root.header, ["time", "x", "y", "z", "qx", "qy", "qz", "qw"]);
+    for &t in times {
+        let s = js(tab, &format!("window.hoapViewer.seek({t})"));
+        let m = &s["simulated"];
+        assert!(m.is_object(), "no simulated robot at {t}: {}", brief(&s));
+        assert!((m["frame_time"].as_f64().unwrap() - t).abs() < 1e-9, "{}", brief(&s));
+        assert_pose_close(&format!("simulated root at {t} s"), &floats(&m["root"]), &root.at(t)[1..]);
+        assert_close(&format!("simulated q at {t} s"), &floats(&m["q"]), &joints.at(t)[1..]);
+    }
+}
+
+fn open(browser: &Browser, url: &str) -> Arc<Tab> {
+    let tab = browser.new_tab().expect("a tab");
+    tab.set_default_timeout(Duration::from_secs(120));
+    tab.navigate_to(url).expect("navigates");
+    tab.wait_until_navigated().expect("the page loads");
+    tab
+}
+
+fn kick_motion() -> PathBuf {
+    repo_root().join("models/motions/kick.toml")
+}
+
+const PLANNED_TIMES: [f64; 6] = [0.0, 0.002, 0.5, 1.234, 2.6, 4.4];
+const SIM_TIMES: [f64; 5] = [0.002, 0.5, 1.5, 3.0, 4.8];
+
+#[test]
+fn motion_view_shows_exports_joints_and_the_traces_simulation() {
+    let dir = scratch_dir("view-motion");
+    let joints = export(&kick_motion(), &dir.join("export"));
+    let trace = dir.join("trace");
+    let o = output(hoap_evo().arg("evaluate").arg(kick_motion()).arg("--trace").arg(&trace));
+    assert!(o.status.success(), "evaluate: {}", describe(&o));
+
+    let viewer = Viewer::start(&kick_motion());
+    let b = browser("motion", false);
+    let tab = open(&b, &viewer.url);
+    let s = wait_for(&tab, 120, "the robot drawn", |s| {
+        s["robot_drawn"] == true && s["planned"].is_object() && s["simulated"].is_object()
+    });
+    assert_eq!(s["view"], "motion");
+    assert_eq!(s["webgl"], true, "WebGL draws the scene");
+    assert!((s["duration"].as_f64().unwrap() - 4.9).abs() < 0.01, "{}", brief(&s));
+    check_planned(&tab, &joints, &PLANNED_TIMES);
+    check_simulated(&tab, &trace, &SIM_TIMES);
+
+    // Modes: the simulated robot alone hides the plan, and back.
+    js(&tab, "window.hoapViewer.setMode('simulated')");
+    let s = js(&tab, "window.hoapViewer.seek(1.0)");
+    assert_eq!(s["planned"]["visible"], false);
+    assert_eq!(s["simulated"]["visible"], true);
+    js(&tab, "window.hoapViewer.setMode('both')");
+    // Playback advances on the real timeline.
+    js(&tab, "window.hoapViewer.seek(0.2)");
+    js(&tab, "window.hoapViewer.play()");
+    let s = wait_for(&tab, 20, "playback to advance", |s| {
+        s["time"].as_f64().unwrap() > 0.4
+    });
+    assert_eq!(s["playing"], true);
+    js(&tab, "window.hoapViewer.pause()");
+    js(&tab, "window.hoapViewer.seek(1.9)");
+    std::thread::sleep(Duration::from_millis(300));
+    screenshot(&tab, "motion.png");
+
+    // The trace directory shows the same simulated frames.
+    let trace_viewer = Viewer::start(&trace);
+    let tab2 = open(&b, &trace_viewer.url);
+    wait_for(&tab2, 120, "the trace drawn", |s| {
+        s["robot_drawn"] == true && s["simulated"].is_object()
+    });
+    check_simulated(&tab2, &trace, &SIM_TIMES);
+    check_planned(&tab2, &joints, &PLANNED_TIMES[..3]);
+    trace_viewer.stop();
+    viewer.stop();
+}
+
+#[test]
+fn html_file_opens_from_disk_without_network_and_shows_the_same_frames() {
+    let dir = scratch_dir("view-html");
+    let joints = export(&kick_motion(), &dir.join("export"));
+    let trace = dir.join("trace");
+    let o = output(hoap_evo().arg("evaluate").arg(kick_motion()).arg("--trace").arg(&trace));
+    assert!(o.status.success(), "evaluate: {}", describe(&o));
+    let html = dir.join("kick.html");
+    let o = output(hoap_evo().arg("view").arg(kick_motion()).arg("--html").arg(&html));
+    assert!(o.status.success(), "view --html: {}", describe(&o));
+
+    let b = browser("html", true);
+    let tab = open(&b, &format!("file://{}", html.display()));
+    let s = wait_for(&tab, 120, "the robot drawn from file://", |s| {
+        s["robot_drawn"] == true && s["planned"].is_object()
+    });
+    assert_eq!(s["webgl"], true);
+    check_planned(&tab, &joints, &PLANNED_TIMES);
+    check_simulated(&tab, &trace, &SIM_TIMES);
+    // Nothing was fetched but the file itself and its blob: modules.
+    let fetched = js(
+        &tab,
+        "performance.getEntriesByType('resource').map(e => e.name).filter(n => !n.startsWith('blob:') && !n.startsWith('data:'))",
+    );
+    assert_eq!(fetched, serde_json::json!([]), "the file fetched {fetched}");
+    js(&tab, "window.hoapViewer.seek(2.6)");
+    std::thread::sleep(Duration::from_millis(300));
+    screenshot(&tab, "html.png");
+}
+
+/// GET `path` from the viewer at `url`; the JSON body.
+fn api(url: &str, path: &str) -> Value {
+    let addr = url.trim_start_matches("http://").trim_end_matches('/');
+    let mut s = TcpStream::connect(addr).unwrap();
+    write!(s, "GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n").unwrap();
+    let mut text = String::new();
+    s.read_to_string(&mut text).unwrap();
+    assert!(text.starts_with("HTTP/1.1 200"), "{path}: {}", &text[..text.len().min(300)]);
+    let body = &text[text.find("\r\n\r\n").unwrap() + 4..];
+    serde_json::from_str(body).unwrap()
+}
+
+fn kick_run(out: &Path, generations: usize) -> Command {
+    let mut cmd = hoap_evo();
+    cmd.args(["--json", "run", "--task", "kick", "--algorithm", "moga"])
+        .args(["--islands", "2", "--population", "4", "--backend", "threads"])
+        .args(["--evaluators", "2", "--seed", "5"])
+        .args(["--generations", &generations.to_string()])
+        .arg("--out")
+        .arg(out);
+    cmd
+}
+
+#[test]
+fn run_view_plays_a_clicked_front_member() {
+    let dir = scratch_dir("view-run");
+    let run = dir.join("run");
+    let o = output(&mut kick_run(&run, 2));
+    assert!(o.status.success(), "run: {}", describe(&o));
+
+    let viewer = Viewer::start(&run);
+    let b = browser("run", false);
+    let tab = open(&b, &viewer.url);
+    let s = wait_for(&tab, 120, "the run loaded", |s| {
+        s["robot_drawn"] == true && s["run"]["front"].as_u64().unwrap_or(0) > 0
+    });
+    assert_eq!(s["view"], "run");
+    assert_eq!(s["run"]["finished"], true);
+    assert_eq!(s["run"]["last_generation"], 2);
+    assert_eq!(s["run"]["rows"], 6, "3 generations x 2 islands");
+    let front = s["run"]["front"].as_u64().unwrap() as usize;
+    let k = front - 1;
+    // A real click on the member's row of the front table.
+    tab.find_element(&format!("#front-table tr[data-member='{k}']"))
+        .expect("the member's row")
+        .click()
+        .expect("clicks");
+    let s = wait_for(&tab, 120, "the member's motion playing", |s| {
+        s["member"] == k as u64
+            && s["loading"] == false
+            && s["motion_title"]
+                .as_str()
+                .is_some_and(|t| t.starts_with(&format!("front member {k} ")))
+            && s["time"].as_f64().unwrap_or(0.0) > 0.05
+    });
+    assert!(s["planned"].is_object() && s["simulated"].is_object(), "{}", brief(&s));
+    std::thread::sleep(Duration::from_millis(500));
+    let later = state(&tab);
+    assert!(
+        later["time"].as_f64().unwrap() > s["time"].as_f64().unwrap() || later["playing"] == false,
+        "the motion plays: {} then {}",
+        s["time"],
+        later["time"]
+    );
+    // The motion that plays is the member's: its decoded keyframes, exported.
+    let member = api(&viewer.url, &format!("/api/run/member/{k}"));
+    let toml = member["source_toml"].as_str().expect("the member's motion file");
+    let motion = dir.join("member.toml");
+    std::fs::write(&motion, toml).unwrap();
+    let joints = export(&motion, &dir.join("member-export"));
+    js(&tab, "window.hoapViewer.pause()");
+    let end = member["planned"]["time"].as_array().unwrap().last().unwrap().as_f64().unwrap();
+    let times = [0.0, 0.5, (end * 250.0).round() / 500.0, end];
+    check_planned(&tab, &joints, &times);
+    js(&tab, "window.hoapViewer.seek(1.8)");
+    std::thread::sleep(Duration::from_millis(300));
+    screenshot(&tab, "run.png");
+    viewer.stop();
+}
+
+#[test]
+fn run_view_updates_by_itself_while_the_run_runs() {
+    let dir = scratch_dir("view-live");
+    let run = dir.join("run");
+    let mut child = kick_run(&run, 60)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the run starts");
+    let csv = run.join("generations.csv");
+    let start = Instant::now();
+    while !std::fs::read_to_string(&csv).is_ok_and(|t| t.lines().count() >= 3) {
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "no generation after 300 s"
+        );
+        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    let viewer = Viewer::start(&run);
+    let b = browser("live", false);
+    let tab = open(&b, &viewer.url);
+    let s = wait_for(&tab, 120, "the run loaded", |s| {
+        s["robot_drawn"] == true && s["run"]["rows"].as_u64().unwrap_or(0) > 0
+    });
+    assert_eq!(s["run"]["finished"], false, "{}", brief(&s));
+    let first = s["run"]["last_generation"].as_u64().unwrap();
+    // A mark that a reload would erase.
+    js(&tab, "(window.__hoapTestMark = 42)");
+    let s = wait_for(&tab, 300, "a new generation to appear", |s| {
+        s["run"]["last_generation"].as_u64().unwrap_or(0) > first
+    });
+    assert_eq!(js(&tab, "window.__hoapTestMark"), 42, "the page was not reloaded");
+    assert!(s["run"]["polls"].as_u64().unwrap() >= 2, "{}", brief(&s));
+    assert!(s["run"]["front"].as_u64().unwrap() > 0, "the live front (checkpoint)");
+    std::thread::sleep(Duration::from_millis(300));
+    screenshot(&tab, "run_live.png");
+    let _ = child.kill();
+    let _ = child.wait();
+    viewer.stop();
+}
+
+#[test]
+fn bad_targets_are_exit_2_with_the_path_and_the_reason() {
+    let dir = scratch_dir("view-bad");
+    let bad_motion = dir.join("bad.toml");
+    std::fs::write(&bad_motion, "keyframe = 3\n").unwrap();
+    let missing = dir.join("missing.toml");
+    for (target, reason) in [
+        (missing.clone(), "No such file"),
+        (bad_motion.clone(), "bad.toml"),
+        (dir.clone(), "neither a motion file"),
+    ] {
+        let o = output(hoap_evo().args(["view", "--no-open"]).arg(&target));
+        assert_eq!(o.status.code(), Some(2), "{}", describe(&o));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(&target.display().to_string()), "{err}");
+        assert!(err.contains(reason), "{err}");
+        assert!(o.stdout.is_empty(), "nothing served: {}", describe(&o));
+    }
+}
+
+#[test]
+fn a_non_loopback_host_is_announced_loudly() {
+    let mut child = hoap_evo()
+        .args(["view", "--no-open", "--port", "0", "--host", "0.0.0.0"])
+        .arg(kick_motion())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("hoap-evo view starts");
+    let mut stdout = BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    stdout.read_line(&mut line).expect("view prints its URL");
+    assert!(line.contains("http://0.0.0.0:"), "{line}");
+    interrupt(&mut child);
+    let mut err = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    assert!(
+        err.contains("WARNING: the viewer listens on 0.0.0.0:") && err.contains("not on loopback"),
+        "{err}"
+    );
+}
