@@ -81,7 +81,11 @@ fn screenshot(tab: &Tab, name: &str) {
     let png = tab
         .capture_screenshot(CaptureScreenshotFormatOption::Png, None, None, true)
         .expect("screenshot");
-    assert!(png.len() > 10_000, "{name}: a {}-byte screenshot", png.len());
+    assert!(
+        png.len() > 10_000,
+        "{name}: a {}-byte screenshot",
+        png.len()
+    );
     let path = screenshot_dir().join(name);
     std::fs::write(&path, png).unwrap();
     eprintln!("wrote {}", path.display());
@@ -160,7 +164,10 @@ impl Viewer {
             .find(|w| w.starts_with("http://"))
             .unwrap_or_else(|| panic!("no URL in {line:?}"))
             .to_string();
-        assert!(url.starts_with("http://127.0.0.1:"), "loopback by default: {url}");
+        assert!(
+            url.starts_with("http://127.0.0.1:"),
+            "loopback by default: {url}"
+        );
         Viewer {
             child,
             url,
@@ -271,8 +278,16 @@ fn check_planned(tab: &Tab, joints: &Csv, times: &[f64]) {
         let s = js(tab, &format!("window.hoapViewer.seek({t})"));
         let p = &s["planned"];
         assert!(p.is_object(), "no planned robot at {t}: {}", brief(&s));
-        assert!((p["frame_time"].as_f64().unwrap() - t).abs() < 1e-9, "{}", brief(&s));
-        assert_close(&format!("planned q at {t} s"), &floats(&p["q"]), &joints.at(t)[1..]);
+        assert!(
+            (p["frame_time"].as_f64().unwrap() - t).abs() < 1e-9,
+            "{}",
+            brief(&s)
+        );
+        assert_close(
+            &format!("planned q at {t} s"),
+            &floats(&p["q"]),
+            &joints.at(t)[1..],
+        );
     }
 }
 
@@ -286,9 +301,21 @@ fn check_simulated(tab: &Tab, trace: &Path, times: &[f64]) {
         let s = js(tab, &format!("window.hoapViewer.seek({t})"));
         let m = &s["simulated"];
         assert!(m.is_object(), "no simulated robot at {t}: {}", brief(&s));
-        assert!((m["frame_time"].as_f64().unwrap() - t).abs() < 1e-9, "{}", brief(&s));
-        assert_pose_close(&format!("simulated root at {t} s"), &floats(&m["root"]), &root.at(t)[1..]);
-        assert_close(&format!("simulated q at {t} s"), &floats(&m["q"]), &joints.at(t)[1..]);
+        assert!(
+            (m["frame_time"].as_f64().unwrap() - t).abs() < 1e-9,
+            "{}",
+            brief(&s)
+        );
+        assert_pose_close(
+            &format!("simulated root at {t} s"),
+            &floats(&m["root"]),
+            &root.at(t)[1..],
+        );
+        assert_close(
+            &format!("simulated q at {t} s"),
+            &floats(&m["q"]),
+            &joints.at(t)[1..],
+        );
     }
 }
 
@@ -312,7 +339,13 @@ fn motion_view_shows_exports_joints_and_the_traces_simulation() {
     let dir = scratch_dir("view-motion");
     let joints = export(&kick_motion(), &dir.join("export"));
     let trace = dir.join("trace");
-    let o = output(hoap_evo().arg("evaluate").arg(kick_motion()).arg("--trace").arg(&trace));
+    let o = output(
+        hoap_evo()
+            .arg("evaluate")
+            .arg(kick_motion())
+            .arg("--trace")
+            .arg(&trace),
+    );
     assert!(o.status.success(), "evaluate: {}", describe(&o));
 
     let viewer = Viewer::start(&kick_motion());
@@ -323,7 +356,11 @@ fn motion_view_shows_exports_joints_and_the_traces_simulation() {
     });
     assert_eq!(s["view"], "motion");
     assert_eq!(s["webgl"], true, "WebGL draws the scene");
-    assert!((s["duration"].as_f64().unwrap() - 4.9).abs() < 0.01, "{}", brief(&s));
+    assert!(
+        (s["duration"].as_f64().unwrap() - 4.9).abs() < 0.01,
+        "{}",
+        brief(&s)
+    );
     check_planned(&tab, &joints, &PLANNED_TIMES);
     check_simulated(&tab, &trace, &SIM_TIMES);
 
@@ -362,10 +399,22 @@ fn html_file_opens_from_disk_without_network_and_shows_the_same_frames() {
     let dir = scratch_dir("view-html");
     let joints = export(&kick_motion(), &dir.join("export"));
     let trace = dir.join("trace");
-    let o = output(hoap_evo().arg("evaluate").arg(kick_motion()).arg("--trace").arg(&trace));
+    let o = output(
+        hoap_evo()
+            .arg("evaluate")
+            .arg(kick_motion())
+            .arg("--trace")
+            .arg(&trace),
+    );
     assert!(o.status.success(), "evaluate: {}", describe(&o));
     let html = dir.join("kick.html");
-    let o = output(hoap_evo().arg("view").arg(kick_motion()).arg("--html").arg(&html));
+    let o = output(
+        hoap_evo()
+            .arg("view")
+            .arg(kick_motion())
+            .arg("--html")
+            .arg(&html),
+    );
     assert!(o.status.success(), "view --html: {}", describe(&o));
 
     let b = browser("html", true);
@@ -391,10 +440,18 @@ fn html_file_opens_from_disk_without_network_and_shows_the_same_frames() {
 fn api(url: &str, path: &str) -> Value {
     let addr = url.trim_start_matches("http://").trim_end_matches('/');
     let mut s = TcpStream::connect(addr).unwrap();
-    write!(s, "GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n").unwrap();
+    write!(
+        s,
+        "GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
     let mut text = String::new();
     s.read_to_string(&mut text).unwrap();
-    assert!(text.starts_with("HTTP/1.1 200"), "{path}: {}", &text[..text.len().min(300)]);
+    assert!(
+        text.starts_with("HTTP/1.1 200"),
+        "{path}: {}",
+        &text[..text.len().min(300)]
+    );
     let body = &text[text.find("\r\n\r\n").unwrap() + 4..];
     serde_json::from_str(body).unwrap()
 }
@@ -402,7 +459,14 @@ fn api(url: &str, path: &str) -> Value {
 fn kick_run(out: &Path, generations: usize) -> Command {
     let mut cmd = hoap_evo();
     cmd.args(["--json", "run", "--task", "kick", "--algorithm", "moga"])
-        .args(["--islands", "2", "--population", "4", "--backend", "threads"])
+        .args([
+            "--islands",
+            "2",
+            "--population",
+            "4",
+            "--backend",
+            "threads",
+        ])
         .args(["--evaluators", "2", "--seed", "5"])
         .args(["--generations", &generations.to_string()])
         .arg("--out")
@@ -442,7 +506,11 @@ fn run_view_plays_a_clicked_front_member() {
                 .is_some_and(|t| t.starts_with(&format!("front member {k} ")))
             && s["time"].as_f64().unwrap_or(0.0) > 0.05
     });
-    assert!(s["planned"].is_object() && s["simulated"].is_object(), "{}", brief(&s));
+    assert!(
+        s["planned"].is_object() && s["simulated"].is_object(),
+        "{}",
+        brief(&s)
+    );
     std::thread::sleep(Duration::from_millis(500));
     let later = state(&tab);
     assert!(
@@ -453,12 +521,20 @@ fn run_view_plays_a_clicked_front_member() {
     );
     // The motion that plays is the member's: its decoded keyframes, exported.
     let member = api(&viewer.url, &format!("/api/run/member/{k}"));
-    let toml = member["source_toml"].as_str().expect("the member's motion file");
+    let toml = member["source_toml"]
+        .as_str()
+        .expect("the member's motion file");
     let motion = dir.join("member.toml");
     std::fs::write(&motion, toml).unwrap();
     let joints = export(&motion, &dir.join("member-export"));
     js(&tab, "window.hoapViewer.pause()");
-    let end = member["planned"]["time"].as_array().unwrap().last().unwrap().as_f64().unwrap();
+    let end = member["planned"]["time"]
+        .as_array()
+        .unwrap()
+        .last()
+        .unwrap()
+        .as_f64()
+        .unwrap();
     let times = [0.0, 0.5, (end * 250.0).round() / 500.0, end];
     check_planned(&tab, &joints, &times);
     js(&tab, "window.hoapViewer.seek(1.8)");
@@ -499,9 +575,16 @@ fn run_view_updates_by_itself_while_the_run_runs() {
     let s = wait_for(&tab, 300, "a new generation to appear", |s| {
         s["run"]["last_generation"].as_u64().unwrap_or(0) > first
     });
-    assert_eq!(js(&tab, "window.__hoapTestMark"), 42, "the page was not reloaded");
+    assert_eq!(
+        js(&tab, "window.__hoapTestMark"),
+        42,
+        "the page was not reloaded"
+    );
     assert!(s["run"]["polls"].as_u64().unwrap() >= 2, "{}", brief(&s));
-    assert!(s["run"]["front"].as_u64().unwrap() > 0, "the live front (checkpoint)");
+    assert!(
+        s["run"]["front"].as_u64().unwrap() > 0,
+        "the live front (checkpoint)"
+    );
     std::thread::sleep(Duration::from_millis(300));
     screenshot(&tab, "run_live.png");
     let _ = child.kill();
@@ -544,7 +627,12 @@ fn a_non_loopback_host_is_announced_loudly() {
     assert!(line.contains("http://0.0.0.0:"), "{line}");
     interrupt(&mut child);
     let mut err = String::new();
-    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
     assert!(
         err.contains("WARNING: the viewer listens on 0.0.0.0:") && err.contains("not on loopback"),
         "{err}"

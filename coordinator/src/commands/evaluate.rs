@@ -149,7 +149,15 @@ fn write_trace(dir: &Path, report: &MotionReport) -> anyhow::Result<()> {
     );
     let mut root = String::from("time,x,y,z,qx,qy,qz,qw\n");
     let mut ball = String::from("time,x,y,z\n");
-    for (i, TraceRow { reading: r, q, root: pose }) in rows.iter().enumerate() {
+    for (
+        i,
+        TraceRow {
+            reading: r,
+            q,
+            root: pose,
+        },
+    ) in rows.iter().enumerate()
+    {
         let p = pose.translation.vector;
         let o = pose.rotation.coords;
         writeln!(

@@ -63,14 +63,9 @@ pub fn run(args: &ViewArgs, _ctx: Context) -> Result<(), Failure> {
         }),
         stop: Arc::new(interrupt::requested),
     };
-    hoap_web::serve(source, options)
-        .map_err(|e| {
-            Failure::Input(anyhow!(
-                "cannot listen on {}:{}: {e}",
-                args.host,
-                args.port
-            ))
-        })?;
+    hoap_web::serve(source, options).map_err(|e| {
+        Failure::Input(anyhow!("cannot listen on {}:{}: {e}", args.host, args.port))
+    })?;
     tracing::info!("viewer stopped");
     Ok(())
 }
@@ -105,7 +100,10 @@ fn write_html(source: &dyn Source, out: &Path) -> Result<(), Failure> {
         }
     };
     if !members.is_empty() {
-        tracing::info!("simulating the {} front members for the file", members.len());
+        tracing::info!(
+            "simulating the {} front members for the file",
+            members.len()
+        );
     }
     let bundle = hoap_web::bundle(source, &members).map_err(api_failure)?;
     let html = hoap_web::page::standalone(&bundle);
@@ -183,10 +181,14 @@ impl Source for MotionSource {
         Ok(self.data.clone())
     }
     fn run(&self) -> Result<RunData, ApiError> {
-        Err(ApiError::NotFound("this view shows a motion, not a run".into()))
+        Err(ApiError::NotFound(
+            "this view shows a motion, not a run".into(),
+        ))
     }
     fn member(&self, _: usize) -> Result<MotionData, ApiError> {
-        Err(ApiError::NotFound("this view shows a motion, not a run".into()))
+        Err(ApiError::NotFound(
+            "this view shows a motion, not a run".into(),
+        ))
     }
 }
 
@@ -293,7 +295,10 @@ fn planned(t: &Trajectory) -> Planned {
     Planned {
         dt: t.dt,
         time: t.frames.iter().map(|f| f.time_s).collect(),
-        q: t.frames.iter().map(|f| f.q.iter().copied().collect()).collect(),
+        q: t.frames
+            .iter()
+            .map(|f| f.q.iter().copied().collect())
+            .collect(),
         root: t.frames.iter().map(|f| pose7(&f.waist)).collect(),
         zmp_desired: t.frames.iter().map(|f| f.zmp_desired).collect(),
         zmp_computed: t.frames.iter().map(|f| f.zmp_computed).collect(),
@@ -507,8 +512,11 @@ fn read_trace(dir: &Path) -> anyhow::Result<MotionData> {
         sim.zmp_margin_m.push(zmp.col("margin_m")?[i]);
         sim.chest_speed_mps.push(com.num("chest_speed_mps", i)?);
         sim.tilt_rad.push(com.num("tilt_rad", i)?);
-        sim.com
-            .push([com.num("com_x", i)?, com.num("com_y", i)?, com.num("com_z", i)?]);
+        sim.com.push([
+            com.num("com_x", i)?,
+            com.num("com_y", i)?,
+            com.num("com_z", i)?,
+        ]);
         sim.ball.push(match &ball {
             Some(b) if i < b.rows => Some([b.num("x", i)?, b.num("y", i)?, b.num("z", i)?]),
             _ => None,
@@ -693,7 +701,12 @@ impl Source for RunSource {
     fn view(&self) -> ViewInfo {
         ViewInfo {
             kind: ViewKind::Run,
-            title: format!("{} ({} {})", self.dir.display(), self.task_name, self.algorithm),
+            title: format!(
+                "{} ({} {})",
+                self.dir.display(),
+                self.task_name,
+                self.algorithm
+            ),
             target: self.dir.display().to_string(),
         }
     }
@@ -725,7 +738,10 @@ impl Source for RunSource {
             })
             .collect();
         let front_axes = if kick {
-            ["ball distance r [m]".to_string(), "chest Vmax [m/s]".to_string()]
+            [
+                "ball distance r [m]".to_string(),
+                "chest Vmax [m/s]".to_string(),
+            ]
         } else {
             [
                 self.objectives.first().cloned().unwrap_or_default(),

@@ -51,11 +51,20 @@ pub const INDEX_TEMPLATE: &str =
 pub const IMPORTS: &[(&str, &str)] = &[
     ("three", "vendor/three/three.module.js"),
     ("three/core", "vendor/three/three.core.js"),
-    ("three/addons/OrbitControls.js", "vendor/three/OrbitControls.js"),
+    (
+        "three/addons/OrbitControls.js",
+        "vendor/three/OrbitControls.js",
+    ),
     ("urdf-loader", "vendor/urdf-loader/URDFLoader.js"),
     ("urdf-loader/classes", "vendor/urdf-loader/URDFClasses.js"),
-    ("three/examples/jsm/loaders/STLLoader.js", "js/no-mesh-loader.js"),
-    ("three/examples/jsm/loaders/ColladaLoader.js", "js/no-mesh-loader.js"),
+    (
+        "three/examples/jsm/loaders/STLLoader.js",
+        "js/no-mesh-loader.js",
+    ),
+    (
+        "three/examples/jsm/loaders/ColladaLoader.js",
+        "js/no-mesh-loader.js",
+    ),
     ("hoap/main.js", "js/main.js"),
     ("hoap/api.js", "js/api.js"),
     ("hoap/scene.js", "js/scene.js"),

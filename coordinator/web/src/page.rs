@@ -103,10 +103,17 @@ mod tests {
 
     #[test]
     fn inlined_modules_have_no_relative_imports() {
-        for a in ASSETS.iter().filter(|a| a.mime.starts_with("text/javascript")) {
+        for a in ASSETS
+            .iter()
+            .filter(|a| a.mime.starts_with("text/javascript"))
+        {
             let t = inlined_module(a.path);
             for bad in ["from './", "from \"./", "from '../", "from \"../"] {
-                assert!(!t.contains(bad), "{} still imports relatively ({bad})", a.path);
+                assert!(
+                    !t.contains(bad),
+                    "{} still imports relatively ({bad})",
+                    a.path
+                );
             }
         }
     }

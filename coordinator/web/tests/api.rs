@@ -102,7 +102,9 @@ impl Drop for Server {
     fn drop(&mut self) {
         self.stop.store(true, Ordering::SeqCst);
         if let Some(t) = self.thread.take() {
-            t.join().expect("server thread").expect("server stops cleanly");
+            t.join()
+                .expect("server thread")
+                .expect("server stops cleanly");
         }
     }
 }
@@ -181,7 +183,10 @@ fn api_answers_have_the_documented_shapes() {
     assert_eq!(code, 200);
     let run = json(&body);
     assert_eq!(run["generations"][0]["evaluations"], 4);
-    assert_eq!(run["generations"][0]["best_ball_distance_m"], serde_json::Value::Null);
+    assert_eq!(
+        run["generations"][0]["best_ball_distance_m"],
+        serde_json::Value::Null
+    );
     assert_eq!(run["front"][0]["ball_distance_m"], 1.0);
     let (code, body) = get(s.addr, "/api/run/member/0");
     assert_eq!(code, 200);
@@ -293,9 +298,19 @@ fn the_self_contained_page_holds_the_data_and_every_module() {
     assert_eq!(b.members.len(), 1);
     let html = page::standalone(&b);
     assert!(html.contains("id=\"hoap-data\""));
-    assert!(!html.contains("src=\"./assets"), "nothing may be loaded from a server");
-    for a in assets::ASSETS.iter().filter(|a| a.mime.starts_with("text/javascript")) {
-        assert!(html.contains(&format!("\"{}\":", a.path)), "{} not inlined", a.path);
+    assert!(
+        !html.contains("src=\"./assets"),
+        "nothing may be loaded from a server"
+    );
+    for a in assets::ASSETS
+        .iter()
+        .filter(|a| a.mime.starts_with("text/javascript"))
+    {
+        assert!(
+            html.contains(&format!("\"{}\":", a.path)),
+            "{} not inlined",
+            a.path
+        );
     }
     // Exactly two closing script tags of ours inside: the data cannot end its element.
     let data_start = html.find("id=\"hoap-data\">").unwrap();

@@ -3,9 +3,9 @@
 
 export const PALETTE = ['#4f8cff', '#ff8a3d', '#5ad17a', '#e6c85a', '#c77dff', '#36c5d6', '#ff5c7a', '#9aa5b1'];
 
-function niceTicks(lo, hi, n = 5) {
+function niceTicks(lo, hi, n = 5, minStep = 0) {
   if (!(hi > lo)) { hi = lo + 1; }
-  const step0 = (hi - lo) / n;
+  const step0 = Math.max((hi - lo) / n, minStep);
   const mag = 10 ** Math.floor(Math.log10(step0));
   const step = [1, 2, 2.5, 5, 10].map((k) => k * mag).find((s) => s >= step0) || step0;
   const ticks = [];
@@ -25,8 +25,8 @@ function setup(canvas) {
   return { g, w, h };
 }
 
-function frame(g, w, h, xr, yr, xlabel) {
-  const m = { l: 48, r: 10, t: 8, b: 30 };
+function frame(g, w, h, xr, yr, xlabel, left = 48, integerX = false) {
+  const m = { l: left, r: 10, t: 8, b: 30 };
   const X = (v) => m.l + ((v - xr[0]) / (xr[1] - xr[0] || 1)) * (w - m.l - m.r);
   const Y = (v) => h - m.b - ((v - yr[0]) / (yr[1] - yr[0] || 1)) * (h - m.t - m.b);
   g.font = '10px system-ui, sans-serif';
@@ -37,7 +37,7 @@ function frame(g, w, h, xr, yr, xlabel) {
     g.fillText(Math.abs(v) >= 100 ? v.toFixed(0) : String(Number(v.toPrecision(3))), m.l - 5, Y(v));
   }
   g.textAlign = 'center'; g.textBaseline = 'top';
-  for (const v of niceTicks(xr[0], xr[1], 6)) {
+  for (const v of niceTicks(xr[0], xr[1], 6, integerX ? 1 : 0)) {
     g.beginPath(); g.moveTo(X(v), m.t); g.lineTo(X(v), h - m.b); g.stroke();
     g.fillText(String(Number(v.toPrecision(4))), X(v), h - m.b + 4);
   }
@@ -65,7 +65,7 @@ export function linePlot(canvas, series, xlabel = 'generation') {
     return;
   }
   const xr = range(xs, 0); if (xr[1] - xr[0] < 1) xr[1] = xr[0] + 1;
-  const { X, Y } = frame(g, w, h, xr, range(ys), xlabel);
+  const { X, Y } = frame(g, w, h, xr, range(ys), xlabel, 48, true);
   for (const s of series) {
     g.strokeStyle = s.color; g.lineWidth = s.width || 1.5; g.setLineDash(s.dash || []);
     g.beginPath();
@@ -92,7 +92,7 @@ export function frontPlot(canvas, points, labels, selected) {
     g.fillText('no front yet', w / 2, h / 2);
     return () => null;
   }
-  const { X, Y } = frame(g, w, h, range(points.map((p) => p.x)), range(points.map((p) => p.y)), labels[0]);
+  const { X, Y } = frame(g, w, h, range(points.map((p) => p.x)), range(points.map((p) => p.y)), labels[0], 62);
   g.save(); g.translate(11, h / 2); g.rotate(-Math.PI / 2); g.textAlign = 'center'; g.fillStyle = '#8b95a3';
   g.fillText(labels[1], 0, 0); g.restore();
   const sorted = [...points].sort((a, b) => a.x - b.x);

@@ -155,6 +155,10 @@ export class Scene3D {
         o.material = new THREE.MeshStandardMaterial({ color: COLORS.sim, roughness: 0.55, metalness: 0.05 });
       }
     });
+    // Until a motion is shown: the zero pose standing on the floor (soles
+    // 0.237 m below the waist), the simulated robot hidden.
+    this.planned.position.z = 0.237;
+    this.simulated.visible = false;
     this.scene.add(this.planned, this.simulated);
   }
 
