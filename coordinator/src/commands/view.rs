@@ -295,10 +295,7 @@ fn planned(t: &Trajectory) -> Planned {
     Planned {
         dt: t.dt,
         time: t.frames.iter().map(|f| f.time_s).collect(),
-        q: t.frames
-            .iter()
-            .map(|f| f.q.iter().copied().collect())
-            .collect(),
+        q: t.frames.iter().map(|f| f.q.as_slice().to_vec()).collect(),
         root: t.frames.iter().map(|f| pose7(&f.waist)).collect(),
         zmp_desired: t.frames.iter().map(|f| f.zmp_desired).collect(),
         zmp_computed: t.frames.iter().map(|f| f.zmp_computed).collect(),
@@ -468,7 +465,7 @@ fn read_trace(dir: &Path) -> anyhow::Result<MotionData> {
     } else {
         SceneParams::sit()
     };
-    let motion = Motion::load(&dir.join(TRACE_MOTION_FILE))?;
+    let motion = Motion::load(dir.join(TRACE_MOTION_FILE))?;
     let plan = pipeline::plan(&Robot::hoap1(), &motion, &PipelineSettings::default()).ok();
     let joints = Csv::read(&dir.join("joints.csv"))?;
     let root = Csv::read(&dir.join("root.csv"))?;

@@ -31,8 +31,8 @@ function parseRobot(urdf) {
 function floorLine(color, width = 2, dashed = false) {
   const geometry = new THREE.BufferGeometry();
   const material = dashed
-    ? new THREE.LineDashedMaterial({ color, dashSize: 0.006, gapSize: 0.004, linewidth: width })
-    : new THREE.LineBasicMaterial({ color, linewidth: width });
+    ? new THREE.LineDashedMaterial({ color, dashSize: 0.006, gapSize: 0.004, linewidth: width, depthTest: false })
+    : new THREE.LineBasicMaterial({ color, linewidth: width, depthTest: false });
   const line = new THREE.Line(geometry, material);
   line.frustumCulled = false;
   line.renderOrder = 2;
@@ -74,9 +74,9 @@ export class Scene3D {
 
     this.camera = new THREE.PerspectiveCamera(35, 1, 0.01, 50);
     this.camera.up.set(0, 0, 1);
-    this.camera.position.set(0.95, -1.15, 0.55);
+    this.camera.position.set(0.85, -1.0, 0.75);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
-    this.controls.target.set(0.06, 0, 0.13);
+    this.controls.target.set(0.06, 0, 0.11);
     this.controls.enableDamping = false;
     this.controls.update();
     this.controls.addEventListener('change', () => this.render());
@@ -106,12 +106,14 @@ export class Scene3D {
     axes.position.z = 0.001;
     scene.add(axes);
 
-    // Floor overlays.
+    // Floor overlays, drawn over the feet (no depth test) so they stay visible under the soles.
     this.supportLine = new THREE.LineLoop(new THREE.BufferGeometry(),
-      new THREE.LineBasicMaterial({ color: COLORS.support }));
+      new THREE.LineBasicMaterial({ color: COLORS.support, depthTest: false }));
+    this.supportLine.renderOrder = 1;
     this.supportLine.frustumCulled = false;
     this.supportFill = new THREE.Mesh(new THREE.BufferGeometry(),
-      new THREE.MeshBasicMaterial({ color: COLORS.support, transparent: true, opacity: 0.18, depthWrite: false }));
+      new THREE.MeshBasicMaterial({ color: COLORS.support, transparent: true, opacity: 0.22, depthWrite: false, depthTest: false }));
+    this.supportFill.renderOrder = 1;
     this.supportFill.frustumCulled = false;
     scene.add(this.supportLine, this.supportFill);
     this.desiredLine = floorLine(COLORS.desired);
