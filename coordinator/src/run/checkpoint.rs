@@ -196,6 +196,9 @@ pub fn read(dir: &Path, config_hash: u64, task_hash: u64) -> Result<Checkpoint, 
 mod tests {
     use super::*;
     use crate::search::AlgorithmKind;
+    use crate::search::archive::Archive;
+    use crate::search::engine::RngState;
+    use rand::SeedableRng;
 
     fn sample() -> Checkpoint {
         Checkpoint {
@@ -204,7 +207,11 @@ mod tests {
             search: SavedSearch {
                 algorithm: AlgorithmKind::Moga,
                 generation: Some(3),
-                state: vec![1, 2, 3],
+                evaluations: 40,
+                islands: vec![],
+                archive: Archive::new(5),
+                rng: RngState::of(&rand_chacha::ChaCha8Rng::seed_from_u64(1)),
+                island_states: vec![1, 2, 3],
             },
             record: RunRecord::default(),
         }

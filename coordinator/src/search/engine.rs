@@ -236,14 +236,19 @@ pub struct SearchState<S> {
 }
 
 /// A search saved between generations, whatever its algorithm: what a
-/// checkpoint holds. `state` is the bincode encoding of the algorithm's
-/// [`SearchState`].
+/// checkpoint holds. Everything but the algorithm's own state is plain data
+/// (readable without knowing the algorithm); `island_states` is the bincode
+/// encoding of the islands' [`Algorithm::State`]s.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SavedSearch {
     pub algorithm: AlgorithmKind,
     /// Generations completed (see [`SearchState::generation`]).
     pub generation: Option<usize>,
-    pub state: Vec<u8>,
+    pub evaluations: u64,
+    pub islands: Vec<Vec<Individual>>,
+    pub archive: Archive,
+    pub rng: RngState,
+    pub island_states: Vec<u8>,
 }
 
 /// One island after a generation.
@@ -397,15 +402,28 @@ impl<A: Algorithm> Evolution<A> {
         saved: &SavedSearch,
     ) -> Result<Self, SearchError> {
         config.validate(&problem)?;
-        let (state, _): (SearchState<A::State>, usize) =
-            bincode::serde::decode_from_slice(&saved.state, bincode::config::standard()).map_err(
-                |e| {
-                    config_error(
-                        "checkpoint",
-                        format!("the saved search does not decode: {e}"),
-                    )
-                },
-            )?;
+        let (island_states, _): (Vec<A::State>, usize) =
+            bincode::serde::decode_from_slice(&saved.island_states, bincode::config::standard())
+                .map_err(|e| {
+                    let message = format!("the algorithm's saved state does not decode: {e}");
+                    config_error("checkpoint", message)
+                })?;
+        if island_states.len() != saved.islands.len() {
+            let message = format!(
+                "{} islands but {} algorithm states",
+                saved.islands.len(),
+                island_states.len()
+            );
+            return Err(config_error("checkpoint", message));
+        }
+        let state = SearchState {
+            generation: saved.generation,
+            evaluations: saved.evaluations,
+            islands: saved.islands.clone(),
+            island_states,
+            archive: saved.archive.clone(),
+            rng: saved.rng.clone(),
+        };
         let rng = state.rng.restore();
         Ok(Evolution {
             algorithm,
@@ -581,13 +599,17 @@ impl<A: Algorithm> Search for Evolution<A> {
     }
 
     fn save(&self) -> SavedSearch {
-        let mut state = self.state.clone();
-        state.rng = RngState::of(&self.rng);
+        let s = &self.state;
+        let config = bincode::config::standard();
         SavedSearch {
             algorithm: self.config.algorithm,
-            generation: state.generation,
-            state: bincode::serde::encode_to_vec(&state, bincode::config::standard())
-                .expect("a search state is always encodable"),
+            generation: s.generation,
+            evaluations: s.evaluations,
+            islands: s.islands.clone(),
+            archive: s.archive.clone(),
+            rng: RngState::of(&self.rng),
+            island_states: bincode::serde::encode_to_vec(&s.island_states, config)
+                .expect("an algorithm's state is always encodable"),
         }
     }
 }
