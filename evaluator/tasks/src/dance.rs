@@ -79,10 +79,7 @@ impl DanceTask {
         TaskDescription {
             name: "dance".into(),
             gene_count: self.gene_count(),
-            objectives: TaskDescription::objectives(&[
-                ("arm_travel_rad", Sense::Maximise, 0.0),
-                ("chest_vmax_mps", Sense::Minimise, V_LIMIT_MPS),
-            ]),
+            objectives: TaskDescription::objectives(OBJECTIVES, &[0.0, V_LIMIT_MPS]),
             has_hypervolume: true,
             fitness: None,
             headlines: vec![

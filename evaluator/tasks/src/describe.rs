@@ -8,6 +8,8 @@ use serde::{Deserialize, Serialize};
 
 use hoap_evaluation::{Evaluation, Metrics};
 
+use crate::Objective;
+
 /// Whether an objective is to be minimised or maximised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Sense {
@@ -113,12 +115,19 @@ pub struct TaskDescription {
 }
 
 impl TaskDescription {
-    /// Objectives from (name, sense, reference) triples.
-    pub(crate) fn objectives(list: &[(&str, Sense, f64)]) -> Vec<ObjectiveSpec> {
-        list.iter()
-            .map(|&(name, sense, reference)| ObjectiveSpec {
-                name: name.to_string(),
-                sense,
+    /// A task's declared objectives with the hypervolume reference of each.
+    pub(crate) fn objectives(declared: &[Objective], references: &[f64]) -> Vec<ObjectiveSpec> {
+        assert_eq!(
+            declared.len(),
+            references.len(),
+            "one reference per objective"
+        );
+        declared
+            .iter()
+            .zip(references)
+            .map(|(o, &reference)| ObjectiveSpec {
+                name: o.name.to_string(),
+                sense: o.sense,
                 reference,
             })
             .collect()

@@ -128,10 +128,7 @@ impl KickTask {
         TaskDescription {
             name: "kick".into(),
             gene_count: self.gene_count(),
-            objectives: TaskDescription::objectives(&[
-                ("ball_distance_m", Sense::Maximise, 0.0),
-                ("chest_vmax_mps", Sense::Minimise, self.v_limit_mps),
-            ]),
+            objectives: TaskDescription::objectives(OBJECTIVES, &[0.0, self.v_limit_mps]),
             has_hypervolume: true,
             fitness: Some("eq. 3: exp(-V_max) + 1 - exp(-r), 0 for a fall".into()),
             headlines: vec![

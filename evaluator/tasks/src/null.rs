@@ -28,7 +28,7 @@ impl NullTask {
         TaskDescription {
             name: "null".into(),
             gene_count: self.genes,
-            objectives: TaskDescription::objectives(&[("sum", Sense::Minimise, 0.0)]),
+            objectives: TaskDescription::objectives(OBJECTIVES, &[0.0]),
             has_hypervolume: false,
             fitness: None,
             headlines: Vec::new(),

@@ -145,11 +145,7 @@ impl SitTask {
         TaskDescription {
             name: "sit".into(),
             gene_count: GENE_COUNT,
-            objectives: TaskDescription::objectives(&[
-                ("max_tilt_rad", Sense::Minimise, 0.0),
-                ("chest_vmax_mps", Sense::Minimise, 0.0),
-                ("waist_box_distance_m", Sense::Minimise, 0.0),
-            ]),
+            objectives: TaskDescription::objectives(OBJECTIVES, &[0.0; 3]),
             has_hypervolume: false,
             fitness: Some("eq. 2: exp(-sin θmax) + exp(-V_max) + 2 exp(-r), 0 for a fall".into()),
             headlines: vec![Headline::metric(

@@ -50,10 +50,7 @@ impl ZdtTask {
         TaskDescription {
             name: self.name().into(),
             gene_count: self.genes,
-            objectives: TaskDescription::objectives(&[
-                ("f1", Sense::Minimise, 1.0),
-                ("f2", Sense::Minimise, 1.0),
-            ]),
+            objectives: TaskDescription::objectives(OBJECTIVES, &[1.0, 1.0]),
             has_hypervolume: true,
             fitness: None,
             headlines: Vec::new(),
