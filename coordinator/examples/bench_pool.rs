@@ -22,10 +22,10 @@ use std::time::Instant;
 use hoap_coordinator::backend::Backend;
 use hoap_coordinator::backend::pool::{PoolConfig, ProcessPool};
 use hoap_coordinator::backend::threads::ThreadsBackend;
+use hoap_tasks::KickTask;
+use hoap_tasks::NullTask;
+use hoap_tasks::SitTask;
 use hoap_tasks::TaskSpec;
-use hoap_tasks::kick::KickTask;
-use hoap_tasks::null::NullTask;
-use hoap_tasks::sit::SitTask;
 
 /// The threads backend with `threads` workers.
 fn threads_backend(task: &TaskSpec, threads: usize) -> ThreadsBackend {

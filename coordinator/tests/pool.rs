@@ -9,10 +9,10 @@ use std::time::{Duration, Instant};
 
 use hoap_coordinator::backend::pool::runtime_dir::shm_files;
 use hoap_coordinator::backend::pool::{PoolConfig, PoolError, ProcessPool, TimeoutPolicy};
-use hoap_tasks::null::NullTask;
-use hoap_tasks::zdt::{Zdt, ZdtTask};
+use hoap_tasks::NullTask;
 use hoap_tasks::{ErrorKind, Status};
 use hoap_tasks::{Evaluation, TaskSpec};
+use hoap_tasks::{Zdt, ZdtTask};
 
 /// target/<profile>/hoap-evaluator: this test binary lives in target/<profile>/deps/.
 fn evaluator_bin() -> PathBuf {

@@ -12,7 +12,7 @@ use hoap_coordinator::run::session::{self, SessionError, SessionOptions, Start};
 use hoap_coordinator::search::AlgorithmKind;
 use hoap_tasks::TaskKind;
 use hoap_tasks::TaskSpec;
-use hoap_tasks::zdt::{Zdt, ZdtTask};
+use hoap_tasks::{Zdt, ZdtTask};
 
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hoap-evo-test-{}-{name}", std::process::id()));

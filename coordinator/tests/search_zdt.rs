@@ -11,7 +11,7 @@ use hoap_coordinator::search::moga::MogaConfig;
 use hoap_coordinator::search::operators::{CrossoverConfig, MutationConfig};
 use hoap_coordinator::search::{self, AlgorithmKind, Problem, Search, SearchConfig};
 use hoap_tasks::TaskSpec;
-use hoap_tasks::zdt::{Zdt, ZdtTask};
+use hoap_tasks::{Zdt, ZdtTask};
 
 fn config(
     algorithm: AlgorithmKind,

@@ -71,7 +71,7 @@ fn a_missing_or_bad_task_file_exits_with_code_2() {
     );
 
     let task = dir.join("task.bin");
-    let spec = hoap_tasks::TaskSpec::Null(hoap_tasks::null::NullTask {
+    let spec = hoap_tasks::TaskSpec::Null(hoap_tasks::NullTask {
         genes: 2,
         spin_us: 0,
     });

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use hoap_protocol::wire;
 use hoap_protocol::*;
 use hoap_tasks::TaskSpec;
-use hoap_tasks::zdt::{Zdt, ZdtTask};
+use hoap_tasks::{Zdt, ZdtTask};
 use iceoryx2::port::listener::Listener;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;

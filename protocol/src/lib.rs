@@ -19,12 +19,9 @@
 //! that no longer finds it alive exits.
 
 pub mod services;
-
-pub use services::{announce_service, ready_event, replies_service, requests_service, wake_event};
+pub mod wire;
 
 use iceoryx2::prelude::*;
-
-pub mod wire;
 
 /// Version of everything in this crate as it appears on the wire. Bump it on
 /// any change of a wire type's layout or meaning, and the `vN` suffix of the

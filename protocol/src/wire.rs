@@ -21,17 +21,17 @@ use hoap_evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};
 const _: () = assert!(METRIC_COUNT == Metrics::COUNT);
 
 /// Metrics as the fixed-order array of a [`Reply`].
-pub fn metrics_to_wire(m: &Metrics) -> [f64; METRIC_COUNT] {
+fn metrics_to_wire(m: &Metrics) -> [f64; METRIC_COUNT] {
     m.values()
 }
 
 /// The inverse of [`metrics_to_wire`].
-pub fn metrics_from_wire(w: &[f64; METRIC_COUNT]) -> Metrics {
+fn metrics_from_wire(w: &[f64; METRIC_COUNT]) -> Metrics {
     Metrics::from_values(*w)
 }
 
 /// The status as (status code, reason, fell-at time).
-pub fn status_to_wire(status: &Status) -> (StatusCode, u32, f64) {
+fn status_to_wire(status: &Status) -> (StatusCode, u32, f64) {
     match *status {
         Status::Ok => (StatusCode::Ok, 0, 0.0),
         Status::Lethal(r) => (StatusCode::Lethal, r as u32, 0.0),
@@ -174,7 +174,7 @@ pub enum TaskFileError {
 }
 
 /// The bytes of a task file carrying `task` (the task's own encoding).
-pub fn task_file_bytes(task: &[u8]) -> Vec<u8> {
+fn task_file_bytes(task: &[u8]) -> Vec<u8> {
     let mut bytes = TASK_FILE_MAGIC.to_vec();
     bytes.extend_from_slice(&WIRE_VERSION.to_le_bytes());
     bytes.extend_from_slice(task);

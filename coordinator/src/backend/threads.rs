@@ -54,7 +54,7 @@ impl Backend for ThreadsBackend {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hoap_tasks::zdt::{Zdt, ZdtTask};
+    use hoap_tasks::{Zdt, ZdtTask};
 
     #[test]
     fn results_come_in_input_order() {

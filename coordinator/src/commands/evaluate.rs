@@ -12,9 +12,9 @@ use anyhow::Context as _;
 use hoap_models::JOINT_NAMES;
 use hoap_pipeline::{Motion, Trajectory};
 use hoap_sim::TraceRow;
+use hoap_tasks::SitTask;
 use hoap_tasks::Status;
-use hoap_tasks::kick::{KickTask, MotionReport};
-use hoap_tasks::sit::SitTask;
+use hoap_tasks::{KickTask, MotionReport};
 use serde::Serialize;
 
 use super::Context;

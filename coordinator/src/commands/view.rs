@@ -19,12 +19,12 @@ use std::sync::{Arc, Mutex};
 use anyhow::anyhow;
 use hoap_evaluation::{Evaluation, Metrics, Status};
 use hoap_models::{HOAP1_URDF, JOINT_NAMES, Robot};
-use hoap_pipeline::support::support_polygon;
+use hoap_pipeline::support_polygon;
 use hoap_pipeline::{Motion, PipelineSettings, Trajectory};
 use hoap_sim::{Props, SceneParams, TraceRow};
+use hoap_tasks::SitTask;
 use hoap_tasks::TaskSpec;
-use hoap_tasks::kick::{KickTask, MotionReport};
-use hoap_tasks::sit::SitTask;
+use hoap_tasks::{KickTask, MotionReport};
 use hoap_web::{
     ApiError, Ball, BoxProp, FrontMember, GenerationRow, Metric, Model, MotionData, Planned,
     RunData, Scene, ServeOptions, Simulated, Source, SupportSpan, ViewInfo, ViewKind,

@@ -193,7 +193,7 @@ impl Individual {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hoap_tasks::zdt::{Zdt, ZdtTask};
+    use hoap_tasks::{Zdt, ZdtTask};
 
     #[test]
     fn zdt_costs_are_shifted_by_the_reference() {

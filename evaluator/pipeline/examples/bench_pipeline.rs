@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use hoap_models::Robot;
-use hoap_pipeline::{Motion, PipelineSettings, balance::Balancer, plan_with};
+use hoap_pipeline::{Balancer, Motion, PipelineSettings, plan_with};
 
 fn main() {
     let mut args = std::env::args().skip(1);

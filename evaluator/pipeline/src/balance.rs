@@ -39,7 +39,7 @@ use super::{JointVector, PipelineSettings};
 use hoap_evaluation::LethalReason;
 
 /// Largest accumulated horizontal waist correction [m].
-pub const MAX_CORRECTION_M: f64 = 0.2;
+pub(crate) const MAX_CORRECTION_M: f64 = 0.2;
 
 /// The balanced motion: per frame the waist pose, joints and ZMP samples.
 #[derive(Clone, Debug, Default, PartialEq)]

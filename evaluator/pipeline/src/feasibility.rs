@@ -36,7 +36,7 @@ const FLOOR_TOLERANCE_M: f64 = 1e-6;
 /// overlapping while one of them is low (`schedule::feet_collide`, a
 /// conservative clearance rule: legs themselves are not checked), or a
 /// swinging sole below the floor.
-pub fn check_feet(robot: &Robot, refs: &[FrameRef]) -> Result<(), Infeasible> {
+pub(crate) fn check_feet(robot: &Robot, refs: &[FrameRef]) -> Result<(), Infeasible> {
     for r in refs {
         if feet_collide(robot, &r.soles[0], &r.soles[1]) {
             return Err(Infeasible::new(
@@ -59,7 +59,7 @@ pub fn check_feet(robot: &Robot, refs: &[FrameRef]) -> Result<(), Infeasible> {
 }
 
 /// Every joint of every frame inside its URDF limits.
-pub fn check_joint_limits(
+pub(crate) fn check_joint_limits(
     robot: &Robot,
     refs: &[FrameRef],
     b: &Balanced,
@@ -83,7 +83,7 @@ pub fn check_joint_limits(
 
 /// The computed ZMP inside the support polygon in every frame; returns the
 /// smallest signed margin.
-pub fn check_zmp_support(
+pub(crate) fn check_zmp_support(
     robot: &Robot,
     refs: &[FrameRef],
     b: &Balanced,

@@ -12,28 +12,34 @@
 //! that makes a motion infeasible is an [`Infeasible`] with a
 //! [`hoap_evaluation::LethalReason`], found before any simulation.
 
-pub mod balance;
+mod balance;
 pub mod export;
-pub mod feasibility;
-pub mod motion;
-pub mod pose;
-pub mod schedule;
-pub mod spline;
-pub mod support;
-pub mod thomas;
+mod feasibility;
+mod motion;
+mod pose;
+mod schedule;
+mod spline;
+mod support;
+mod thomas;
 pub mod toml_place;
-pub mod trajectory;
-pub mod zmp;
+mod trajectory;
+mod zmp;
 
 pub use hoap_models::JointVector;
 use hoap_models::Robot;
 
+pub use balance::Balancer;
 pub use feasibility::Infeasible;
 pub use hoap_evaluation::LethalReason;
 pub use motion::{
     Keyframe, Motion, MotionError, THREE_KEYFRAME_TIMES, random_three_keyframe_motion,
+    three_keyframe_motion,
 };
-pub use pose::{GENE_COUNT, Pose, SupportType};
+pub use pose::{
+    Arms, GENE_COUNT, Landing, ParamRange, Pose, RANGES, SupportType, Swing, WAIST_WIDTH_M, Waist,
+};
+pub use spline::CubicSpline;
+pub use support::{Polygon, support_polygon};
 pub use trajectory::{Frame, Support, Trajectory};
 
 /// Knobs of the conversion. `Default` gives the values the project uses.
@@ -88,12 +94,12 @@ pub fn plan(
     motion: &Motion,
     settings: &PipelineSettings,
 ) -> Result<Plan, Infeasible> {
-    plan_with(&mut balance::Balancer::default(), robot, motion, settings)
+    plan_with(&mut Balancer::default(), robot, motion, settings)
 }
 
 /// [`plan`] with reusable buffers (for evaluating many motions).
 pub fn plan_with(
-    balancer: &mut balance::Balancer,
+    balancer: &mut Balancer,
     robot: &Robot,
     motion: &Motion,
     settings: &PipelineSettings,

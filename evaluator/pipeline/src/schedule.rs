@@ -52,24 +52,24 @@ use super::support::{P2, Support, overlap, sole_centre, sole_corners_2d};
 use hoap_evaluation::LethalReason;
 
 /// Fraction of a lift or landing phase during which the foot moves only vertically.
-pub const SWING_LAG: f64 = 0.3;
+pub(crate) const SWING_LAG: f64 = 0.3;
 /// Smallest height of any sole corner of a swinging foot above the floor [m].
-pub const FLOOR_CLEARANCE_M: f64 = 0.005;
+pub(crate) const FLOOR_CLEARANCE_M: f64 = 0.005;
 /// Below this height of its lowest corner a swinging foot could touch the
 /// other foot, so their floor rectangles (grown by [`FOOT_GAP_M`]) must not overlap [m].
-pub const FOOT_TOP_M: f64 = 0.05;
+pub(crate) const FOOT_TOP_M: f64 = 0.05;
 /// Smallest gap between the two soles' rectangles when they could touch [m].
-pub const FOOT_GAP_M: f64 = 0.004;
+pub(crate) const FOOT_GAP_M: f64 = 0.004;
 
 /// The quintic smooth step on [0, 1] (clamped outside).
-pub fn smooth_step(u: f64) -> f64 {
+pub(crate) fn smooth_step(u: f64) -> f64 {
     let u = u.clamp(0.0, 1.0);
     u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
 }
 
 /// The world state a keyframe asks for (except the waist's x, y).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct KeyState {
+pub(crate) struct KeyState {
     pub time_s: f64,
     pub support: SupportType,
     /// Sole poses indexed by `Side::index` (right 0, left 1): on the floor, or
@@ -83,7 +83,7 @@ pub struct KeyState {
 
 /// What happens to the feet between two keyframes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Transition {
+pub(crate) enum Transition {
     /// No foot changes contact.
     Hold,
     /// A foot lifts: shift, then lift.
@@ -116,7 +116,11 @@ fn offset_frame(from: &Isometry3<f64>, side: Side) -> (Point3<f64>, Vector3<f64>
 }
 
 /// The sole pose where a foot of `side` lands, relative to the previous support sole.
-pub fn landing_pose(prev_support: &Isometry3<f64>, side: Side, l: &Landing) -> Isometry3<f64> {
+pub(crate) fn landing_pose(
+    prev_support: &Isometry3<f64>,
+    side: Side,
+    l: &Landing,
+) -> Isometry3<f64> {
     let (o, out, fwd) = offset_frame(prev_support, side);
     let p = o + (out * l.theta_rad.cos() + fwd * l.theta_rad.sin()) * l.r_m;
     let yaw = yaw_of(prev_support) + side.sign() * l.phi_rad;
@@ -156,14 +160,14 @@ fn swing_pose(
 /// sole, so the swing hip is about half the waist width inside the swing
 /// origin, and a flat swing foot would need an ankle roll near HOAP-1's ±18°
 /// limit. The pose's swing roll is relative to this nominal roll.
-pub fn nominal_swing_roll(robot: &Robot, s: &Swing, waist_z: f64) -> f64 {
+pub(crate) fn nominal_swing_roll(robot: &Robot, s: &Swing, waist_z: f64) -> f64 {
     let lateral = WAIST_WIDTH_M / 2.0 + s.r_m * s.theta_rad.cos();
     let vertical = (waist_z - robot.ankle_height - s.h_m).max(0.05);
     lateral.atan2(vertical)
 }
 
 /// Lean of the waist toward the support foot in single support [rad].
-pub const SINGLE_SUPPORT_LEAN_RAD: f64 = 0.1;
+pub(crate) const SINGLE_SUPPORT_LEAN_RAD: f64 = 0.1;
 
 /// The waist roll a pose's roll is relative to: 0 in double support, a lean of
 /// [`SINGLE_SUPPORT_LEAN_RAD`] toward the support foot in single support. Over
@@ -171,7 +175,7 @@ pub const SINGLE_SUPPORT_LEAN_RAD: f64 = 0.1;
 /// ankle-roll and 20° hip-roll limits; leaning the upper body over the support
 /// foot moves the centre of mass there with less waist travel and unloads
 /// the hip roll.
-pub fn nominal_waist_roll(support: SupportType) -> f64 {
+pub(crate) fn nominal_waist_roll(support: SupportType) -> f64 {
     match support {
         SupportType::Both => 0.0,
         SupportType::Left => -SINGLE_SUPPORT_LEAN_RAD,
@@ -180,7 +184,7 @@ pub fn nominal_waist_roll(support: SupportType) -> f64 {
 }
 
 /// Lowest sole corner of a foot (world z).
-pub fn lowest_corner(robot: &Robot, sole: &Isometry3<f64>) -> f64 {
+pub(crate) fn lowest_corner(robot: &Robot, sole: &Isometry3<f64>) -> f64 {
     robot
         .sole
         .corners(sole)
@@ -191,7 +195,7 @@ pub fn lowest_corner(robot: &Robot, sole: &Isometry3<f64>) -> f64 {
 
 /// Whether a foot at `a` and one at `b` might touch: the lower of the two is
 /// below `FOOT_TOP_M` and their floor rectangles, grown by `FOOT_GAP_M`, overlap.
-pub fn feet_collide(robot: &Robot, a: &Isometry3<f64>, b: &Isometry3<f64>) -> bool {
+pub(crate) fn feet_collide(robot: &Robot, a: &Isometry3<f64>, b: &Isometry3<f64>) -> bool {
     if lowest_corner(robot, a).min(lowest_corner(robot, b)) > FOOT_TOP_M {
         return false;
     }
@@ -209,7 +213,7 @@ pub fn feet_collide(robot: &Robot, a: &Isometry3<f64>, b: &Isometry3<f64>) -> bo
 /// in [0, 1] (bisection, 1/64 resolution) keeping every sole corner
 /// `FLOOR_CLEARANCE_M` above the floor and the foot clear of the support foot.
 /// Infeasible if even the flat foot violates that.
-pub fn restrict_swing(
+pub(crate) fn restrict_swing(
     robot: &Robot,
     support: &Isometry3<f64>,
     side: Side,
@@ -241,7 +245,7 @@ pub fn restrict_swing(
 }
 
 /// The initial standard stance: sole frames under the hips' standard spacing.
-pub fn initial_soles() -> [Isometry3<f64>; 2] {
+pub(crate) fn initial_soles() -> [Isometry3<f64>; 2] {
     let h = WAIST_WIDTH_M / 2.0;
     [
         Isometry3::translation(0.0, -h, 0.0),
@@ -330,7 +334,7 @@ fn key_state(
 /// The keyframe states of a motion, in order. Checks keyframe times and that
 /// every pose parameter is finite (`BadGenome` otherwise; ranges are the
 /// motion file's and the genome's business, see `motion` and `pose`).
-pub fn key_states(robot: &Robot, motion: &Motion) -> Result<Vec<KeyState>, Infeasible> {
+pub(crate) fn key_states(robot: &Robot, motion: &Motion) -> Result<Vec<KeyState>, Infeasible> {
     let mut out: Vec<KeyState> = Vec::with_capacity(motion.keyframes.len());
     for (k, key) in motion.keyframes.iter().enumerate() {
         let t = key.time_s;
@@ -375,7 +379,7 @@ pub fn key_states(robot: &Robot, motion: &Motion) -> Result<Vec<KeyState>, Infea
 }
 
 /// The transition between two keyframe states.
-pub fn transition(a: &KeyState, b: &KeyState) -> Transition {
+pub(crate) fn transition(a: &KeyState, b: &KeyState) -> Transition {
     let mut lands = None;
     let mut lifts = None;
     for side in Side::BOTH {
@@ -440,7 +444,7 @@ fn foot_path(a: &Isometry3<f64>, b: &Isometry3<f64>, s_up: f64, s_side: f64) -> 
 }
 
 /// The arm splines through all keyframes.
-pub fn arm_splines(motion: &Motion) -> [CubicSpline; 8] {
+pub(crate) fn arm_splines(motion: &Motion) -> [CubicSpline; 8] {
     let t: Vec<f64> = motion.keyframes.iter().map(|k| k.time_s).collect();
     std::array::from_fn(|j| {
         let y: Vec<f64> = motion
@@ -453,7 +457,7 @@ pub fn arm_splines(motion: &Motion) -> [CubicSpline; 8] {
 }
 
 /// The reference of every frame at period `dt` from 0 to the last keyframe.
-pub fn frame_refs(keys: &[KeyState], arms: &[CubicSpline; 8], dt: f64) -> Vec<FrameRef> {
+pub(crate) fn frame_refs(keys: &[KeyState], arms: &[CubicSpline; 8], dt: f64) -> Vec<FrameRef> {
     let duration = keys.last().map_or(0.0, |k| k.time_s);
     let n = (duration / dt).round() as usize + 1;
     let mut out = Vec::with_capacity(n);

@@ -11,7 +11,7 @@ use hoap_models::SoleRect;
 use nalgebra::{Isometry3, Point3};
 
 /// A point on the floor.
-pub type P2 = [f64; 2];
+pub(crate) type P2 = [f64; 2];
 
 /// The feet on the floor and their sole poses (a point on the sole plane under
 /// the ankle, z = 0, sole flat), in world coordinates.
@@ -22,13 +22,13 @@ pub struct Support {
 }
 
 /// The centre of a sole rectangle in world coordinates, for a sole frame at `sole`.
-pub fn sole_centre(rect: &SoleRect, sole: &Isometry3<f64>) -> P2 {
+pub(crate) fn sole_centre(rect: &SoleRect, sole: &Isometry3<f64>) -> P2 {
     let c = sole * Point3::new(rect.center_offset_x, 0.0, 0.0);
     [c.x, c.y]
 }
 
 /// The four sole corners projected on the floor.
-pub fn sole_corners_2d(rect: &SoleRect, sole: &Isometry3<f64>) -> [P2; 4] {
+pub(crate) fn sole_corners_2d(rect: &SoleRect, sole: &Isometry3<f64>) -> [P2; 4] {
     rect.corners(sole).map(|c| [c.x, c.y])
 }
 
@@ -119,7 +119,7 @@ pub fn support_polygon(support: &Support, sole: &SoleRect) -> Polygon {
 }
 
 /// Whether two convex polygons overlap (separating axis test on edge normals).
-pub fn overlap(a: &[P2], b: &[P2]) -> bool {
+pub(crate) fn overlap(a: &[P2], b: &[P2]) -> bool {
     for poly in [a, b] {
         let n = poly.len();
         for i in 0..n {

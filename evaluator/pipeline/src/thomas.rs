@@ -12,7 +12,7 @@
 ///
 /// The caller guarantees the system is solvable without pivoting (strict
 /// diagonal dominance is sufficient); a zero pivot yields non-finite values.
-pub fn solve_in_place(lower: &[f64], diag: &[f64], upper: &mut [f64], rhs: &mut [f64]) {
+pub(crate) fn solve_in_place(lower: &[f64], diag: &[f64], upper: &mut [f64], rhs: &mut [f64]) {
     let n = rhs.len();
     debug_assert!(lower.len() == n && diag.len() == n && upper.len() == n);
     if n == 0 {
@@ -35,19 +35,19 @@ pub fn solve_in_place(lower: &[f64], diag: &[f64], upper: &mut [f64], rhs: &mut 
     }
 }
 
-/// Convenience wrapper that copies its inputs and returns the solution.
-pub fn solve(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &[f64]) -> Vec<f64> {
-    let mut upper = upper.to_vec();
-    let mut x = rhs.to_vec();
-    solve_in_place(lower, diag, &mut upper, &mut x);
-    x
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    /// [`solve_in_place`] on copies of its inputs.
+    fn solve(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &[f64]) -> Vec<f64> {
+        let mut upper = upper.to_vec();
+        let mut x = rhs.to_vec();
+        solve_in_place(lower, diag, &mut upper, &mut x);
+        x
+    }
 
     /// Dense Gaussian elimination with partial pivoting, for reference.
     fn dense_solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {

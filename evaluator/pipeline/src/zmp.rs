@@ -23,7 +23,7 @@ pub struct ZmpSample {
 
 /// Computes the ZMP of every frame. `points` holds `masses.len()` link centres
 /// per frame, frame after frame; `out` gets one sample per frame.
-pub fn multibody_zmp(
+pub(crate) fn multibody_zmp(
     masses: &[f64],
     points: &[Point3<f64>],
     dt: f64,

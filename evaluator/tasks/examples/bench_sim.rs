@@ -8,9 +8,9 @@ use hoap_sim::Props;
 use hoap_sim::hoap1;
 use hoap_sim::{self as simulation, RollParams, Simulation};
 use hoap_tasks::TaskSpec;
-use hoap_tasks::cpu::thread_cpu_seconds;
-use hoap_tasks::kick::{KickTask, split};
-use hoap_tasks::simulate::plan_motion;
+use hoap_tasks::plan_motion;
+use hoap_tasks::thread_cpu_seconds;
+use hoap_tasks::{KickTask, simulation_inputs};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -34,7 +34,7 @@ fn main() {
         let t0 = thread_cpu_seconds();
         let traj = plan_motion(&motion).unwrap();
         let t1 = thread_cpu_seconds();
-        let (root, q0, frames) = split(&traj);
+        let (root, q0, frames) = simulation_inputs(&traj);
         let mut sim = Simulation::new(plan, &task.settings, &root, &q0).unwrap();
         let out = simulation::run(&mut sim, frames.iter().map(|f| &f[..]), false);
         let t2 = thread_cpu_seconds();

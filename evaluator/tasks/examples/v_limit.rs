@@ -5,7 +5,7 @@
 //!
 //! cargo run --release -p hoap-tasks --example v_limit -- [N] [SIGMA]
 
-use hoap_tasks::kick::KickTask;
+use hoap_tasks::KickTask;
 use hoap_tasks::{Status, TaskSpec};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -121,8 +121,8 @@ fn main() {
     // which it falls within 2 s is the chest speed at which it falls.
     println!("push test (initial speed of the whole robot, then hold the pose 2 s):");
     let motion = task_motion(&spec);
-    let traj = hoap_tasks::simulate::plan_motion(&motion).unwrap();
-    let (root, q0, _) = hoap_tasks::kick::split(&traj);
+    let traj = hoap_tasks::plan_motion(&motion).unwrap();
+    let (root, q0, _) = hoap_tasks::simulation_inputs(&traj);
     let (_, plan) = hoap_sim::hoap1();
     let settings = hoap_sim::SimSettings::new(hoap_sim::SceneParams::plain());
     for dir in [1.0, -1.0, 0.0] {

@@ -23,7 +23,7 @@ use hoap_pipeline::{Motion, Trajectory};
 use hoap_sim::SceneParams;
 use hoap_sim::SimSettings;
 
-pub const OBJECTIVES: &[Objective] = &[
+pub(crate) const OBJECTIVES: &[Objective] = &[
     Objective {
         name: "arm_travel_rad",
         sense: Sense::Maximise,
@@ -35,9 +35,9 @@ pub const OBJECTIVES: &[Objective] = &[
 ];
 
 /// How far a gene moves an arm joint from the dance's value [rad].
-pub const ARM_SPAN_RAD: f64 = 0.6;
+pub(crate) const ARM_SPAN_RAD: f64 = 0.6;
 /// How far a gene moves the waist's roll or pitch from the dance's value [rad].
-pub const WAIST_SPAN_RAD: f64 = 0.1;
+pub(crate) const WAIST_SPAN_RAD: f64 = 0.1;
 /// Genes per middle keyframe.
 const GENES_PER_KEYFRAME: usize = 10;
 /// The arm joints in URDF order (right arm 6-9, left arm 16-19).
@@ -116,7 +116,7 @@ impl DanceTask {
             for (a, &gene) in arms.iter_mut().zip(&g[..8]) {
                 *a += shift(gene, ARM_SPAN_RAD);
             }
-            k.pose.arms = hoap_pipeline::pose::Arms::from_array(arms);
+            k.pose.arms = hoap_pipeline::Arms::from_array(arms);
             k.pose.waist.roll_rad += shift(g[8], WAIST_SPAN_RAD);
             k.pose.waist.pitch_rad += shift(g[9], WAIST_SPAN_RAD);
         }
@@ -153,7 +153,7 @@ impl DanceTask {
 }
 
 /// The summed absolute change of the arm joints over a trajectory [rad].
-pub fn arm_travel_rad(traj: &Trajectory) -> f64 {
+pub(crate) fn arm_travel_rad(traj: &Trajectory) -> f64 {
     traj.frames
         .windows(2)
         .map(|w| {

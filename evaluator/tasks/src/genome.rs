@@ -40,20 +40,20 @@ use serde::{Deserialize, Serialize};
 
 use super::simulate::{gene_to, to_gene};
 use hoap_evaluation::LethalReason;
-use hoap_pipeline::pose::{GENE_COUNT as POSE_PARAMS_PLUS_ONE, RANGES, WAIST_WIDTH_M};
+use hoap_pipeline::{GENE_COUNT as POSE_PARAMS_PLUS_ONE, RANGES, WAIST_WIDTH_M};
 use hoap_pipeline::{Keyframe, Motion, Pose, SupportType, Trajectory};
 
 /// Genes of the kick genome.
-pub const GENE_COUNT: usize = 41;
+pub(crate) const GENE_COUNT: usize = 41;
 /// Genes per interior keyframe.
-pub const GENES_PER_KEYFRAME: usize = 8;
+pub(crate) const GENES_PER_KEYFRAME: usize = 8;
 /// Interior keyframes.
-pub const INTERIOR: usize = 5;
+pub(crate) const INTERIOR: usize = 5;
 
 /// Half widths of the ranges around the base values (genes 1..8 of a keyframe).
-pub const HALF_RANGES: [f64; 7] = [0.2, 0.1, 1.2, 1.2, 0.08, 0.04, 0.04];
+pub(crate) const HALF_RANGES: [f64; 7] = [0.2, 0.1, 1.2, 1.2, 0.08, 0.04, 0.04];
 /// Duration ranges as multiples of the base duration.
-pub const DURATION_SCALE: (f64, f64) = (0.3, 3.0);
+pub(crate) const DURATION_SCALE: (f64, f64) = (0.3, 3.0);
 
 /// The left (support) ankle at a keyframe: pose of the ankle point with the
 /// sole's heading.
@@ -80,7 +80,7 @@ pub struct KickGenome {
 }
 
 /// Right ankle position (world) of swing parameters (r, θ, h) relative to the left ankle.
-pub fn swing_to_world(left: &SupportAnkle, r: f64, theta: f64, h: f64) -> Point3<f64> {
+pub(crate) fn swing_to_world(left: &SupportAnkle, r: f64, theta: f64, h: f64) -> Point3<f64> {
     // Swing origin: the left ankle offset by the waist width to the right,
     // perpendicular to its heading; θ from the outward (right) axis toward forward.
     let (s, c) = left.yaw.sin_cos();
@@ -91,7 +91,7 @@ pub fn swing_to_world(left: &SupportAnkle, r: f64, theta: f64, h: f64) -> Point3
 }
 
 /// Swing parameters (r, θ, h) of a right ankle position (world), the inverse of [`swing_to_world`].
-pub fn world_to_swing(left: &SupportAnkle, p: &Point3<f64>) -> (f64, f64, f64) {
+pub(crate) fn world_to_swing(left: &SupportAnkle, p: &Point3<f64>) -> (f64, f64, f64) {
     let (s, c) = left.yaw.sin_cos();
     let forward = Vector3::new(c, s, 0.0);
     let right = Vector3::new(s, -c, 0.0);

@@ -16,12 +16,12 @@ use super::simulate;
 use super::{Better, Headline, Objective, Sense, TaskDescription, TaskError};
 use crate::cpu::thread_cpu_seconds;
 use hoap_evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};
-use hoap_pipeline::{JointVector, Motion, Trajectory};
+use hoap_pipeline::{Motion, Trajectory};
 use hoap_sim::SceneParams;
 use hoap_sim::Simulated;
 use hoap_sim::{SimSettings, TraceRow};
 
-pub const OBJECTIVES: &[Objective] = &[
+pub(crate) const OBJECTIVES: &[Objective] = &[
     Objective {
         name: "ball_distance_m",
         sense: Sense::Maximise,
@@ -42,7 +42,7 @@ pub const OBJECTIVES: &[Objective] = &[
 /// first pose was set moving as a whole at speed v and held its pose for
 /// 2 s. It stands at 0.30 m/s and falls from 0.35 m/s forward and backward
 /// (0.5 m/s sideways): V_limit = 0.35 m/s.
-pub const V_LIMIT_MPS: f64 = 0.35;
+pub(crate) const V_LIMIT_MPS: f64 = 0.35;
 
 /// The built-in base motion.
 const KICK_TOML: &str = include_str!("../../../models/motions/kick.toml");
@@ -167,7 +167,7 @@ impl KickTask {
 }
 
 /// Converts, simulates and scores a motion with `score`.
-pub fn evaluate_motion_with(
+pub(crate) fn evaluate_motion_with(
     settings: &SimSettings,
     motion: &Motion,
     record: bool,
@@ -185,7 +185,7 @@ pub fn evaluate_motion_with(
             };
         }
     };
-    let (root, q0, frames) = split(&traj);
+    let (root, q0, frames) = simulate::simulation_inputs(&traj);
     let sim = match hoap_sim::simulate(settings, &root, &q0, &frames, record) {
         Ok(s) => s,
         Err(_) => {
@@ -224,18 +224,8 @@ pub fn evaluate_motion_with(
 }
 
 /// The kick's objectives (r, Vmax) and fitness (eq. 3).
-pub fn score_kick(sim: &Simulated) -> (Vec<f64>, f64) {
+pub(crate) fn score_kick(sim: &Simulated) -> (Vec<f64>, f64) {
     let r = sim.ball_distance_m;
     let v = sim.outcome.chest_vmax_mps;
     (vec![r, v], (-v).exp() + 1.0 - (-r).exp())
-}
-
-/// The first frame's root pose and joints, and the joint vectors of the later frames.
-pub fn split(traj: &Trajectory) -> (nalgebra::Isometry3<f64>, JointVector, Vec<JointVector>) {
-    let first = &traj.frames[0];
-    (
-        first.waist,
-        first.q,
-        traj.frames[1..].iter().map(|f| f.q).collect(),
-    )
 }

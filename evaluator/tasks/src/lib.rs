@@ -3,23 +3,30 @@
 //! [`TaskSpec::hash`], so an evaluator never scores genes against a task it
 //! does not hold. [`TaskSpec::evaluate`] is a pure function of (task, genes).
 
-pub mod config;
-pub mod cpu;
-pub mod dance;
+mod config;
+mod cpu;
+mod dance;
 mod describe;
-pub mod error;
-pub mod genome;
-pub mod kick;
-pub mod null;
-pub mod simulate;
-pub mod sit;
+mod error;
+mod genome;
+mod kick;
+mod null;
+mod simulate;
+mod sit;
 pub mod stability;
-pub mod zdt;
+mod zdt;
 
 pub use config::{KickOptions, SitOptions, TaskKind, TaskOptions, ZdtOptions};
+pub use cpu::thread_cpu_seconds;
+pub use dance::DanceTask;
 pub use describe::{Better, Headline, ObjectiveSpec, Quantity, Sense, TaskDescription};
 pub use error::TaskError;
 pub use hoap_evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};
+pub use kick::{KickTask, MotionReport};
+pub use null::NullTask;
+pub use simulate::{plan_motion, simulation_inputs};
+pub use sit::SitTask;
+pub use zdt::{Zdt, ZdtTask};
 
 use serde::{Deserialize, Serialize};
 

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::{Objective, Sense, TaskDescription};
 use hoap_evaluation::{Evaluation, Metrics, Status};
 
-pub const OBJECTIVES: &[Objective] = &[Objective {
+pub(crate) const OBJECTIVES: &[Objective] = &[Objective {
     name: "sum",
     sense: Sense::Minimise,
 }];

@@ -6,7 +6,7 @@ use hoap_evaluation::{ErrorKind, Evaluation, Metrics, Status};
 use hoap_sim::{SimOutcome, hoap1};
 
 /// Builds an evaluation, downgrading any non-finite number to `Error(NonFinite)`.
-pub fn finish(
+pub(crate) fn finish(
     status: Status,
     objectives: Vec<f64>,
     metrics: Metrics,
@@ -34,7 +34,7 @@ pub fn finish(
 }
 
 /// The status of a finished run: an error first, then a fall, else Ok.
-pub fn run_status(outcome: &SimOutcome) -> Status {
+pub(crate) fn run_status(outcome: &SimOutcome) -> Status {
     if let Some(e) = outcome.error {
         Status::Error(e)
     } else if let Some((at_s, _)) = outcome.fell {
@@ -45,7 +45,7 @@ pub fn run_status(outcome: &SimOutcome) -> Status {
 }
 
 /// Converts a motion with the project's pipeline settings: trajectory and report.
-pub fn plan_motion_full(
+pub(crate) fn plan_motion_full(
     motion: &hoap_pipeline::Motion,
 ) -> Result<hoap_pipeline::Plan, hoap_pipeline::Infeasible> {
     let (robot, _) = hoap1();
@@ -61,8 +61,25 @@ pub fn plan_motion(
         .map(|p| p.trajectory)
 }
 
+/// What [`hoap_sim::simulate`] takes from a trajectory: the first frame's root
+/// pose and joints, and the joint vectors of the later frames.
+pub fn simulation_inputs(
+    traj: &hoap_pipeline::Trajectory,
+) -> (
+    nalgebra::Isometry3<f64>,
+    hoap_pipeline::JointVector,
+    Vec<hoap_pipeline::JointVector>,
+) {
+    let first = &traj.frames[0];
+    (
+        first.waist,
+        first.q,
+        traj.frames[1..].iter().map(|f| f.q).collect(),
+    )
+}
+
 /// Checks a genome: the right length, every gene finite and in [0, 1].
-pub fn genome_ok(genes: &[f64], count: usize) -> bool {
+pub(crate) fn genome_ok(genes: &[f64], count: usize) -> bool {
     genes.len() == count
         && genes
             .iter()
@@ -70,11 +87,11 @@ pub fn genome_ok(genes: &[f64], count: usize) -> bool {
 }
 
 /// Maps a gene in [0, 1] onto [lo, hi].
-pub fn gene_to(g: f64, (lo, hi): (f64, f64)) -> f64 {
+pub(crate) fn gene_to(g: f64, (lo, hi): (f64, f64)) -> f64 {
     lo + g * (hi - lo)
 }
 
 /// Maps a value in [lo, hi] onto a gene in [0, 1] (clamped).
-pub fn to_gene(v: f64, (lo, hi): (f64, f64)) -> f64 {
+pub(crate) fn to_gene(v: f64, (lo, hi): (f64, f64)) -> f64 {
     ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
 }

@@ -24,12 +24,12 @@ use super::simulate::{self, gene_to, genome_ok, to_gene};
 use super::{Better, Headline, Objective, Sense, TaskDescription, TaskError};
 use crate::cpu::thread_cpu_seconds;
 use hoap_evaluation::{Evaluation, LethalReason, Metrics, Status};
-use hoap_pipeline::spline::CubicSpline;
+use hoap_pipeline::CubicSpline;
 use hoap_pipeline::{JointVector, Motion};
 use hoap_sim::SceneParams;
 use hoap_sim::SimSettings;
 
-pub const OBJECTIVES: &[Objective] = &[
+pub(crate) const OBJECTIVES: &[Objective] = &[
     Objective {
         name: "max_tilt_rad",
         sense: Sense::Minimise,
@@ -45,7 +45,7 @@ pub const OBJECTIVES: &[Objective] = &[
 ];
 
 /// Genes of the sit task.
-pub const GENE_COUNT: usize = 8;
+pub(crate) const GENE_COUNT: usize = 8;
 
 /// Joint indices (URDF order) of the right and left hip pitch, knee, ankle pitch.
 const RIGHT: [usize; 3] = [2, 3, 4];
@@ -55,8 +55,8 @@ const LEFT: [usize; 3] = [12, 13, 14];
 /// ankle pitch [rad], inside HOAP-1's limits and covering the paper's final
 /// pose (hip and knee at 90°); intermediate time, and final minus intermediate
 /// time [s].
-pub const ANGLE_RANGES: [(f64, f64); 3] = [(-1.8, 0.0), (0.0, 2.0), (-0.6, 0.6)];
-pub const TIME_RANGE: (f64, f64) = (0.5, 3.0);
+pub(crate) const ANGLE_RANGES: [(f64, f64); 3] = [(-1.8, 0.0), (0.0, 2.0), (-0.6, 0.6)];
+pub(crate) const TIME_RANGE: (f64, f64) = (0.5, 3.0);
 
 /// The built-in base motion.
 const SIT_TOML: &str = include_str!("../../../models/motions/sit.toml");
@@ -249,7 +249,7 @@ impl SitTask {
 }
 
 /// Genes of a decoded genome (values outside the ranges are clamped).
-pub fn encode(g: &SitGenome) -> Vec<f64> {
+pub(crate) fn encode(g: &SitGenome) -> Vec<f64> {
     let mut genes: Vec<f64> = (0..3)
         .map(|i| to_gene(g.middle[i], ANGLE_RANGES[i]))
         .collect();
@@ -260,7 +260,7 @@ pub fn encode(g: &SitGenome) -> Vec<f64> {
 }
 
 /// The sit objectives (θmax, Vmax, r) and fitness (eq. 2).
-pub fn score_sit(sim: &hoap_sim::Simulated) -> (Vec<f64>, f64) {
+pub(crate) fn score_sit(sim: &hoap_sim::Simulated) -> (Vec<f64>, f64) {
     let o = &sim.outcome;
     let r = sim.waist_box_distance_m;
     let fitness = (-o.max_tilt_rad.sin()).exp() + (-o.chest_vmax_mps).exp() + 2.0 * (-r).exp();

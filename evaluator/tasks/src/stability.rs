@@ -20,10 +20,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::kick::split;
 use crate::simulate;
+use crate::simulate::simulation_inputs;
 use hoap_evaluation::LethalReason;
-use hoap_pipeline::spline::CubicSpline;
+use hoap_pipeline::CubicSpline;
 use hoap_pipeline::{JointVector, SupportType, THREE_KEYFRAME_TIMES};
 use hoap_sim::SceneParams;
 use hoap_sim::SimSettings;
@@ -56,7 +56,7 @@ pub fn trial_settings() -> SimSettings {
 /// The upright pose's first trajectory frame (waist pose and joints).
 pub fn upright_frame() -> Result<(nalgebra::Isometry3<f64>, JointVector), hoap_pipeline::Infeasible>
 {
-    let motion = hoap_pipeline::motion::three_keyframe_motion(hoap_pipeline::Pose::upright());
+    let motion = hoap_pipeline::three_keyframe_motion(hoap_pipeline::Pose::upright());
     let traj = simulate::plan_motion(&motion)?;
     Ok((traj.frames[0].waist, traj.frames[0].q))
 }
@@ -95,7 +95,7 @@ pub fn zmp_trial(genes: &[f64]) -> (SupportType, TrialOutcome) {
         Ok(t) => t,
         Err(e) => return (support, TrialOutcome::Lethal(e.reason)),
     };
-    let (root, q0, frames) = split(&traj);
+    let (root, q0, frames) = simulation_inputs(&traj);
     (
         support,
         outcome_of(hoap_sim::simulate(

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::{Objective, Sense, TaskDescription};
 use hoap_evaluation::{Evaluation, LethalReason, Metrics, Status};
 
-pub const OBJECTIVES: &[Objective] = &[
+pub(crate) const OBJECTIVES: &[Objective] = &[
     Objective {
         name: "f1",
         sense: Sense::Minimise,

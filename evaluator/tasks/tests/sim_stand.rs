@@ -116,7 +116,7 @@ fn a_non_finite_command_becomes_an_error_not_a_panic() {
 #[test]
 fn stand_toml_stands_five_seconds_with_under_a_millimetre_of_foot_slip() {
     use hoap_pipeline::Motion;
-    use hoap_tasks::{kick::split, simulate};
+    use hoap_tasks::{plan_motion, simulation_inputs};
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/motions/stand.toml");
     let motion = Motion::load(&path).expect("stand.toml loads");
@@ -125,9 +125,9 @@ fn stand_toml_stands_five_seconds_with_under_a_millimetre_of_foot_slip() {
         "stand.toml lasts {} s",
         motion.duration()
     );
-    let trajectory = simulate::plan_motion(&motion).expect("stand.toml is feasible");
+    let trajectory = plan_motion(&motion).expect("stand.toml is feasible");
     let (robot, plan) = hoap_sim::hoap1();
-    let (waist, q0, frames) = split(&trajectory);
+    let (waist, q0, frames) = simulation_inputs(&trajectory);
     let settings = SimSettings::new(SceneParams::plain());
     let mut sim = Simulation::new(plan, &settings, &waist, &q0).unwrap();
     let feet = [robot.foot_link(Side::Left), robot.foot_link(Side::Right)];

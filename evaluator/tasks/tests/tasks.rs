@@ -2,9 +2,9 @@
 //! genome's seed, bad genomes, determinism.
 
 use hoap_pipeline::Motion;
-use hoap_tasks::kick::{KickTask, split};
-use hoap_tasks::simulate;
-use hoap_tasks::sit::SitTask;
+use hoap_tasks::{KickTask, simulation_inputs};
+
+use hoap_tasks::SitTask;
 use hoap_tasks::stability;
 use hoap_tasks::{LethalReason, Status, TaskSpec};
 
@@ -105,8 +105,8 @@ fn sit_and_dance_do_not_fall() {
     let sit = SitTask::builtin();
     let e = sit.evaluate_motion(&motion("sit"), false).evaluation;
     assert_eq!(e.status, Status::Ok, "sit: {e:?}");
-    let traj = simulate::plan_motion(&motion("dance")).unwrap();
-    let (root, q0, frames) = split(&traj);
+    let traj = hoap_tasks::plan_motion(&motion("dance")).unwrap();
+    let (root, q0, frames) = simulation_inputs(&traj);
     let s = hoap_sim::simulate(&stability::trial_settings(), &root, &q0, &frames, false).unwrap();
     assert!(
         s.outcome.fell.is_none() && s.outcome.error.is_none(),

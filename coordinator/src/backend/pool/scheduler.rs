@@ -617,8 +617,8 @@ mod tests {
 
     use super::*;
     use crate::backend::pool::fake::{FakeTransport, JobFault, StartFault, Trigger};
-    use hoap_tasks::null::NullTask;
-    use hoap_tasks::zdt::{Zdt, ZdtTask};
+    use hoap_tasks::NullTask;
+    use hoap_tasks::{Zdt, ZdtTask};
 
     fn zdt() -> TaskSpec {
         TaskSpec::Zdt(ZdtTask {
