@@ -20,8 +20,8 @@
 use std::time::Instant;
 
 use hoap_coordinator::backend::Backend;
-use hoap_coordinator::backend::pool::{PoolConfig, ProcessPool};
-use hoap_coordinator::backend::threads::ThreadsBackend;
+use hoap_coordinator::backend::ThreadsBackend;
+use hoap_coordinator::backend::{PoolConfig, ProcessPool};
 use hoap_tasks::KickTask;
 use hoap_tasks::NullTask;
 use hoap_tasks::SitTask;

@@ -35,7 +35,7 @@ impl fmt::Display for Failure {
 }
 
 /// Sorting `Result`s into failure kinds at the command boundary.
-pub trait ResultExt<T> {
+pub(crate) trait ResultExt<T> {
     /// The error is the user's input's fault.
     fn input(self) -> Result<T, Failure>;
     /// The error is an internal one.

@@ -5,9 +5,13 @@
 
 pub mod backend;
 pub mod cli;
-pub mod commands;
-pub mod error;
+pub(crate) mod commands;
+pub(crate) mod error;
 pub mod interrupt;
-pub mod logging;
+pub(crate) mod logging;
 pub mod run;
 pub mod search;
+
+pub use commands::dispatch;
+pub use error::Failure;
+pub use logging::init as init_logging;

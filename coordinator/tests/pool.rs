@@ -7,8 +7,8 @@ use std::path::PathBuf;
 use hoap_coordinator::backend::Backend;
 use std::time::{Duration, Instant};
 
-use hoap_coordinator::backend::pool::runtime_dir::shm_files;
-use hoap_coordinator::backend::pool::{PoolConfig, PoolError, ProcessPool, TimeoutPolicy};
+use hoap_coordinator::backend::shm_files;
+use hoap_coordinator::backend::{PoolConfig, PoolError, ProcessPool, TimeoutPolicy};
 use hoap_tasks::NullTask;
 use hoap_tasks::{ErrorKind, Status};
 use hoap_tasks::{Evaluation, TaskSpec};

@@ -4,11 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use hoap_coordinator::backend::threads::ThreadsBackend;
+use hoap_coordinator::backend::ThreadsBackend;
+use hoap_coordinator::run::Outcome;
 use hoap_coordinator::run::checkpoint::{self, CheckpointError};
-use hoap_coordinator::run::config::{BackendKind, ConfigSource, RunConfig};
-use hoap_coordinator::run::observer::Outcome;
 use hoap_coordinator::run::session::{self, SessionError, SessionOptions, Start};
+use hoap_coordinator::run::{BackendKind, ConfigSource, RunConfig};
 use hoap_coordinator::search::AlgorithmKind;
 use hoap_tasks::TaskKind;
 use hoap_tasks::TaskSpec;

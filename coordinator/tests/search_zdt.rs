@@ -3,13 +3,13 @@
 //! printed beside them (`cargo test --release -p hoap-coordinator --test
 //! search_zdt -- --nocapture`); the same seed gives the same front.
 
-use hoap_coordinator::backend::threads::ThreadsBackend;
-use hoap_coordinator::search::engine::{InitConfig, front_hypervolume};
-use hoap_coordinator::search::ga::GaConfig;
-use hoap_coordinator::search::island::MigrationConfig;
-use hoap_coordinator::search::moga::MogaConfig;
-use hoap_coordinator::search::operators::{CrossoverConfig, MutationConfig};
+use hoap_coordinator::backend::ThreadsBackend;
+use hoap_coordinator::search::GaConfig;
+use hoap_coordinator::search::MigrationConfig;
+use hoap_coordinator::search::MogaConfig;
 use hoap_coordinator::search::{self, AlgorithmKind, Problem, Search, SearchConfig};
+use hoap_coordinator::search::{CrossoverConfig, MutationConfig};
+use hoap_coordinator::search::{InitConfig, front_hypervolume};
 use hoap_tasks::TaskSpec;
 use hoap_tasks::{Zdt, ZdtTask};
 
@@ -187,8 +187,8 @@ fn elitist_ga_improves_monotonically_on_a_scalar_fitness() {
         has_hypervolume: false,
     };
     let mut c = config(AlgorithmKind::Ga, 2, 20, 40, 3);
-    c.crossover.operator = hoap_coordinator::search::operators::CrossoverKind::Blx;
-    c.mutation.operator = hoap_coordinator::search::operators::MutationKind::Gaussian;
+    c.crossover.operator = hoap_coordinator::search::CrossoverKind::Blx;
+    c.mutation.operator = hoap_coordinator::search::MutationKind::Gaussian;
     let mut search = search::start(c, problem, None).unwrap();
     let mut backend = Sphere;
     let mut bests = Vec::new();

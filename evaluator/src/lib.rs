@@ -4,4 +4,6 @@
 //! in `hoap-pipeline`, `hoap-sim` and `hoap-tasks`; what crosses the wire in
 //! `hoap-protocol`.
 
-pub mod worker;
+mod worker;
+
+pub use worker::{Exit, FaultKind, Faults, WorkerArgs, WorkerError, run};

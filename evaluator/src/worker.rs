@@ -11,7 +11,7 @@
 //! The worker exits on its own when the coordinator's node is dead or gone
 //! (checked every [`COORDINATOR_CHECK`]) and on SIGINT/SIGTERM.
 
-pub mod fault;
+mod fault;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -28,10 +28,10 @@ pub use fault::{FaultKind, Faults};
 use hoap_tasks::TaskSpec;
 
 /// How long the worker sleeps at most between two looks at its requests.
-pub const TICK: Duration = Duration::from_millis(200);
+pub(crate) const TICK: Duration = Duration::from_millis(200);
 
 /// How often the worker checks that the coordinator's node is alive.
-pub const COORDINATOR_CHECK: Duration = Duration::from_millis(500);
+pub(crate) const COORDINATOR_CHECK: Duration = Duration::from_millis(500);
 
 /// What the worker needs to join a run.
 #[derive(Debug, Clone)]
@@ -182,7 +182,7 @@ fn coordinator_alive(config: &Config) -> bool {
 
 /// The reply to one request: a refusal for the wrong task or a malformed
 /// request, else the evaluation.
-pub fn answer(
+pub(crate) fn answer(
     request: &Request,
     task: &TaskSpec,
     task_hash: u64,

@@ -3,8 +3,11 @@
 //! threads backend implement it, and must give identical results for the same
 //! batch (evaluation is a pure function of (task, genes)).
 
-pub mod pool;
-pub mod threads;
+pub(crate) mod pool;
+pub(crate) mod threads;
+
+pub use pool::{PoolConfig, PoolError, ProcessPool, TimeoutPolicy, shm_files};
+pub use threads::ThreadsBackend;
 
 use hoap_tasks::Evaluation;
 

@@ -23,11 +23,11 @@
 #[cfg(test)]
 mod fake;
 mod iceoryx2;
-pub mod runtime_dir;
+pub(crate) mod runtime_dir;
 mod scheduler;
 mod slot;
 mod spawner;
-pub mod timeout;
+pub(crate) mod timeout;
 mod transport;
 
 use std::path::PathBuf;
@@ -38,14 +38,15 @@ use hoap_tasks::{Evaluation, TaskSpec};
 
 use self::iceoryx2::Iceoryx2Transport;
 use super::{Backend, BackendError, BackendStats};
+pub use runtime_dir::shm_files;
 use scheduler::{Scheduler, SchedulerConfig};
 pub use timeout::TimeoutPolicy;
 
 /// The evaluator binary's file name.
-pub const EVALUATOR_BIN: &str = "hoap-evaluator";
+pub(crate) const EVALUATOR_BIN: &str = "hoap-evaluator";
 
 /// Environment variable naming the evaluator binary.
-pub const EVALUATOR_BIN_ENV: &str = "HOAP_EVALUATOR_BIN";
+pub(crate) const EVALUATOR_BIN_ENV: &str = "HOAP_EVALUATOR_BIN";
 
 /// How a pool is set up.
 #[derive(Debug, Clone, PartialEq)]
@@ -139,7 +140,9 @@ pub struct ProcessPool {
 /// Finds the evaluator binary: `configured`, `$HOAP_EVALUATOR_BIN`, next to
 /// the current executable, or in its parent directory (test and example
 /// binaries live one level below the binaries of a target directory).
-pub fn find_evaluator_bin(configured: Option<&std::path::Path>) -> Result<PathBuf, PoolError> {
+pub(crate) fn find_evaluator_bin(
+    configured: Option<&std::path::Path>,
+) -> Result<PathBuf, PoolError> {
     if let Some(p) = configured {
         return if p.is_file() {
             Ok(p.to_path_buf())

@@ -23,7 +23,7 @@ use crate::error::{Failure, ResultExt};
 
 /// What `evaluate` prints.
 #[derive(Debug, Serialize)]
-pub struct EvaluateReport {
+pub(crate) struct EvaluateReport {
     pub motion: String,
     pub task: &'static str,
     /// "ok", "lethal", "fell" or "error".
@@ -45,7 +45,7 @@ pub struct EvaluateReport {
     pub cpu_s: f64,
 }
 
-pub fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
+pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     let motion = Motion::load(&args.motion).input()?;
     let record = args.trace.is_some();
     let (task, report) = match args.task {
@@ -119,9 +119,9 @@ fn write_trace_source(dir: &Path, task: &str, motion: &Motion) -> anyhow::Result
 }
 
 /// The file that marks a trace directory.
-pub const TRACE_FILE: &str = "trace.toml";
+pub(crate) const TRACE_FILE: &str = "trace.toml";
 /// The motion of a trace directory.
-pub const TRACE_MOTION_FILE: &str = "motion.toml";
+pub(crate) const TRACE_MOTION_FILE: &str = "motion.toml";
 
 /// Writes joints.csv (time, the 20 measured joint angles), root.csv (time,
 /// root link position and quaternion x y z w, 9 decimals), ball.csv (time,

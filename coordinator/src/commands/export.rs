@@ -33,7 +33,7 @@ struct ExportSummary {
     out: Option<String>,
 }
 
-pub fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
+pub(crate) fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
     let motion = Motion::load(&args.motion).input()?;
     let robot = Robot::hoap1();
     let name = args.motion.display().to_string();

@@ -1,19 +1,19 @@
 //! One module per subcommand of `hoap-evo`; `main` parses and calls [`dispatch`].
 
-pub mod evaluate;
-pub mod export;
-pub mod model;
-pub mod resume;
-pub mod run;
-pub mod stability;
-pub mod view;
+pub(crate) mod evaluate;
+pub(crate) mod export;
+pub(crate) mod model;
+pub(crate) mod resume;
+pub(crate) mod run;
+pub(crate) mod stability;
+pub(crate) mod view;
 
 use crate::cli::{Cli, Command};
 use crate::error::Failure;
 
 /// What every command gets besides its own arguments.
 #[derive(Clone, Copy, Debug)]
-pub struct Context {
+pub(crate) struct Context {
     /// Print the result as JSON on stdout (human-readable text otherwise).
     pub json: bool,
 }
@@ -33,7 +33,7 @@ pub fn dispatch(cli: &Cli) -> Result<(), Failure> {
 }
 
 /// Prints a serialisable value as pretty JSON on stdout.
-pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
+pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
     use crate::error::ResultExt;
     let text = serde_json::to_string_pretty(value).internal()?;
     println!("{text}");

@@ -11,7 +11,7 @@ use crate::error::{Failure, ResultExt};
 
 /// The JSON shape of the summary.
 #[derive(Debug, Serialize)]
-pub struct ModelSummary {
+pub(crate) struct ModelSummary {
     pub source: String,
     pub name: String,
     pub joints: Vec<JointSummary>,
@@ -21,7 +21,7 @@ pub struct ModelSummary {
 }
 
 #[derive(Debug, Serialize)]
-pub struct JointSummary {
+pub(crate) struct JointSummary {
     pub index: usize,
     pub name: String,
     /// rad.
@@ -35,19 +35,19 @@ pub struct JointSummary {
 }
 
 #[derive(Debug, Serialize)]
-pub struct LinkSummary {
+pub(crate) struct LinkSummary {
     pub name: String,
     pub mass: f64,
 }
 
 #[derive(Debug, Serialize)]
-pub struct StandingSummary {
+pub(crate) struct StandingSummary {
     pub waist_height_m: f64,
     pub com_m: [f64; 3],
 }
 
 impl ModelSummary {
-    pub fn of(robot: &Robot) -> ModelSummary {
+    pub(crate) fn of(robot: &Robot) -> ModelSummary {
         let stand = robot.standing_pose();
         let poses = robot.forward_kinematics(&stand.waist, &stand.q);
         let com = robot.center_of_mass(&poses);
@@ -122,7 +122,7 @@ impl ModelSummary {
     }
 }
 
-pub fn run(args: &ModelArgs, ctx: Context) -> Result<(), Failure> {
+pub(crate) fn run(args: &ModelArgs, ctx: Context) -> Result<(), Failure> {
     let robot = match &args.urdf {
         Some(path) => Robot::from_urdf_file(path).input()?,
         None => Robot::from_urdf_str(HOAP1_URDF, HOAP1_SOURCE).internal()?,

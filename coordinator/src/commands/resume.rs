@@ -7,7 +7,7 @@ use crate::cli::ResumeArgs;
 use crate::error::{Failure, ResultExt};
 use crate::run::session::{self, SessionOptions, Start};
 
-pub fn run(args: &ResumeArgs, ctx: Context) -> Result<(), Failure> {
+pub(crate) fn run(args: &ResumeArgs, ctx: Context) -> Result<(), Failure> {
     crate::interrupt::install_handler();
     let (config, source) = session::read_run_config(&args.dir).input()?;
     let task = build_task(&config)?;

@@ -17,7 +17,7 @@ use crate::run::observer::Outcome;
 use crate::run::outputs::Summary;
 use crate::run::session::{self, SessionError, SessionOptions, Start};
 
-pub fn run(args: &RunArgs, ctx: Context) -> Result<(), Failure> {
+pub(crate) fn run(args: &RunArgs, ctx: Context) -> Result<(), Failure> {
     crate::interrupt::install_handler();
     let (config, source) = RunConfig::load(args).input()?;
     let task = build_task(&config)?;
@@ -41,13 +41,16 @@ pub fn run(args: &RunArgs, ctx: Context) -> Result<(), Failure> {
 
 /// The task a configuration names (see `TaskSpec::build`); a base motion
 /// that cannot be read or used is the user's input error.
-pub fn build_task(config: &RunConfig) -> Result<TaskSpec, Failure> {
+pub(crate) fn build_task(config: &RunConfig) -> Result<TaskSpec, Failure> {
     TaskSpec::build(config.task, config.task_options()).input()
 }
 
 /// The evaluation backend a configuration asks for, holding `task`: the
 /// iceoryx2 pool of `evaluators` processes, or as many rayon threads.
-pub fn make_backend(config: &RunConfig, task: &TaskSpec) -> Result<Box<dyn Backend>, Failure> {
+pub(crate) fn make_backend(
+    config: &RunConfig,
+    task: &TaskSpec,
+) -> Result<Box<dyn Backend>, Failure> {
     let workers = config.evaluators.unwrap_or_else(available_cores);
     match config.backend {
         BackendKind::Threads => Ok(Box::new(
@@ -104,7 +107,7 @@ fn utc_stamp(secs: u64) -> String {
 }
 
 /// Prints the outcome of a session and sorts its failure.
-pub fn report(
+pub(crate) fn report(
     result: Result<(Outcome, Summary), SessionError>,
     ctx: Context,
 ) -> Result<(), Failure> {

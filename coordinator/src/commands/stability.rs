@@ -31,7 +31,7 @@ fn draws(seed: u64, stream: u64, i: usize, n: usize) -> Vec<f64> {
     (0..n).map(|_| rng.random::<f64>()).collect()
 }
 
-pub fn run(args: &StabilityArgs, ctx: Context) -> Result<(), Failure> {
+pub(crate) fn run(args: &StabilityArgs, ctx: Context) -> Result<(), Failure> {
     if args.trials == 0 {
         return Err(Failure::Input(anyhow::anyhow!(
             "--trials must be at least 1"

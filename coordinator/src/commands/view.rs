@@ -38,7 +38,7 @@ use crate::error::{Failure, ResultExt};
 use crate::interrupt;
 use crate::run::{checkpoint, outputs, session};
 
-pub fn run(args: &ViewArgs, _ctx: Context) -> Result<(), Failure> {
+pub(crate) fn run(args: &ViewArgs, _ctx: Context) -> Result<(), Failure> {
     let source = open(&args.target, args.task)?;
     if let Some(out) = &args.html {
         return write_html(source.as_ref(), out);

@@ -22,11 +22,11 @@ use crate::search::operators::{CrossoverConfig, MutationConfig};
 /// evaluation costs about 0.5-1 s of CPU, so 2 x 8 x (8 + 1) = 144
 /// evaluations take about 1-2 minutes on 2 cores. To be tuned once the real
 /// kick timings exist.
-pub const DEFAULT_ISLANDS: usize = 2;
-pub const DEFAULT_POPULATION: usize = 8;
-pub const DEFAULT_GENERATIONS: usize = 8;
+pub(crate) const DEFAULT_ISLANDS: usize = 2;
+pub(crate) const DEFAULT_POPULATION: usize = 8;
+pub(crate) const DEFAULT_GENERATIONS: usize = 8;
 /// Default size of the front archive.
-pub const DEFAULT_ARCHIVE_CAPACITY: usize = 200;
+pub(crate) const DEFAULT_ARCHIVE_CAPACITY: usize = 200;
 
 /// Where evaluations run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

@@ -13,13 +13,13 @@ use crate::search::Search;
 
 /// Hashes a checkpoint must carry to be resumed under this run.
 #[derive(Clone, Copy, Debug)]
-pub struct Identity {
+pub(crate) struct Identity {
     pub config_hash: u64,
     pub task_hash: u64,
 }
 
 /// Runs `search` to its configured end (or a stop), checkpointing every generation into `ctx.dir`.
-pub fn drive(
+pub(crate) fn drive(
     ctx: &RunContext,
     identity: Identity,
     search: &mut dyn Search,

@@ -2,14 +2,17 @@
 //! observers of the search core, and the driver loop that feeds them.
 
 pub mod checkpoint;
-pub mod config;
-pub mod driver;
-pub mod observer;
-pub mod outputs;
-pub mod plots;
-pub mod progress;
-pub mod record;
+pub(crate) mod config;
+pub(crate) mod driver;
+pub(crate) mod observer;
+pub(crate) mod outputs;
+pub(crate) mod plots;
+pub(crate) mod progress;
+pub(crate) mod record;
 pub mod session;
+
+pub use config::{BackendKind, ConfigSource, RunConfig};
+pub use observer::Outcome;
 
 use std::path::PathBuf;
 

@@ -12,7 +12,7 @@ use super::record::RunRecord;
 use crate::search::{GenerationReport, Problem, Search};
 
 /// What observers may read about the run.
-pub struct RunContext<'a> {
+pub(crate) struct RunContext<'a> {
     pub dir: &'a Path,
     pub config: &'a RunConfig,
     pub task: &'a TaskSpec,
@@ -28,7 +28,7 @@ pub enum Outcome {
     Stopped,
 }
 
-pub trait Observer {
+pub(crate) trait Observer {
     /// After a generation has been evaluated, recorded and checkpointed.
     fn on_generation(
         &mut self,

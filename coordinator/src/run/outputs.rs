@@ -21,7 +21,7 @@ use super::record::RunRecord;
 use crate::search::engine::front_hypervolume;
 use crate::search::{GenerationReport, Individual, Problem, Search};
 
-pub const CONFIG_FILE: &str = "config.toml";
+pub(crate) const CONFIG_FILE: &str = "config.toml";
 
 fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), RunError> {
     fs::write(path, contents).map_err(|source| RunError::Io {
@@ -31,13 +31,13 @@ fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), RunError> {
 }
 
 /// Writes `config.toml` (the configuration as run).
-pub fn write_config(dir: &Path, toml_text: &str) -> Result<(), RunError> {
+pub(crate) fn write_config(dir: &Path, toml_text: &str) -> Result<(), RunError> {
     write(&dir.join(CONFIG_FILE), toml_text)
 }
 
 /// One member of the final front.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct FrontEntry {
+pub(crate) struct FrontEntry {
     pub genes: Vec<f64>,
     pub objectives: Vec<f64>,
     pub status: Status,
@@ -46,7 +46,7 @@ pub struct FrontEntry {
 
 /// Contents of front.json.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct FrontFile {
+pub(crate) struct FrontFile {
     pub task: String,
     pub algorithm: String,
     pub seed: u64,
@@ -59,7 +59,7 @@ pub struct FrontFile {
 }
 
 /// The final front, sorted by objective.
-pub fn front_file(ctx: &RunContext, search: &dyn Search) -> FrontFile {
+pub(crate) fn front_file(ctx: &RunContext, search: &dyn Search) -> FrontFile {
     let front = search.archive().sorted();
     FrontFile {
         task: ctx.problem.task.clone(),
@@ -95,7 +95,7 @@ fn opt(v: Option<f64>) -> String {
 
 /// generations.csv from the record: the counters, the best fitness and the
 /// task's headlines (their own columns).
-pub fn generations_csv(problem: &Problem, record: &RunRecord) -> String {
+pub(crate) fn generations_csv(problem: &Problem, record: &RunRecord) -> String {
     let mut s = String::from("generation,island,evaluations,best_fitness");
     for h in &problem.headlines {
         let _ = write!(s, ",{}", h.column);
@@ -137,7 +137,7 @@ fn status_name(s: &Status) -> String {
 }
 
 /// front.csv: one row per front member: status, objectives, metrics, genes.
-pub fn front_csv(file: &FrontFile) -> String {
+pub(crate) fn front_csv(file: &FrontFile) -> String {
     let genes = file.front.first().map_or(0, |e| e.genes.len());
     let mut s = String::from("status");
     for o in &file.objectives {
@@ -169,7 +169,7 @@ pub fn front_csv(file: &FrontFile) -> String {
 /// The best genome as a motion file (`best.motion.toml`), for the tasks whose
 /// genome decodes to a keyframe motion. `None` for the others; an error if
 /// the best genome does not decode (it cannot: it was simulated).
-pub fn best_motion_toml(task: &TaskSpec, genes: &[f64]) -> Option<Result<String, String>> {
+pub(crate) fn best_motion_toml(task: &TaskSpec, genes: &[f64]) -> Option<Result<String, String>> {
     task.motion_of(genes).map(|motion| {
         motion
             .map(|m| m.to_toml_string())
@@ -197,7 +197,7 @@ pub struct Summary {
     pub retried_evaluations: u64,
 }
 
-pub fn summary(
+pub(crate) fn summary(
     ctx: &RunContext,
     search: &dyn Search,
     record: &RunRecord,
@@ -233,7 +233,7 @@ pub fn summary(
 }
 
 /// Writes the run directory's tables and plots.
-pub struct RunDirectory;
+pub(crate) struct RunDirectory;
 
 impl Observer for RunDirectory {
     fn on_generation(

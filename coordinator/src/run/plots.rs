@@ -17,7 +17,11 @@ use crate::search::{Individual, Problem};
 type Series = (String, Vec<(usize, f64)>, RGBColor);
 
 /// Draws `fitness.svg` into `path`.
-pub fn fitness_svg(path: &Path, problem: &Problem, record: &RunRecord) -> Result<(), String> {
+pub(crate) fn fitness_svg(
+    path: &Path,
+    problem: &Problem,
+    record: &RunRecord,
+) -> Result<(), String> {
     let mut series: Vec<Series> = Vec::new();
     if problem.has_scalar_fitness() {
         series.push((
@@ -88,7 +92,7 @@ pub fn fitness_svg(path: &Path, problem: &Problem, record: &RunRecord) -> Result
 }
 
 /// Draws `front.svg` into `path`: every feasible individual evaluated, the front on top.
-pub fn front_svg(
+pub(crate) fn front_svg(
     path: &Path,
     problem: &Problem,
     record: &RunRecord,

@@ -15,16 +15,16 @@ use super::record::RunRecord;
 use crate::search::{GenerationReport, Search};
 
 /// Least time between two progress log lines without a terminal.
-pub const LOG_INTERVAL: Duration = Duration::from_secs(5);
+pub(crate) const LOG_INTERVAL: Duration = Duration::from_secs(5);
 
-pub struct Progress {
+pub(crate) struct Progress {
     bar: Option<ProgressBar>,
     last_log: Option<Instant>,
 }
 
 impl Progress {
     /// A bar if stderr is a terminal and `quiet` is false, log lines otherwise.
-    pub fn new(generations: usize, done: Option<usize>, quiet: bool) -> Self {
+    pub(crate) fn new(generations: usize, done: Option<usize>, quiet: bool) -> Self {
         let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
             let bar = ProgressBar::new(generations as u64);
             bar.set_style(

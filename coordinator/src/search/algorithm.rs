@@ -53,7 +53,7 @@ pub trait Algorithm {
 
 /// The paper's real-valued GA on the scalar fitness (see `ga`).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Ga {
+pub(crate) struct Ga {
     pub ga: GaConfig,
     pub crossover: CrossoverConfig,
     pub mutation: MutationConfig,
@@ -61,7 +61,7 @@ pub struct Ga {
 
 /// Fonseca and Fleming's MOGA (see `moga`).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Moga {
+pub(crate) struct Moga {
     pub moga: MogaConfig,
     pub crossover: CrossoverConfig,
     pub mutation: MutationConfig,
@@ -69,13 +69,13 @@ pub struct Moga {
 
 /// Deb's NSGA-II (see `nsga2`).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Nsga2 {
+pub(crate) struct Nsga2 {
     pub crossover: CrossoverConfig,
     pub mutation: MutationConfig,
 }
 
 impl Ga {
-    pub fn of(c: &SearchConfig) -> Self {
+    pub(crate) fn of(c: &SearchConfig) -> Self {
         Ga {
             ga: c.ga.clone(),
             crossover: c.crossover.clone(),
@@ -85,7 +85,7 @@ impl Ga {
 }
 
 impl Moga {
-    pub fn of(c: &SearchConfig) -> Self {
+    pub(crate) fn of(c: &SearchConfig) -> Self {
         Moga {
             moga: c.moga.clone(),
             crossover: c.crossover.clone(),
@@ -95,7 +95,7 @@ impl Moga {
 }
 
 impl Nsga2 {
-    pub fn of(c: &SearchConfig) -> Self {
+    pub(crate) fn of(c: &SearchConfig) -> Self {
         Nsga2 {
             crossover: c.crossover.clone(),
             mutation: c.mutation.clone(),

@@ -13,7 +13,7 @@ use std::cmp::Ordering;
 use super::problem::Individual;
 
 /// Whether cost vector `a` Pareto-dominates `b`: no worse in every objective and better in one.
-pub fn dominates(a: &[f64], b: &[f64]) -> bool {
+pub(crate) fn dominates(a: &[f64], b: &[f64]) -> bool {
     let mut better = false;
     for (x, y) in a.iter().zip(b) {
         if x > y {
@@ -27,7 +27,7 @@ pub fn dominates(a: &[f64], b: &[f64]) -> bool {
 }
 
 /// Whether `a` constraint-dominates `b`.
-pub fn constraint_dominates(a: &Individual, b: &Individual) -> bool {
+pub(crate) fn constraint_dominates(a: &Individual, b: &Individual) -> bool {
     match (a.is_feasible(), b.is_feasible()) {
         (true, true) => dominates(&a.costs, &b.costs),
         (true, false) => true,
@@ -38,7 +38,7 @@ pub fn constraint_dominates(a: &Individual, b: &Individual) -> bool {
 
 /// Deb's fast non-dominated sort under constraint domination: the fronts, best
 /// first, each a list of indices in increasing order.
-pub fn non_dominated_fronts(pop: &[Individual]) -> Vec<Vec<usize>> {
+pub(crate) fn non_dominated_fronts(pop: &[Individual]) -> Vec<Vec<usize>> {
     let n = pop.len();
     let mut dominated_by_me: Vec<Vec<usize>> = vec![Vec::new(); n];
     let mut domination_count = vec![0usize; n];
@@ -75,7 +75,7 @@ pub fn non_dominated_fronts(pop: &[Individual]) -> Vec<Vec<usize>> {
 /// Crowding distance of the members `front` (indices into `pop`), in the
 /// order of `front`: boundary points get infinity, the rest the sum over
 /// objectives of the normalised gap between their neighbours.
-pub fn crowding_distance(pop: &[Individual], front: &[usize]) -> Vec<f64> {
+pub(crate) fn crowding_distance(pop: &[Individual], front: &[usize]) -> Vec<f64> {
     let n = front.len();
     let mut distance = vec![0.0; n];
     if n <= 2 {
@@ -106,7 +106,7 @@ pub fn crowding_distance(pop: &[Individual], front: &[usize]) -> Vec<f64> {
 }
 
 /// Rank and crowding distance of every individual of `pop`.
-pub fn rank_and_crowding(pop: &[Individual]) -> (Vec<usize>, Vec<f64>) {
+pub(crate) fn rank_and_crowding(pop: &[Individual]) -> (Vec<usize>, Vec<f64>) {
     let mut rank = vec![0; pop.len()];
     let mut crowd = vec![0.0; pop.len()];
     for (r, front) in non_dominated_fronts(pop).iter().enumerate() {
@@ -121,7 +121,7 @@ pub fn rank_and_crowding(pop: &[Individual]) -> (Vec<usize>, Vec<f64>) {
 
 /// Indices of `pop` from best to worst by (front, crowding distance
 /// descending, index): the order NSGA-II survives by.
-pub fn crowded_order(pop: &[Individual]) -> Vec<usize> {
+pub(crate) fn crowded_order(pop: &[Individual]) -> Vec<usize> {
     let (rank, crowd) = rank_and_crowding(pop);
     let mut order: Vec<usize> = (0..pop.len()).collect();
     order.sort_by(|&a, &b| {

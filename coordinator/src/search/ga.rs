@@ -31,7 +31,7 @@ impl Default for GaConfig {
 }
 
 /// Whether `a` is better than `b` for the GA: smaller violation first, then higher fitness.
-pub fn better(a: &Individual, b: &Individual) -> bool {
+pub(crate) fn better(a: &Individual, b: &Individual) -> bool {
     match a.violation.compare(&b.violation) {
         std::cmp::Ordering::Less => true,
         std::cmp::Ordering::Greater => false,
@@ -40,7 +40,7 @@ pub fn better(a: &Individual, b: &Individual) -> bool {
 }
 
 /// Indices from best to worst (ties by index).
-pub fn order(pop: &[Individual]) -> Vec<usize> {
+pub(crate) fn order(pop: &[Individual]) -> Vec<usize> {
     let mut idx: Vec<usize> = (0..pop.len()).collect();
     idx.sort_by(|&a, &b| {
         pop[a]
@@ -59,7 +59,7 @@ pub fn order(pop: &[Individual]) -> Vec<usize> {
 }
 
 /// Offspring genomes for the next generation: `population - elites` of them.
-pub fn breed(
+pub(crate) fn breed(
     config: &GaConfig,
     cx: &CrossoverConfig,
     mutation: &MutationConfig,
@@ -76,7 +76,7 @@ pub fn breed(
 }
 
 /// The next generation: the elites of `parents` followed by `offspring`.
-pub fn survive(
+pub(crate) fn survive(
     config: &GaConfig,
     parents: Vec<Individual>,
     offspring: Vec<Individual>,

@@ -4,7 +4,7 @@
 //! objective) contribute nothing.
 
 /// Hypervolume of `points` (each `[f1, f2]`, minimised) with respect to `reference`.
-pub fn hypervolume_2d(points: &[[f64; 2]], reference: [f64; 2]) -> f64 {
+pub(crate) fn hypervolume_2d(points: &[[f64; 2]], reference: [f64; 2]) -> f64 {
     let mut inside: Vec<[f64; 2]> = points
         .iter()
         .copied()
@@ -31,7 +31,7 @@ pub fn hypervolume_2d(points: &[[f64; 2]], reference: [f64; 2]) -> f64 {
 
 /// Hypervolume of cost vectors (the cost frame of `problem.rs`, reference at the origin).
 /// Only the first two objectives count; fewer than two objectives give 0.
-pub fn hypervolume_of_costs<'a>(costs: impl IntoIterator<Item = &'a [f64]>) -> f64 {
+pub(crate) fn hypervolume_of_costs<'a>(costs: impl IntoIterator<Item = &'a [f64]>) -> f64 {
     let pts: Vec<[f64; 2]> = costs
         .into_iter()
         .filter(|c| c.len() >= 2)

@@ -65,7 +65,7 @@ impl Default for MigrationConfig {
 }
 
 /// The islands that island `i` of `k` sends to, in increasing order, without duplicates.
-pub fn destinations(topology: Topology, i: usize, k: usize) -> Vec<usize> {
+pub(crate) fn destinations(topology: Topology, i: usize, k: usize) -> Vec<usize> {
     if k < 2 {
         return Vec::new();
     }
@@ -80,14 +80,14 @@ pub fn destinations(topology: Topology, i: usize, k: usize) -> Vec<usize> {
 }
 
 /// Number of islands sending to each island (the same for every island in these topologies).
-pub fn in_degree(topology: Topology, k: usize) -> usize {
+pub(crate) fn in_degree(topology: Topology, k: usize) -> usize {
     (0..k)
         .filter(|&i| destinations(topology, i, k).contains(&0))
         .count()
 }
 
 /// Migrates between `islands`. `order(pop)` lists an island's indices from best to worst.
-pub fn migrate(
+pub(crate) fn migrate(
     config: &MigrationConfig,
     islands: &mut [Vec<Individual>],
     order: impl Fn(&[Individual]) -> Vec<usize>,

@@ -1,21 +1,26 @@
 //! The search core: problems, operators, GA, MOGA, NSGA-II and the island model. No I/O.
 
-pub mod algorithm;
-pub mod archive;
-pub mod dominance;
-pub mod engine;
-pub mod ga;
-pub mod hypervolume;
-pub mod island;
-pub mod moga;
-pub mod nsga2;
-pub mod operators;
-pub mod problem;
-pub mod selection;
+pub(crate) mod algorithm;
+pub(crate) mod archive;
+pub(crate) mod dominance;
+pub(crate) mod engine;
+pub(crate) mod ga;
+pub(crate) mod hypervolume;
+pub(crate) mod island;
+pub(crate) mod moga;
+pub(crate) mod nsga2;
+pub(crate) mod operators;
+pub(crate) mod problem;
+pub(crate) mod selection;
 
 pub use algorithm::Algorithm;
+pub use engine::InitConfig;
 pub use engine::{
     AlgorithmKind, Evolution, GenerationReport, SavedSearch, Search, SearchConfig, SearchError,
-    SearchState, resume, start,
+    SearchState, front_hypervolume, resume, start,
 };
+pub use ga::GaConfig;
+pub use island::MigrationConfig;
+pub use moga::MogaConfig;
+pub use operators::{CrossoverConfig, CrossoverKind, MutationConfig, MutationKind};
 pub use problem::{Individual, Problem};

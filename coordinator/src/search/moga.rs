@@ -57,7 +57,7 @@ impl MogaConfig {
 }
 
 /// Fonseca-Fleming ranks: 1 + the number of individuals that dominate each.
-pub fn ranks(pop: &[Individual]) -> Vec<usize> {
+pub(crate) fn ranks(pop: &[Individual]) -> Vec<usize> {
     (0..pop.len())
         .map(|i| {
             1 + (0..pop.len())
@@ -68,7 +68,7 @@ pub fn ranks(pop: &[Individual]) -> Vec<usize> {
 }
 
 /// The MOGA fitness of every individual (higher is better, all positive).
-pub fn fitness(pop: &[Individual], sigma_share: f64) -> Vec<f64> {
+pub(crate) fn fitness(pop: &[Individual], sigma_share: f64) -> Vec<f64> {
     let n = pop.len();
     let rank = ranks(pop);
     let mut order: Vec<usize> = (0..n).collect();
@@ -156,7 +156,7 @@ fn share(
 }
 
 /// Offspring genomes: as many as the population, parents by roulette or SUS.
-pub fn breed(
+pub(crate) fn breed(
     config: &MogaConfig,
     cx: &CrossoverConfig,
     mutation: &MutationConfig,
@@ -179,7 +179,7 @@ pub fn breed(
 }
 
 /// Generational replacement: the offspring are the next population.
-pub fn survive(_parents: Vec<Individual>, offspring: Vec<Individual>) -> Vec<Individual> {
+pub(crate) fn survive(_parents: Vec<Individual>, offspring: Vec<Individual>) -> Vec<Individual> {
     offspring
 }
 

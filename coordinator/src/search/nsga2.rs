@@ -11,7 +11,7 @@ use super::operators::{CrossoverConfig, MutationConfig, breed_pairs};
 use super::problem::Individual;
 
 /// Offspring genomes: as many as the population.
-pub fn breed(
+pub(crate) fn breed(
     cx: &CrossoverConfig,
     mutation: &MutationConfig,
     pop: &[Individual],
@@ -36,7 +36,7 @@ pub fn breed(
 }
 
 /// (mu + lambda) survival: the best `parents.len()` of parents and offspring together.
-pub fn survive(parents: Vec<Individual>, offspring: Vec<Individual>) -> Vec<Individual> {
+pub(crate) fn survive(parents: Vec<Individual>, offspring: Vec<Individual>) -> Vec<Individual> {
     let mu = parents.len();
     let mut all = parents;
     all.extend(offspring);

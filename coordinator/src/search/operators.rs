@@ -10,8 +10,8 @@ use serde::{Deserialize, Serialize};
 use super::problem::Individual;
 
 /// Lower and upper bound of every gene.
-pub const LOWER: f64 = 0.0;
-pub const UPPER: f64 = 1.0;
+pub(crate) const LOWER: f64 = 0.0;
+pub(crate) const UPPER: f64 = 1.0;
 
 /// Which crossover.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -93,7 +93,7 @@ fn clamp(x: f64) -> f64 {
 }
 
 /// Crosses two parents into two children according to `config`.
-pub fn crossover(
+pub(crate) fn crossover(
     config: &CrossoverConfig,
     a: &[f64],
     b: &[f64],
@@ -109,7 +109,7 @@ pub fn crossover(
 }
 
 /// BLX-α: each child gene uniform in [lo - α d, hi + α d], d = hi - lo, then clamped.
-pub fn blx(alpha: f64, a: &[f64], b: &[f64], rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
+pub(crate) fn blx(alpha: f64, a: &[f64], b: &[f64], rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
     let mut c1 = Vec::with_capacity(a.len());
     let mut c2 = Vec::with_capacity(a.len());
     for (&x, &y) in a.iter().zip(b) {
@@ -126,7 +126,7 @@ pub fn blx(alpha: f64, a: &[f64], b: &[f64], rng: &mut ChaCha8Rng) -> (Vec<f64>,
 /// Bounded SBX in the form of Deb's NSGA-II code: each gene crossed with
 /// probability 0.5, the spread factor drawn from the polynomial distribution
 /// truncated to the bounds, the two children swapped with probability 0.5.
-pub fn sbx(eta: f64, a: &[f64], b: &[f64], rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
+pub(crate) fn sbx(eta: f64, a: &[f64], b: &[f64], rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
     const EPS: f64 = 1.0e-14;
     let mut c1 = a.to_vec();
     let mut c2 = b.to_vec();
@@ -169,7 +169,7 @@ pub fn sbx(eta: f64, a: &[f64], b: &[f64], rng: &mut ChaCha8Rng) -> (Vec<f64>, V
 /// The breed loop every breeding algorithm shares: `wanted` children from
 /// pairs of parents chosen by `pair` (indices into `pop`), each pair crossed
 /// over and both children mutated, in that order of random draws.
-pub fn breed_pairs(
+pub(crate) fn breed_pairs(
     wanted: usize,
     cx: &CrossoverConfig,
     mutation: &MutationConfig,
@@ -191,7 +191,7 @@ pub fn breed_pairs(
 }
 
 /// Mutates `genes` in place according to `config`.
-pub fn mutate(config: &MutationConfig, genes: &mut [f64], rng: &mut ChaCha8Rng) {
+pub(crate) fn mutate(config: &MutationConfig, genes: &mut [f64], rng: &mut ChaCha8Rng) {
     let p = config.gene_probability(genes.len());
     match config.operator {
         MutationKind::Polynomial => polynomial_mutation(config.polynomial_eta, p, genes, rng),
@@ -200,7 +200,7 @@ pub fn mutate(config: &MutationConfig, genes: &mut [f64], rng: &mut ChaCha8Rng) 
 }
 
 /// Deb's bounded polynomial mutation, each gene with probability `p`.
-pub fn polynomial_mutation(eta: f64, p: f64, genes: &mut [f64], rng: &mut ChaCha8Rng) {
+pub(crate) fn polynomial_mutation(eta: f64, p: f64, genes: &mut [f64], rng: &mut ChaCha8Rng) {
     let range = UPPER - LOWER;
     let power = 1.0 / (eta + 1.0);
     for y in genes.iter_mut() {
@@ -224,7 +224,7 @@ pub fn polynomial_mutation(eta: f64, p: f64, genes: &mut [f64], rng: &mut ChaCha
 }
 
 /// Adds N(0, sigma^2) to each gene with probability `p`, then clamps.
-pub fn gaussian_mutation(sigma: f64, p: f64, genes: &mut [f64], rng: &mut ChaCha8Rng) {
+pub(crate) fn gaussian_mutation(sigma: f64, p: f64, genes: &mut [f64], rng: &mut ChaCha8Rng) {
     for y in genes.iter_mut() {
         if rng.random::<f64>() >= p {
             continue;
@@ -234,7 +234,7 @@ pub fn gaussian_mutation(sigma: f64, p: f64, genes: &mut [f64], rng: &mut ChaCha
 }
 
 /// A standard normal deviate (Box-Muller; one of the pair is used).
-pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
+pub(crate) fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
     // 1 - u lies in (0, 1], so the logarithm is finite.
     let u1: f64 = 1.0 - rng.random::<f64>();
     let u2: f64 = rng.random();

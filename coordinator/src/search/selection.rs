@@ -7,7 +7,7 @@ use rand_chacha::ChaCha8Rng;
 
 /// A tournament of `size` individuals drawn with replacement; `better(a, b)`
 /// says whether `a` beats `b`. Returns the winner's index.
-pub fn tournament(
+pub(crate) fn tournament(
     n: usize,
     size: usize,
     rng: &mut ChaCha8Rng,
@@ -25,7 +25,7 @@ pub fn tournament(
 
 /// `count` roulette-wheel draws proportional to `fitness` (non-negative; all
 /// zero means uniform).
-pub fn roulette(fitness: &[f64], count: usize, rng: &mut ChaCha8Rng) -> Vec<usize> {
+pub(crate) fn roulette(fitness: &[f64], count: usize, rng: &mut ChaCha8Rng) -> Vec<usize> {
     let total: f64 = fitness.iter().sum();
     (0..count)
         .map(|_| {
@@ -40,7 +40,11 @@ pub fn roulette(fitness: &[f64], count: usize, rng: &mut ChaCha8Rng) -> Vec<usiz
 
 /// Stochastic universal sampling: `count` equally spaced pointers over the
 /// fitness wheel from one random offset.
-pub fn stochastic_universal(fitness: &[f64], count: usize, rng: &mut ChaCha8Rng) -> Vec<usize> {
+pub(crate) fn stochastic_universal(
+    fitness: &[f64],
+    count: usize,
+    rng: &mut ChaCha8Rng,
+) -> Vec<usize> {
     let total: f64 = fitness.iter().sum();
     if total <= 0.0 || count == 0 {
         return (0..count)
@@ -76,7 +80,7 @@ fn pick(fitness: &[f64], target: f64) -> usize {
 }
 
 /// Fisher-Yates shuffle with the search RNG.
-pub fn shuffle<T>(items: &mut [T], rng: &mut ChaCha8Rng) {
+pub(crate) fn shuffle<T>(items: &mut [T], rng: &mut ChaCha8Rng) {
     for i in (1..items.len()).rev() {
         let j = rng.random_range(0..=i);
         items.swap(i, j);

@@ -1,6 +1,6 @@
 //! hoap-evaluator: the worker process of an evaluation pool. Started by
 //! `hoap-evo`; not meant to be run by hand. Parses its arguments and runs
-//! `hoap_evaluator::worker::run`. Exit codes: 0 after the coordinator went
+//! `hoap_evaluator::run`. Exit codes: 0 after the coordinator went
 //! away or SIGINT/SIGTERM, 2 for bad arguments or a bad task file, 1 when the
 //! run's services could not be joined.
 //!
@@ -9,7 +9,7 @@
 use std::path::PathBuf;
 
 use clap::Parser;
-use hoap_evaluator::worker::{self, FaultKind, Faults, WorkerArgs};
+use hoap_evaluator::{FaultKind, Faults, WorkerArgs};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -58,7 +58,7 @@ fn main() {
             wire_version: cli.fault_wire_version,
         },
     };
-    match worker::run(&args) {
+    match hoap_evaluator::run(&args) {
         Ok(_) => {}
         Err(e) => {
             eprintln!("hoap-evaluator {}: error: {e}", args.evaluator_id);

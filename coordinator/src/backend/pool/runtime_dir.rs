@@ -16,17 +16,17 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU32, Ordering};
 
 /// Where iceoryx2 puts shared memory on Linux.
-pub const SHM_DIR: &str = "/dev/shm";
+pub(crate) const SHM_DIR: &str = "/dev/shm";
 
 /// The default base directory of pool runtime directories.
-pub fn default_base() -> PathBuf {
+pub(crate) fn default_base() -> PathBuf {
     std::env::temp_dir().join("hoap-evo-pool")
 }
 
 /// A fresh run id, short because it ends up in socket paths: pid, a few bits
 /// of the clock and a per-process counter, in hex. Uniqueness on the machine
 /// comes from creating its directory (see [`PoolRuntimeDir::create`]).
-pub fn fresh_run_id() -> String {
+pub(crate) fn fresh_run_id() -> String {
     static COUNTER: AtomicU32 = AtomicU32::new(0);
     let millis = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
@@ -39,14 +39,14 @@ pub fn fresh_run_id() -> String {
 /// One pool run's runtime directory; [`PoolRuntimeDir::remove`] deletes it
 /// with the run's shared memory.
 #[derive(Debug)]
-pub struct PoolRuntimeDir {
+pub(crate) struct PoolRuntimeDir {
     run_id: String,
     dir: PathBuf,
 }
 
 impl PoolRuntimeDir {
     /// Creates `<base>/<run id>/` for a fresh run id, with its owner file.
-    pub fn create(base: &Path) -> std::io::Result<PoolRuntimeDir> {
+    pub(crate) fn create(base: &Path) -> std::io::Result<PoolRuntimeDir> {
         std::fs::create_dir_all(base)?;
         let mut attempts = 0;
         let (run_id, dir) = loop {
@@ -66,25 +66,25 @@ impl PoolRuntimeDir {
     }
 
     /// The run id (the run's iceoryx2 prefix is derived from it).
-    pub fn run_id(&self) -> &str {
+    pub(crate) fn run_id(&self) -> &str {
         &self.run_id
     }
 
     /// The directory itself.
-    pub fn path(&self) -> &Path {
+    pub(crate) fn path(&self) -> &Path {
         &self.dir
     }
 
-    pub fn task_file(&self) -> PathBuf {
+    pub(crate) fn task_file(&self) -> PathBuf {
         self.dir.join("task.bin")
     }
 
-    pub fn iceoryx2_root(&self) -> PathBuf {
+    pub(crate) fn iceoryx2_root(&self) -> PathBuf {
         self.dir.join("iox")
     }
 
     /// Removes the run's directory and its shared-memory files.
-    pub fn remove(&self) {
+    pub(crate) fn remove(&self) {
         remove_run(&self.dir, &self.run_id);
     }
 }
@@ -122,7 +122,7 @@ fn process_alive(pid: i32) -> bool {
 }
 
 /// Removes the runs under `base` whose owner process is gone; returns their ids.
-pub fn clean_stale_runs(base: &Path) -> Vec<String> {
+pub(crate) fn clean_stale_runs(base: &Path) -> Vec<String> {
     let Ok(entries) = std::fs::read_dir(base) else {
         return Vec::new();
     };

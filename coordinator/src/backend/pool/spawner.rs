@@ -11,13 +11,13 @@ use std::thread::JoinHandle;
 type Order = (Command, mpsc::Sender<std::io::Result<Child>>);
 
 /// The spawning thread; dropping it ends the thread.
-pub struct Spawner {
+pub(super) struct Spawner {
     orders: Option<mpsc::Sender<Order>>,
     thread: Option<JoinHandle<()>>,
 }
 
 impl Spawner {
-    pub fn new() -> std::io::Result<Spawner> {
+    pub(super) fn new() -> std::io::Result<Spawner> {
         let (orders, inbox) = mpsc::channel::<Order>();
         let thread = std::thread::Builder::new()
             .name("hoap-pool-spawner".into())
@@ -33,7 +33,7 @@ impl Spawner {
     }
 
     /// Starts `command` on the spawning thread.
-    pub fn spawn(&self, command: Command) -> std::io::Result<Child> {
+    pub(super) fn spawn(&self, command: Command) -> std::io::Result<Child> {
         let (reply, answer) = mpsc::channel();
         let gone = || std::io::Error::other("the pool's spawner thread is gone");
         self.orders

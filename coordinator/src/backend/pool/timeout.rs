@@ -36,7 +36,7 @@ impl Default for TimeoutPolicy {
 
 /// The evaluation times seen (a bounded window) and the timeout they imply.
 #[derive(Debug, Clone)]
-pub struct JobTimeout {
+pub(crate) struct JobTimeout {
     policy: TimeoutPolicy,
     window: Vec<f64>,
     next: usize,
@@ -47,7 +47,7 @@ pub struct JobTimeout {
 const WINDOW: usize = 255;
 
 impl JobTimeout {
-    pub fn new(policy: TimeoutPolicy) -> Self {
+    pub(crate) fn new(policy: TimeoutPolicy) -> Self {
         JobTimeout {
             policy,
             window: Vec::with_capacity(WINDOW),
@@ -57,7 +57,7 @@ impl JobTimeout {
     }
 
     /// Records one evaluation time [s].
-    pub fn record(&mut self, seconds: f64) {
+    pub(crate) fn record(&mut self, seconds: f64) {
         if !seconds.is_finite() || seconds < 0.0 {
             return;
         }
@@ -86,7 +86,7 @@ impl JobTimeout {
     }
 
     /// The timeout now.
-    pub fn current(&self) -> Duration {
+    pub(crate) fn current(&self) -> Duration {
         self.current
     }
 }
