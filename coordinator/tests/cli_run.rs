@@ -129,6 +129,15 @@ fn bad_input_exits_2_naming_the_place() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--population"), "{}", stderr(&o));
 
+    let o = hoap_evo(&["run", "--task", "walk", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("unknown task 'walk'") && e.contains("kick, sit, dance, zdt1, zdt2, zdt3"),
+        "{e}"
+    );
+    assert!(!out.exists(), "a refused run made {}", out.display());
+
     let o = hoap_evo(&["resume", base.join("nothing").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("config.toml"), "{}", stderr(&o));

@@ -78,31 +78,10 @@ fn genomes(count: usize, genes: usize, seed: u64) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The parts of an evaluation that are results (cpu_s is a cost).
-fn result_bits(e: &Evaluation) -> (String, Vec<u64>, Vec<u64>, u64) {
-    let m = &e.metrics;
-    let metrics = [
-        m.fitness,
-        m.ball_distance_m,
-        m.chest_vmax_mps,
-        m.max_tilt_rad,
-        m.min_zmp_margin_m,
-        m.waist_box_distance_m,
-        m.max_zmp_error_m,
-        m.duration_s,
-    ];
-    (
-        format!("{:?}", e.status),
-        e.objectives.iter().map(|v| v.to_bits()).collect(),
-        metrics.iter().map(|v| v.to_bits()).collect(),
-        e.sim_steps,
-    )
-}
-
 fn assert_same(a: &[Evaluation], b: &[Evaluation]) {
     assert_eq!(a.len(), b.len());
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        assert_eq!(result_bits(x), result_bits(y), "job {i} differs");
+        assert!(x.same_result(y), "job {i} differs: {x:?} against {y:?}");
     }
 }
 
@@ -304,11 +283,7 @@ fn a_job_that_kills_every_evaluator_is_marked_failed() {
     assert_eq!(results[5].status, Status::Error(ErrorKind::Failed));
     let expected = in_process(&task, &batch);
     for i in (0..30).filter(|&i| i != 5) {
-        assert_eq!(
-            result_bits(&results[i]),
-            result_bits(&expected[i]),
-            "job {i}"
-        );
+        assert!(results[i].same_result(&expected[i]), "job {i}");
     }
     // The pool goes on working afterwards.
     let again = pool.evaluate_batch(&batch[6..]).unwrap();

@@ -196,26 +196,18 @@ pub fn create_evaluator(
     limits: RunLimits,
 ) -> Result<CoordinatorChannel, ServiceError> {
     let buffer = limits.buffer();
-    let requests = node
-        .service_builder(&name(&requests_service(run_id, evaluator_id))?)
-        .publish_subscribe::<Request>()
-        .max_publishers(1)
-        .max_subscribers(1)
-        .max_nodes(4)
-        .history_size(0)
-        .subscriber_max_buffer_size(buffer)
-        .create()
-        .map_err(failed("create requests service"))?;
-    let replies = node
-        .service_builder(&name(&replies_service(run_id, evaluator_id))?)
-        .publish_subscribe::<Reply>()
-        .max_publishers(1)
-        .max_subscribers(1)
-        .max_nodes(4)
-        .history_size(0)
-        .subscriber_max_buffer_size(buffer)
-        .create()
-        .map_err(failed("create replies service"))?;
+    let requests = point_to_point::<Request>(
+        node,
+        &requests_service(run_id, evaluator_id),
+        buffer,
+        "create requests service",
+    )?;
+    let replies = point_to_point::<Reply>(
+        node,
+        &replies_service(run_id, evaluator_id),
+        buffer,
+        "create replies service",
+    )?;
     let wake = node
         .service_builder(&name(&wake_event(run_id, evaluator_id))?)
         .event()
@@ -238,6 +230,28 @@ pub fn create_evaluator(
             .create()
             .map_err(failed("create wake notifier"))?,
     })
+}
+
+/// Creates a publish-subscribe service with one publisher and one subscriber
+/// (the coordinator's and an evaluator's node, and room for the nodes of a
+/// dead evaluator and its replacement) whose subscriber buffers `buffer`
+/// samples.
+fn point_to_point<T: std::fmt::Debug + ZeroCopySend + 'static>(
+    node: &Node<Ipc>,
+    service: &str,
+    buffer: usize,
+    what: &'static str,
+) -> Result<iceoryx2::service::port_factory::publish_subscribe::PortFactory<Ipc, T, ()>, ServiceError>
+{
+    node.service_builder(&name(service)?)
+        .publish_subscribe::<T>()
+        .max_publishers(1)
+        .max_subscribers(1)
+        .max_nodes(4)
+        .history_size(0)
+        .subscriber_max_buffer_size(buffer)
+        .create()
+        .map_err(failed(what))
 }
 
 /// An evaluator's ends of its run's services.

@@ -200,6 +200,28 @@ impl Evaluation {
             cpu_s: 0.0,
         }
     }
+
+    /// Whether two evaluations give the same result bit for bit: status,
+    /// objectives, metrics and simulation steps (`cpu_s` is a cost, not a
+    /// result). The determinism tests compare backends, evaluator counts and
+    /// faults with it.
+    ///
+    /// ```
+    /// use hoap_evaluation::{Evaluation, Status};
+    /// let a = Evaluation::rejected(Status::Ok, 2);
+    /// let mut b = a.clone();
+    /// b.cpu_s = 1.0;
+    /// assert!(a.same_result(&b));
+    /// b.objectives[1] = -0.0;
+    /// assert!(!a.same_result(&b));
+    /// ```
+    pub fn same_result(&self, other: &Evaluation) -> bool {
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        self.status == other.status
+            && bits(&self.objectives) == bits(&other.objectives)
+            && bits(&self.metrics.values()) == bits(&other.metrics.values())
+            && self.sim_steps == other.sim_steps
+    }
 }
 
 #[cfg(test)]

@@ -636,20 +636,10 @@ mod tests {
 
     /// Deterministic genomes in [0, 1].
     fn genomes(count: usize, genes: usize, seed: u64) -> Vec<Vec<f64>> {
-        let mut state = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         (0..count)
-            .map(|_| {
-                (0..genes)
-                    .map(|_| {
-                        state = state
-                            .wrapping_mul(6364136223846793005)
-                            .wrapping_add(1442695040888963407);
-                        (state >> 11) as f64 / (1u64 << 53) as f64
-                    })
-                    .collect()
-            })
+            .map(|_| (0..genes).map(|_| rng.random::<f64>()).collect())
             .collect()
     }
 
@@ -674,20 +664,10 @@ mod tests {
         Scheduler::start(transport, task, config).expect("the fake workers start")
     }
 
-    /// The parts of an evaluation that are results (cpu_s is a cost).
-    fn result_bits(e: &Evaluation) -> (String, Vec<u64>, Vec<u64>, u64) {
-        (
-            format!("{:?}", e.status),
-            e.objectives.iter().map(|v| v.to_bits()).collect(),
-            e.metrics.values().iter().map(|v| v.to_bits()).collect(),
-            e.sim_steps,
-        )
-    }
-
     fn assert_same(a: &[Evaluation], b: &[Evaluation]) {
         assert_eq!(a.len(), b.len());
         for (i, (x, y)) in a.iter().zip(b).enumerate() {
-            assert_eq!(result_bits(x), result_bits(y), "job {i} differs");
+            assert!(x.same_result(y), "job {i} differs: {x:?} against {y:?}");
         }
     }
 
@@ -867,11 +847,7 @@ mod tests {
         assert_eq!(results[1].status, Status::Error(ErrorKind::Failed));
         let expected = in_process(&task, &batch);
         for i in (0..20).filter(|&i| i != 1) {
-            assert_eq!(
-                result_bits(&results[i]),
-                result_bits(&expected[i]),
-                "job {i}"
-            );
+            assert!(results[i].same_result(&expected[i]), "job {i}");
         }
     }
 
@@ -890,11 +866,7 @@ mod tests {
         assert_eq!(results[5].status, Status::Error(ErrorKind::Failed));
         let expected = in_process(&task, &batch);
         for i in (0..30).filter(|&i| i != 5) {
-            assert_eq!(
-                result_bits(&results[i]),
-                result_bits(&expected[i]),
-                "job {i}"
-            );
+            assert!(results[i].same_result(&expected[i]), "job {i}");
         }
         // After its first death the poison job ran alone on each worker it killed.
         let log = &s.transport().log;
