@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use hoap_tasks::TaskKind;
+use hoap_tasks::{BallProfile, ServoProfile, TaskKind};
 
 /// Evolve whole-body motions of the Fujitsu HOAP-1 humanoid.
 #[derive(Debug, Parser)]
@@ -73,6 +73,33 @@ pub struct EvaluateArgs {
     /// Write the simulated joints, ZMP and centre of mass as CSV into DIR.
     #[arg(long, value_name = "DIR")]
     pub trace: Option<PathBuf>,
+    /// Joint servos: hoap1 (the real robot's limits) or paper (no torque or
+    /// speed limit, as the paper's simulation).
+    #[arg(long, value_parser = servo_profile, default_value = "hoap1")]
+    pub servo: ServoProfile,
+    /// The kick's ball: toy or golf (a golf ball on a stimp-10 green)
+    /// [default: toy].
+    #[arg(long, value_parser = ball_profile)]
+    pub ball: Option<BallProfile>,
+}
+
+/// A servo profile named on the command line.
+fn servo_profile(name: &str) -> Result<ServoProfile, String> {
+    ServoProfile::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = ServoProfile::ALL.iter().map(|p| p.name()).collect();
+        format!(
+            "unknown servo profile '{name}' (one of: {})",
+            names.join(", ")
+        )
+    })
+}
+
+/// A ball profile named on the command line.
+fn ball_profile(name: &str) -> Result<BallProfile, String> {
+    BallProfile::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = BallProfile::ALL.iter().map(|p| p.name()).collect();
+        format!("unknown ball '{name}' (one of: {})", names.join(", "))
+    })
 }
 
 #[derive(Debug, Args)]

@@ -110,3 +110,70 @@ fn stability_favours_the_zmp_method() {
         .sum();
     assert_eq!(split, 12);
 }
+
+/// `--servo` and `--ball` choose the models, the report names them, and the
+/// tracking metrics show the executed motion against the planned one.
+#[test]
+fn servo_and_ball_profiles_are_chosen_on_the_command_line() {
+    let kick = motions().join("kick.toml");
+    let kick = kick.to_str().unwrap();
+    let toy = evaluate_json(&["--json", "evaluate", kick]);
+    assert_eq!(toy["servo"], "hoap1");
+    assert_eq!(toy["ball"], "toy");
+    let golf = evaluate_json(&[
+        "--json", "evaluate", kick, "--servo", "paper", "--ball", "golf",
+    ]);
+    assert_eq!(golf["servo"], "paper");
+    assert_eq!(golf["ball"], "golf");
+    for e in [&toy, &golf] {
+        assert_eq!(e["status"], "ok", "{e}");
+        // kick.toml is slow: the servos follow it closely and the toe meets
+        // the ball at the planned speed.
+        let tracking = e["max_tracking_error_rad"].as_f64().unwrap();
+        assert!(tracking > 0.0 && tracking < 0.05, "{tracking}");
+        let planned = e["toe_speed_planned_mps"].as_f64().unwrap();
+        let simulated = e["toe_speed_simulated_mps"].as_f64().unwrap();
+        assert!(planned > 0.1, "{planned}");
+        assert!(
+            (simulated / planned - 1.0).abs() < 0.1,
+            "{simulated} against {planned}"
+        );
+    }
+    // Another ball, another distance: the golf ball on a green rolls v^2/2a.
+    let (r_toy, r_golf) = (
+        toy["ball_distance_m"].as_f64().unwrap(),
+        golf["ball_distance_m"].as_f64().unwrap(),
+    );
+    assert!((r_toy - r_golf).abs() > 0.05, "{r_toy} {r_golf}");
+
+    let sit = motions().join("sit.toml");
+    for (args, says) in [
+        (
+            vec![
+                "evaluate",
+                sit.to_str().unwrap(),
+                "--task",
+                "sit",
+                "--ball",
+                "golf",
+            ],
+            "--ball: the sit task has no ball",
+        ),
+        (
+            vec!["evaluate", kick, "--servo", "warp"],
+            "unknown servo profile 'warp' (one of: hoap1, paper)",
+        ),
+        (
+            vec!["evaluate", kick, "--ball", "beach"],
+            "unknown ball 'beach' (one of: toy, golf)",
+        ),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}

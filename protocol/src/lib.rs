@@ -26,7 +26,7 @@ use iceoryx2::prelude::*;
 /// Version of everything in this crate as it appears on the wire. Bump it on
 /// any change of a wire type's layout or meaning, and the `vN` suffix of the
 /// type names with it.
-pub const WIRE_VERSION: u32 = 2;
+pub const WIRE_VERSION: u32 = 3;
 
 /// Most genes a [`Request`] carries. The real tasks have well under 64 genes
 /// (a kick has a few keyframes of a dozen joints); ZDT uses 30.
@@ -37,14 +37,14 @@ pub const MAX_OBJECTIVES: usize = 4;
 
 /// Number of metric slots in a [`Reply`]. Their order is fixed by the
 /// evaluator (see `wire`).
-pub const METRIC_COUNT: usize = 8;
+pub const METRIC_COUNT: usize = 11;
 
 /// Name of the coordinator's iceoryx2 node in every run.
 pub const COORDINATOR_NODE_NAME: &str = "hoap-coordinator";
 
 /// One evaluation job, coordinator to evaluator.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("hoap_evo.Request.v2")]
+#[type_name("hoap_evo.Request.v3")]
 #[repr(C)]
 pub struct Request {
     /// Unique within a run; a re-sent job gets a new id.
@@ -133,7 +133,7 @@ impl RefusalCode {
 
 /// The answer to one [`Request`], evaluator to coordinator.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("hoap_evo.Reply.v2")]
+#[type_name("hoap_evo.Reply.v3")]
 #[repr(C)]
 pub struct Reply {
     /// The `job_id` of the request answered.

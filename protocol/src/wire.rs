@@ -3,7 +3,9 @@
 //!
 //! Metrics travel in this fixed order (`Reply::metrics[i]`):
 //! 0 fitness, 1 ball_distance_m, 2 chest_vmax_mps, 3 max_tilt_rad,
-//! 4 min_zmp_margin_m, 5 waist_box_distance_m, 6 max_zmp_error_m, 7 duration_s.
+//! 4 min_zmp_margin_m, 5 waist_box_distance_m, 6 max_zmp_error_m, 7 duration_s,
+//! 8 max_tracking_error_rad, 9 toe_speed_planned_mps, 10 toe_speed_simulated_mps
+//! (`Metrics::NAMES`).
 //!
 //! Status: `Ok`; `Lethal` with the [`LethalReason`] code as `reason`; `Fell`
 //! with `fell_at_s`; `Error` with the [`ErrorKind`] code as `reason`.
@@ -228,6 +230,9 @@ mod tests {
                 waist_box_distance_m: 6.0,
                 max_zmp_error_m: 7.0,
                 duration_s: 8.0,
+                max_tracking_error_rad: 9.0,
+                toe_speed_planned_mps: 10.0,
+                toe_speed_simulated_mps: 11.0,
             },
             sim_steps: 42,
             cpu_s: 0.25,

@@ -1,4 +1,4 @@
-//! `hoap-evo evaluate MOTION.toml [--task kick|sit] [--trace DIR]`: convert one
+//! `hoap-evo evaluate MOTION.toml [--task kick|sit] [--servo P] [--ball B] [--trace DIR]`: convert one
 //! motion with the pipeline, simulate it in the task's scene and report its
 //! metrics; `--trace` writes the simulated joints, root pose, ball, the
 //! measured and planned ZMP and the centre of mass as CSV, with the motion
@@ -14,7 +14,7 @@ use hoap_pipeline::{Motion, Trajectory};
 use hoap_sim::TraceRow;
 use hoap_tasks::SitTask;
 use hoap_tasks::Status;
-use hoap_tasks::{KickTask, MotionReport};
+use hoap_tasks::{BallProfile, KickTask, MotionReport, ServoProfile};
 use serde::Serialize;
 
 use super::Context;
@@ -40,6 +40,15 @@ pub(crate) struct EvaluateReport {
     /// The pipeline's largest |desired - computed| ZMP [m].
     pub max_zmp_error_m: f64,
     pub duration_s: f64,
+    /// The servo profile simulated.
+    pub servo: &'static str,
+    /// The ball profile simulated (kick).
+    pub ball: Option<&'static str>,
+    /// Largest |measured - planned| joint angle [rad].
+    pub max_tracking_error_rad: f64,
+    /// The right toe's planned and simulated speed just before it met the ball [m/s].
+    pub toe_speed_planned_mps: f64,
+    pub toe_speed_simulated_mps: f64,
     pub objectives: Vec<f64>,
     pub sim_steps: u64,
     pub cpu_s: f64,
@@ -48,13 +57,32 @@ pub(crate) struct EvaluateReport {
 pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     let motion = Motion::load(&args.motion).input()?;
     let record = args.trace.is_some();
-    let (task, report) = match args.task {
-        MotionTask::Kick => ("kick", KickTask::builtin().evaluate_motion(&motion, record)),
-        MotionTask::Sit => ("sit", SitTask::builtin().evaluate_motion(&motion, record)),
+    let ball = match (args.task, args.ball) {
+        (MotionTask::Kick, ball) => Some(ball.unwrap_or_default()),
+        (MotionTask::Sit, None) => None,
+        (MotionTask::Sit, Some(_)) => {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--ball: the sit task has no ball (it takes --servo only)"
+            )));
+        }
+    };
+    let (task, report) = match (args.task, ball) {
+        (MotionTask::Kick, ball) => (
+            "kick",
+            KickTask::builtin()
+                .with_models(args.servo, ball.unwrap_or_default())
+                .evaluate_motion(&motion, record),
+        ),
+        (MotionTask::Sit, _) => (
+            "sit",
+            SitTask::builtin()
+                .with_servo(args.servo)
+                .evaluate_motion(&motion, record),
+        ),
     };
     if let Some(dir) = &args.trace {
         write_trace(dir, &report).internal()?;
-        write_trace_source(dir, task, &motion).internal()?;
+        write_trace_source(dir, task, args.servo, ball, &motion).internal()?;
     }
     let e = &report.evaluation;
     let (status, detail) = match e.status {
@@ -77,6 +105,11 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         waist_box_distance_m: e.metrics.waist_box_distance_m,
         max_zmp_error_m: e.metrics.max_zmp_error_m,
         duration_s: e.metrics.duration_s,
+        servo: args.servo.name(),
+        ball: ball.map(BallProfile::name),
+        max_tracking_error_rad: e.metrics.max_tracking_error_rad,
+        toe_speed_planned_mps: e.metrics.toe_speed_planned_mps,
+        toe_speed_simulated_mps: e.metrics.toe_speed_simulated_mps,
         objectives: e.objectives.clone(),
         sim_steps: e.sim_steps,
         cpu_s: e.cpu_s,
@@ -86,6 +119,10 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     } else {
         println!("motion            {}", out.motion);
         println!("task              {}", out.task);
+        println!("servo             {}", out.servo);
+        if let Some(ball) = out.ball {
+            println!("ball              {ball}");
+        }
         println!("status            {} {}", out.status, out.detail);
         println!("fell              {}", out.fell);
         println!("ball_distance_m   {:.4}", out.ball_distance_m);
@@ -96,6 +133,13 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         if task == "sit" {
             println!("waist_box_dist_m  {:.4}", out.waist_box_distance_m);
         }
+        println!("max_tracking_rad  {:.4}", out.max_tracking_error_rad);
+        if task == "kick" {
+            println!(
+                "toe_speed_mps     {:.3} planned, {:.3} simulated",
+                out.toe_speed_planned_mps, out.toe_speed_simulated_mps
+            );
+        }
         println!("sim_steps         {}", out.sim_steps);
         println!("cpu_s             {:.3}", out.cpu_s);
         Ok(())
@@ -103,11 +147,21 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
 }
 
 /// What the trace is of: `trace.toml` (the task) and `motion.toml` (the motion).
-fn write_trace_source(dir: &Path, task: &str, motion: &Motion) -> anyhow::Result<()> {
-    let meta = format!(
-        "# What `hoap-evo evaluate --trace` simulated; `hoap-evo view {}` shows it.\ntask = \"{task}\"\nmotion = \"motion.toml\"\n",
-        dir.display()
+fn write_trace_source(
+    dir: &Path,
+    task: &str,
+    servo: ServoProfile,
+    ball: Option<BallProfile>,
+    motion: &Motion,
+) -> anyhow::Result<()> {
+    let mut meta = format!(
+        "# What `hoap-evo evaluate --trace` simulated; `hoap-evo view {}` shows it.\ntask = \"{task}\"\nmotion = \"motion.toml\"\nservo = \"{}\"\n",
+        dir.display(),
+        servo.name()
     );
+    if let Some(ball) = ball {
+        writeln!(meta, "ball = \"{}\"", ball.name())?;
+    }
     for (name, text) in [
         (TRACE_FILE, meta),
         (TRACE_MOTION_FILE, motion.to_toml_string()),

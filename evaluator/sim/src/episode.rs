@@ -65,6 +65,8 @@ pub fn simulate(
                 max_tilt_rad: 0.0,
                 min_zmp_margin_m: 0.0,
                 ball: None,
+                max_tracking_error_rad: 0.0,
+                ball_contact: None,
                 final_root: Isometry3::identity(),
                 trace: Vec::new(),
             },

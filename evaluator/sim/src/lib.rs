@@ -15,8 +15,9 @@ mod simulation;
 pub use episode::{Simulated, hoap1, simulate};
 pub use fall::{FallCause, FallParams};
 pub use robot::{BodyError, BodyModel};
-pub use scene::{BallParams, BoxParams, FloorParams, Props, SceneParams, StepParams};
-pub use servo::ServoParams;
+pub use scene::{BallParams, BallProfile, BoxParams, FloorParams, Props, SceneParams, StepParams};
+pub use servo::{ServoParams, ServoProfile};
 pub use simulation::{
-    BallEnd, RollParams, SimOutcome, SimSettings, Simulation, TraceRow, roll_to_rest, run,
+    BALL_MOVING_MPS, BallContact, BallEnd, RollParams, SimOutcome, SimSettings, Simulation,
+    TraceRow, roll_to_rest, run,
 };

@@ -124,6 +124,20 @@ impl BodyModel {
         out
     }
 
+    /// The toe of a foot in its link's frame: the middle of the front bottom
+    /// edge of the foot's boxes (the point that meets the kick's ball).
+    pub fn toe(&self, side: hoap_models::Side) -> Point3<f64> {
+        let foot = self.feet[side.index()];
+        let corners = self.box_corners(foot, &Isometry3::identity());
+        let x = corners
+            .iter()
+            .map(|p| p.x)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let z = corners.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+        let y = corners.iter().map(|p| p.y).sum::<f64>() / corners.len().max(1) as f64;
+        Point3::new(x, y, z)
+    }
+
     /// Lowest point of the soles for a root pose and joint vector [m].
     pub fn lowest_sole_z(&self, root: &Isometry3<f64>, q: &[f64]) -> f64 {
         let poses = self.link_poses(root, q);

@@ -8,7 +8,10 @@ use nalgebra::{Point3, Vector3};
 use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::convert::{point_to_rapier, vec_to_rapier};
+use super::convert::{point_to_rapier, vec_from_rapier, vec_to_rapier};
+
+/// Gravity [m/s^2], along -z.
+pub(crate) const GRAVITY: f64 = 9.81;
 
 /// Collision groups: who touches whom.
 pub(crate) mod groups {
@@ -95,19 +98,23 @@ impl Default for FloorParams {
     }
 }
 
-/// The kick task's ball.
+/// The kick task's ball. [`BallProfile`] names the calibrated balls.
 ///
-/// Rapier has no rolling resistance; the ball's angular damping stands in for
-/// it and decides where a rolling ball stops. With angular damping `c` a solid
-/// ball rolling without slipping decelerates as dv/dt = -(2/7) c v, so it
-/// travels 3.5 v0 / c from speed v0. `rolling_damping` is calibrated so that a
-/// ball launched rolling at 1.83 m/s (the release speed of a golf
-/// stimpmeter) stops after 3.0 m, the reading of a medium putting carpet
-/// ("stimp 10"): c = 3.5 x 1.83 / 3.0 = 2.1. The test
-/// `ball_rolls_the_calibrated_distance_on_carpet` checks it in the simulator.
+/// Rapier has no rolling resistance, so two models stand in for it, either
+/// or both:
+/// - `rolling_resistance` C_rr, the physical one: a torque C_rr·m·g·r
+///   against the ball's rolling while it touches the floor (the normal
+///   force's offset ahead of the contact point, e = C_rr·r). A solid ball
+///   (I = 2/5 m r^2) rolling without slipping then loses speed at the
+///   constant rate a = C_rr·g / 1.4 and rolls v0^2 / (2a) from speed v0.
+/// - `rolling_damping` c, an angular damping [1/s]: the speed decays as
+///   dv/dt = -(2/7)·c·v, so the ball rolls 3.5·v0 / c, in proportion to v0.
+///
+/// The tests `ball_rolls_the_calibrated_distance_on_carpet` and
+/// `golf_ball_rolls_the_stimpmeter_distance` check both in the simulator.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BallParams {
-    /// Radius [m]: a small toy ball, about a third of HOAP-1's shank length.
+    /// Radius [m].
     pub radius_m: f64,
     /// Mass [kg].
     pub mass_kg: f64,
@@ -117,20 +124,125 @@ pub struct BallParams {
     pub restitution: f64,
     /// Angular damping standing in for rolling resistance [1/s] (see above).
     pub rolling_damping: f64,
+    /// Rolling-resistance coefficient C_rr (dimensionless, see above).
+    pub rolling_resistance: f64,
     /// Gap between the right toe and the ball at the start [m].
     pub toe_gap_m: f64,
 }
 
 impl Default for BallParams {
+    /// The [`BallProfile::Toy`] ball.
     fn default() -> Self {
-        BallParams {
-            radius_m: 0.035,
-            mass_kg: 0.05,
-            friction: 0.8,
-            restitution: 0.3,
-            rolling_damping: 2.1,
-            toe_gap_m: 0.005,
+        BallProfile::Toy.params()
+    }
+}
+
+/// A named, calibrated ball and surface.
+///
+/// ```
+/// use hoap_sim::BallProfile;
+/// let golf = BallProfile::Golf.params();
+/// // Released at the stimpmeter's 1.83 m/s, it rolls 10 ft (3.048 m).
+/// let decel = golf.rolling_resistance * 9.81 / 1.4;
+/// assert!((1.83f64.powi(2) / (2.0 * decel) - 3.048).abs() < 0.001);
+/// assert_eq!(BallProfile::from_name("toy"), Some(BallProfile::Toy));
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BallProfile {
+    /// The project's first ball: a small toy ball (radius 0.035 m, a third
+    /// of HOAP-1's shank, 50 g) whose rolling resistance is an angular
+    /// damping of 2.1 /s, chosen so that it stops after 3.0 m from 1.83 m/s
+    /// (the stimpmeter's numbers, see `Golf`). Its roll grows in proportion
+    /// to the launch speed, which a real ball's does not (it rolls v0^2 / 2a);
+    /// kept as the default so that earlier results stay comparable.
+    #[default]
+    Toy,
+    /// A golf ball on a putting green, as their governing bodies specify
+    /// them. The ball: the Rules of Golf's limits, diameter at least
+    /// 42.67 mm and mass at most 45.93 g (R&A/USGA Equipment Rules, Part 4).
+    /// The green: a medium-fast green reads 10 ft on the USGA stimpmeter,
+    /// whose ramp releases the ball rolling at 6 ft/s, 1.83 m/s (USGA,
+    /// "Stimpmeter Instruction Booklet"); so the ball decelerates at
+    /// a = 1.83^2 / (2 x 3.048 m) = 0.549 m/s^2, and C_rr = 1.4 a / g = 0.0784.
+    /// Restitution 0.3: it is struck by the robot's rubber sole, not a club.
+    Golf,
+}
+
+impl BallProfile {
+    /// Every profile, in the order the command line lists them.
+    pub const ALL: [BallProfile; 2] = [BallProfile::Toy, BallProfile::Golf];
+
+    /// Its name in configurations and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            BallProfile::Toy => "toy",
+            BallProfile::Golf => "golf",
         }
+    }
+
+    /// The profile called `name`.
+    pub fn from_name(name: &str) -> Option<BallProfile> {
+        BallProfile::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// The ball's parameters.
+    pub fn params(self) -> BallParams {
+        match self {
+            BallProfile::Toy => BallParams {
+                radius_m: 0.035,
+                mass_kg: 0.05,
+                friction: 0.8,
+                restitution: 0.3,
+                rolling_damping: 2.1,
+                rolling_resistance: 0.0,
+                toe_gap_m: 0.005,
+            },
+            BallProfile::Golf => BallParams {
+                radius_m: 0.042_67 / 2.0,
+                mass_kg: 0.045_93,
+                friction: 0.8,
+                restitution: 0.3,
+                rolling_damping: 0.0,
+                rolling_resistance: 1.4 * (1.83f64.powi(2) / (2.0 * 3.048)) / GRAVITY,
+                toe_gap_m: 0.005,
+            },
+        }
+    }
+}
+
+/// Applies the rolling resistance of `ball` (see [`BallParams`]) to its body
+/// for the next step of `dt`, while it touches the floor: the deceleration
+/// a = C_rr·g / 1.4 of a solid ball rolling without slipping, as a force
+/// m·a against its horizontal velocity and a torque (2/5)·m·r·a against its
+/// rolling, so that the floor's friction need not couple them (rapier's does
+/// so only loosely: with the torque alone, the ball slipped and stopped 12 %
+/// short). Neither is ever more than stops its motion within the step.
+pub(crate) fn apply_rolling_resistance(
+    world: &mut PhysicsWorld,
+    body: RigidBodyHandle,
+    ball: &BallParams,
+    dt: f64,
+) {
+    let rb = &mut world.bodies[body];
+    rb.reset_forces(false);
+    rb.reset_torques(false);
+    if ball.rolling_resistance <= 0.0 || f64::from(rb.translation().z) > ball.radius_m + 0.001 {
+        return;
+    }
+    let decel = ball.rolling_resistance * GRAVITY / 1.4;
+    let (m, r) = (ball.mass_kg, ball.radius_m);
+    let horizontal = |v: Vector3<f64>| Vector3::new(v.x, v.y, 0.0);
+    let v = horizontal(vec_from_rapier(rb.linvel()));
+    if v.norm() > 0.0 {
+        let f = -v / v.norm() * (m * decel).min(m * v.norm() / dt);
+        rb.add_force(vec_to_rapier(&f), true);
+    }
+    let w = horizontal(vec_from_rapier(rb.angvel()));
+    if w.norm() > 0.0 {
+        let inertia = 0.4 * m * r * r;
+        let t = -w / w.norm() * (inertia * decel / r).min(inertia * w.norm() / dt);
+        rb.add_torque(vec_to_rapier(&t), true);
     }
 }
 
@@ -289,7 +401,7 @@ pub(crate) fn insert_box(
 /// A fresh world with gravity along -z and the given step settings.
 pub(crate) fn new_world(step: &StepParams) -> PhysicsWorld {
     PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
+        gravity: Vector::new(0.0, 0.0, -GRAVITY as Real),
         integration_parameters: step.integration_parameters(),
         ..PhysicsWorld::default()
     }

@@ -33,12 +33,75 @@ pub struct ServoParams {
 }
 
 impl Default for ServoParams {
+    /// The [`ServoProfile::Hoap1`] servos.
     fn default() -> Self {
-        ServoParams {
+        ServoProfile::Hoap1.params()
+    }
+}
+
+/// A named servo model: the gains and limits of every joint's servo.
+///
+/// ```
+/// use hoap_sim::ServoProfile;
+/// assert_eq!(ServoProfile::from_name("paper"), Some(ServoProfile::Paper));
+/// assert_eq!(ServoProfile::Hoap1.params().max_speed_rps, 5.0);
+/// assert!(ServoProfile::Paper.params().max_speed_rps > 10.0 * 5.0);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ServoProfile {
+    /// Servos limited as the real robot's: 9 N·m and 5 rad/s on every joint.
+    /// HOAP-1's documentation gives no servo limits; these are the limits the
+    /// Webots model of its successor HOAP-2 sets on every joint
+    /// (`cyberbotics/webots`, `projects/robots/fujitsu/hoap2/protos/Hoap2.proto`,
+    /// REFERENCE.md §1), the closest published numbers. For motions meant
+    /// for hardware. Gains 1000 N·m/rad and 20 N·m·s/rad (see the module doc).
+    /// A 0.5 rad step on a shoulder settles within 1 % in 0.15 s (0.1 s at
+    /// 5 rad/s, then the servo's lag). The speed limit caps the command: the
+    /// soft motor catching up moves the joint up to 10 % faster (5.4 rad/s).
+    #[default]
+    Hoap1,
+    /// Servos as the paper's OpenHRP runs had them: position servos that track
+    /// the plan, with no torque or speed limit of their own (the paper's
+    /// section 5.2: "the torque was not limited"). The limits left, 200 N·m
+    /// and 100 rad/s, only keep a diverging state from launching a link: a
+    /// planned kick needs under 20 rad/s and a few N·m. Same gains as `hoap1`.
+    /// A 0.5 rad step on a shoulder settles within 1 % in 0.06 s.
+    Paper,
+}
+
+impl ServoProfile {
+    /// Every profile, in the order the command line lists them.
+    pub const ALL: [ServoProfile; 2] = [ServoProfile::Hoap1, ServoProfile::Paper];
+
+    /// Its name in configurations and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ServoProfile::Hoap1 => "hoap1",
+            ServoProfile::Paper => "paper",
+        }
+    }
+
+    /// The profile called `name`.
+    pub fn from_name(name: &str) -> Option<ServoProfile> {
+        ServoProfile::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// The servo parameters of the profile.
+    pub fn params(self) -> ServoParams {
+        let gains = ServoParams {
             stiffness: 1000.0,
             damping: 20.0,
             max_torque_nm: 9.0,
             max_speed_rps: 5.0,
+        };
+        match self {
+            ServoProfile::Hoap1 => gains,
+            ServoProfile::Paper => ServoParams {
+                max_torque_nm: 200.0,
+                max_speed_rps: 100.0,
+                ..gains
+            },
         }
     }
 }

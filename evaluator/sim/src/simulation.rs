@@ -142,6 +142,9 @@ impl Simulation {
         }
         let dt = self.settings.scene.step.dt;
         self.robot.command(&mut self.world, targets, dt);
+        if let (Some((b, _)), Props::Ball(ball)) = (self.ball, self.settings.scene.props) {
+            scene::apply_rolling_resistance(&mut self.world, b, &ball, dt);
+        }
         self.world.step();
         self.steps += 1;
         self.time_s = self.steps as f64 * dt;
@@ -267,11 +270,30 @@ pub struct SimOutcome {
     pub min_zmp_margin_m: f64,
     /// Ball start, and its state (position, velocity, angular velocity) at the end.
     pub ball: Option<BallEnd>,
+    /// Largest |measured - planned| joint angle over every step and joint
+    /// [rad]: how far the motion executed left the motion planned.
+    pub max_tracking_error_rad: f64,
+    /// The first touch of the ball (kick scene), if the ball was touched.
+    pub ball_contact: Option<BallContact>,
     /// Pose of the root link at the end.
     pub final_root: Isometry3<f64>,
     /// Recorded steps, if asked for.
     pub trace: Vec<TraceRow>,
 }
+
+/// When the ball was first set moving, and how fast the right toe was going.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BallContact {
+    /// The step after which the ball first moved faster than
+    /// [`BALL_MOVING_MPS`] (1-based: step k plays trajectory frame k).
+    pub step: u64,
+    /// Speed of the right toe ([`BodyModel::toe`]) over the step before
+    /// (just before the impact) [m/s].
+    pub toe_speed_mps: f64,
+}
+
+/// The ball counts as set moving above this speed [m/s].
+pub const BALL_MOVING_MPS: f64 = 0.01;
 
 /// The ball at the start and at the end of the robot's motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -300,6 +322,8 @@ pub fn run<'a>(
         max_tilt_rad: 0.0,
         min_zmp_margin_m: f64::INFINITY,
         ball: None,
+        max_tracking_error_rad: 0.0,
+        ball_contact: None,
         final_root: Isometry3::identity(),
         trace: Vec::new(),
     };
@@ -307,6 +331,12 @@ pub fn run<'a>(
     let mut last: Vec<f64> = sim.robot.command.clone();
     let mut frames = frames.into_iter();
     let mut held = 0;
+    let right_foot = sim.plan.feet[Side::Right.index()];
+    let toe = sim.plan.toe(Side::Right);
+    let toe_at = |sim: &Simulation| sim.robot.link_pose(&sim.world, right_foot) * toe;
+    let mut prev_toe = toe_at(sim);
+    let mut toe_speed_mps = 0.0;
+    let dt = sim.settings.scene.step.dt;
     loop {
         let targets: &[f64] = match frames.next() {
             Some(f) => {
@@ -329,10 +359,27 @@ pub fn run<'a>(
                 if let Some(m) = r.zmp_margin_m {
                     out.min_zmp_margin_m = out.min_zmp_margin_m.min(m);
                 }
+                let q = sim.robot.joint_angles(&sim.world);
+                let error = q
+                    .iter()
+                    .zip(&targets)
+                    .map(|(q, t)| (q - t).abs())
+                    .fold(0.0, f64::max);
+                out.max_tracking_error_rad = out.max_tracking_error_rad.max(error);
+                let toe_now = toe_at(sim);
+                let moving = r.ball.is_some_and(|(_, v)| v.norm() > BALL_MOVING_MPS);
+                if moving && out.ball_contact.is_none() {
+                    out.ball_contact = Some(BallContact {
+                        step: sim.steps,
+                        toe_speed_mps,
+                    });
+                }
+                toe_speed_mps = (toe_now - prev_toe).norm() / dt;
+                prev_toe = toe_now;
                 if record {
                     out.trace.push(TraceRow {
                         reading: r,
-                        q: sim.robot.joint_angles(&sim.world),
+                        q,
                         root: sim.robot.link_pose(&sim.world, sim.plan.root),
                     });
                 }
@@ -388,6 +435,24 @@ impl Default for RollParams {
     }
 }
 
+/// Rapier turns a body by at most this angle per step (rapier3d 0.36,
+/// `MAX_ROTATION` in `dynamics/solver/staged_island_solver/worker.rs`): it
+/// clamps the angular velocity to (π/4) / dt.
+const MAX_ROTATION_PER_STEP: f64 = std::f64::consts::FRAC_PI_4;
+
+/// The step of the ball-alone world: `roll.dt`, or shorter when the ball
+/// starts fast enough that rapier's rotation cap would brake it (a ball of
+/// radius r cannot roll faster than (π/4)·r/dt: 1.7 m/s for a golf ball at
+/// 10 ms), keeping its rolling rate under half the cap.
+fn roll_dt(ball: &BallParams, roll: &RollParams, start: &BallEnd) -> f64 {
+    let rate = (start.linvel.norm() / ball.radius_m).max(start.angvel.norm());
+    if rate * roll.dt < 0.5 * MAX_ROTATION_PER_STEP {
+        roll.dt
+    } else {
+        0.5 * MAX_ROTATION_PER_STEP / rate
+    }
+}
+
 /// Where a ball comes to rest: simulated alone on the floor from its state
 /// (position, velocity, angular velocity) until its speed drops below the rest
 /// speed or the cap. Returns the rest position and the steps simulated.
@@ -397,17 +462,19 @@ pub fn roll_to_rest(
     roll: &RollParams,
     start: &BallEnd,
 ) -> Result<(Point3<f64>, u64), ErrorKind> {
+    let dt = roll_dt(ball, roll, start);
     let step = StepParams {
-        dt: roll.dt,
+        dt,
         ..StepParams::default()
     };
     let mut world = scene::new_world(&step);
     scene::insert_floor(&mut world, floor);
     let (b, _) = scene::insert_ball(&mut world, ball, start.position, start.linvel, start.angvel);
-    let max_steps = (roll.cap_s / roll.dt).ceil() as u64;
+    let max_steps = (roll.cap_s / dt).ceil() as u64;
     let mut steps = 0;
     // Let the ball settle a few steps before testing for rest (it may be in the air).
     while steps < max_steps {
+        scene::apply_rolling_resistance(&mut world, b, ball, dt);
         world.step();
         steps += 1;
         let body = &world.bodies[b];
@@ -458,5 +525,44 @@ mod tests {
         eprintln!("rolled {d} m in {steps} steps");
         assert!((d - 3.0).abs() < 0.3, "rolled {d} m");
         assert!(rest.y.abs() < 1e-3);
+    }
+
+    /// How far a ball launched rolling at `v` [m/s] along x rolls, in the
+    /// ball-alone world.
+    fn rolled(ball: &BallParams, v: f64) -> f64 {
+        let start = BallEnd {
+            start: Point3::new(0.0, 0.0, ball.radius_m),
+            position: Point3::new(0.0, 0.0, ball.radius_m),
+            linvel: Vector3::new(v, 0.0, 0.0),
+            angvel: Vector3::new(0.0, v / ball.radius_m, 0.0),
+        };
+        let (rest, _) = roll_to_rest(
+            &FloorParams::default(),
+            ball,
+            &RollParams::default(),
+            &start,
+        )
+        .unwrap();
+        assert!(rest.y.abs() < 1e-3, "{rest}");
+        (rest - start.position).xy().norm()
+    }
+
+    /// The calibration of `BallProfile::Golf`: released at the stimpmeter's
+    /// 1.83 m/s the golf ball rolls the green's 10 ft (3.048 m), and at other
+    /// speeds the distance of constant deceleration, v^2 / 2a (within 2 %).
+    #[test]
+    fn golf_ball_rolls_the_stimpmeter_distance() {
+        let ball = crate::BallProfile::Golf.params();
+        let decel = ball.rolling_resistance * scene::GRAVITY / 1.4;
+        for v in [0.5, 1.0, 1.83, 2.5] {
+            let d = rolled(&ball, v);
+            let expected = v * v / (2.0 * decel);
+            eprintln!("v {v} m/s: rolled {d:.4} m, model {expected:.4} m");
+            assert!(
+                (d / expected - 1.0).abs() < 0.02,
+                "v {v}: {d} m against {expected} m"
+            );
+        }
+        assert!((rolled(&ball, 1.83) - 3.048).abs() < 0.05);
     }
 }

@@ -6,6 +6,7 @@
 
 use std::path::PathBuf;
 
+use hoap_sim::{BallProfile, ServoProfile};
 use serde::{Deserialize, Serialize};
 
 use crate::dance::DanceTask;
@@ -71,6 +72,11 @@ pub struct KickOptions {
     /// Chest-speed limit V_limit [m/s]: MOGA maximises V_limit - V_max, and
     /// it bounds the hypervolume.
     pub v_limit_mps: f64,
+    /// The joint servos: `hoap1` (the real robot's limits, the default) or
+    /// `paper` (no torque or speed limit, as the paper's simulation).
+    pub servo: ServoProfile,
+    /// The ball and the floor it rolls on: `toy` (the default) or `golf`.
+    pub ball: BallProfile,
 }
 
 impl Default for KickOptions {
@@ -78,6 +84,8 @@ impl Default for KickOptions {
         KickOptions {
             motion: None,
             v_limit_mps: kick::V_LIMIT_MPS,
+            servo: ServoProfile::default(),
+            ball: BallProfile::default(),
         }
     }
 }
@@ -89,6 +97,8 @@ pub struct SitOptions {
     /// Standing-to-squat motion the genome is seeded from; absent: the
     /// built-in models/motions/sit.toml.
     pub motion: Option<PathBuf>,
+    /// The joint servos: `hoap1` (the default) or `paper`.
+    pub servo: ServoProfile,
 }
 
 /// `[zdt]`: options of the ZDT benchmarks.
@@ -146,12 +156,18 @@ impl TaskSpec {
                     None => KickTask::builtin(),
                     Some(path) => KickTask::from_motion_file(path)?,
                 };
-                TaskSpec::Kick(task.with_v_limit(options.kick.v_limit_mps))
+                TaskSpec::Kick(
+                    task.with_v_limit(options.kick.v_limit_mps)
+                        .with_models(options.kick.servo, options.kick.ball),
+                )
             }
-            TaskKind::Sit => TaskSpec::Sit(match &options.sit.motion {
-                None => SitTask::builtin(),
-                Some(path) => SitTask::from_motion_file(path)?,
-            }),
+            TaskKind::Sit => TaskSpec::Sit(
+                match &options.sit.motion {
+                    None => SitTask::builtin(),
+                    Some(path) => SitTask::from_motion_file(path)?,
+                }
+                .with_servo(options.sit.servo),
+            ),
             TaskKind::Dance => TaskSpec::Dance(DanceTask::builtin()),
         })
     }

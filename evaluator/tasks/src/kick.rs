@@ -17,8 +17,8 @@ use super::{Better, Headline, Objective, Sense, TaskDescription, TaskError};
 use crate::cpu::thread_cpu_seconds;
 use hoap_evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};
 use hoap_pipeline::{Motion, Trajectory};
-use hoap_sim::SceneParams;
 use hoap_sim::Simulated;
+use hoap_sim::{BallProfile, Props, SceneParams, ServoProfile};
 use hoap_sim::{SimSettings, TraceRow};
 
 pub(crate) const OBJECTIVES: &[Objective] = &[
@@ -123,6 +123,14 @@ impl KickTask {
         }
     }
 
+    /// The task with other servos and another ball (the scene's ball, with
+    /// its rolling resistance).
+    pub fn with_models(mut self, servo: ServoProfile, ball: BallProfile) -> KickTask {
+        self.settings.servo = servo.params();
+        self.settings.scene.props = Props::Ball(ball.params());
+        self
+    }
+
     /// r maximised, V_max minimised against V_limit; eq. 3; best r and least V_max.
     pub fn describe(&self) -> TaskDescription {
         TaskDescription {
@@ -208,6 +216,11 @@ pub(crate) fn evaluate_motion_with(
         waist_box_distance_m: sim.waist_box_distance_m,
         max_zmp_error_m: plan_report.max_zmp_error_m,
         duration_s: traj.duration(),
+        max_tracking_error_rad: o.max_tracking_error_rad,
+        toe_speed_planned_mps: o
+            .ball_contact
+            .map_or(0.0, |c| simulate::planned_toe_speed(&traj, c.step)),
+        toe_speed_simulated_mps: o.ball_contact.map_or(0.0, |c| c.toe_speed_mps),
     };
     let evaluation = simulate::finish(
         status,

@@ -22,6 +22,7 @@ pub use dance::DanceTask;
 pub use describe::{Better, Headline, ObjectiveSpec, Quantity, Sense, TaskDescription};
 pub use error::TaskError;
 pub use hoap_evaluation::{ErrorKind, Evaluation, LethalReason, Metrics, Status};
+pub use hoap_sim::{BallProfile, ServoProfile};
 pub use kick::{KickTask, MotionReport};
 pub use null::NullTask;
 pub use simulate::{plan_motion, simulation_inputs};

@@ -78,6 +78,27 @@ pub fn simulation_inputs(
     )
 }
 
+/// The planned speed of the right toe ([`hoap_sim::BodyModel::toe`]) over the
+/// step before simulation step `step` (step k plays frame k; past the last
+/// frame the last is held), as [`hoap_sim::BallContact::toe_speed_mps`]
+/// measures the simulated one [m/s].
+pub(crate) fn planned_toe_speed(traj: &hoap_pipeline::Trajectory, step: u64) -> f64 {
+    let (_, body) = hoap1();
+    let Some(last) = traj.frames.len().checked_sub(1) else {
+        return 0.0;
+    };
+    let foot = body.feet[hoap_models::Side::Right.index()];
+    let toe = body.toe(hoap_models::Side::Right);
+    let toe_at = |k: u64| {
+        let f = &traj.frames[(k as usize).min(last)];
+        body.link_poses(&f.waist, &f.q)[foot] * toe
+    };
+    if step < 2 {
+        return 0.0;
+    }
+    (toe_at(step - 1) - toe_at(step - 2)).norm() / traj.dt
+}
+
 /// Checks a genome: the right length, every gene finite and in [0, 1].
 pub(crate) fn genome_ok(genes: &[f64], count: usize) -> bool {
     genes.len() == count

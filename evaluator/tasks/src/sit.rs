@@ -197,6 +197,12 @@ impl SitTask {
             .collect()
     }
 
+    /// The task with other servos.
+    pub fn with_servo(mut self, servo: hoap_sim::ServoProfile) -> SitTask {
+        self.settings.servo = servo.params();
+        self
+    }
+
     /// Scores one genome.
     pub fn evaluate(&self, genes: &[f64]) -> Evaluation {
         let cpu0 = thread_cpu_seconds();
@@ -235,6 +241,7 @@ impl SitTask {
             min_zmp_margin_m: o.min_zmp_margin_m,
             waist_box_distance_m: r,
             duration_s: g.t_last,
+            max_tracking_error_rad: o.max_tracking_error_rad,
             ..Metrics::default()
         };
         let objectives = vec![o.max_tilt_rad, o.chest_vmax_mps, r];

@@ -140,3 +140,55 @@ fn sit_seed_genome_is_scored_by_eq_2() {
         e.metrics.fitness
     );
 }
+
+/// The servo and ball profiles of a run configuration reach the task, and so
+/// its hash: an evaluator holding the other models refuses the jobs.
+#[test]
+fn servo_and_ball_profiles_are_part_of_the_task() {
+    use hoap_tasks::{
+        BallProfile, KickOptions, ServoProfile, SitOptions, TaskKind, TaskOptions, ZdtOptions,
+    };
+    let build = |kick: &KickOptions, sit: &SitOptions| {
+        let zdt = ZdtOptions::default();
+        let options = TaskOptions {
+            kick,
+            sit,
+            zdt: &zdt,
+        };
+        (
+            TaskSpec::build(TaskKind::Kick, options).unwrap(),
+            TaskSpec::build(TaskKind::Sit, options).unwrap(),
+        )
+    };
+    let (kick, sit) = build(&KickOptions::default(), &SitOptions::default());
+    let paper_kick = KickOptions {
+        servo: ServoProfile::Paper,
+        ball: BallProfile::Golf,
+        ..KickOptions::default()
+    };
+    let paper_sit = SitOptions {
+        servo: ServoProfile::Paper,
+        ..SitOptions::default()
+    };
+    let (kick2, sit2) = build(&paper_kick, &paper_sit);
+    assert_ne!(kick.hash(), kick2.hash());
+    assert_ne!(sit.hash(), sit2.hash());
+    let TaskSpec::Kick(k) = &kick2 else {
+        panic!("{kick2:?}")
+    };
+    assert_eq!(k.settings.servo, ServoProfile::Paper.params());
+    assert_eq!(
+        k.settings.scene.props,
+        hoap_sim::Props::Ball(BallProfile::Golf.params())
+    );
+    // The options as a run configuration writes and reads them.
+    let text = toml::to_string(&paper_kick).unwrap();
+    assert!(
+        text.contains("servo = \"paper\"") && text.contains("ball = \"golf\""),
+        "{text}"
+    );
+    let back: KickOptions = toml::from_str(&text).unwrap();
+    assert_eq!(back, paper_kick);
+    let bad = toml::from_str::<KickOptions>("servo = \"warp\"").unwrap_err();
+    assert!(bad.to_string().contains("unknown variant `warp`"), "{bad}");
+}

@@ -108,11 +108,18 @@ pub struct Metrics {
     pub max_zmp_error_m: f64,
     /// Duration of the motion [s].
     pub duration_s: f64,
+    /// Largest |measured - planned| joint angle over the simulation [rad]:
+    /// how far the motion executed left the motion planned.
+    pub max_tracking_error_rad: f64,
+    /// The planned speed of the right toe just before it met the ball (kick) [m/s].
+    pub toe_speed_planned_mps: f64,
+    /// The simulated speed of the right toe just before it met the ball (kick) [m/s].
+    pub toe_speed_simulated_mps: f64,
 }
 
 impl Metrics {
     /// Number of metrics.
-    pub const COUNT: usize = 8;
+    pub const COUNT: usize = 11;
 
     /// The metrics' names, in the order of [`Metrics::values`].
     pub const NAMES: [&'static str; Metrics::COUNT] = [
@@ -124,6 +131,9 @@ impl Metrics {
         "waist_box_distance_m",
         "max_zmp_error_m",
         "duration_s",
+        "max_tracking_error_rad",
+        "toe_speed_planned_mps",
+        "toe_speed_simulated_mps",
     ];
 
     /// The metrics as a fixed-order array (the order of [`Metrics::NAMES`]).
@@ -138,6 +148,9 @@ impl Metrics {
             waist_box_distance_m,
             max_zmp_error_m,
             duration_s,
+            max_tracking_error_rad,
+            toe_speed_planned_mps,
+            toe_speed_simulated_mps,
         } = *self;
         [
             fitness,
@@ -148,6 +161,9 @@ impl Metrics {
             waist_box_distance_m,
             max_zmp_error_m,
             duration_s,
+            max_tracking_error_rad,
+            toe_speed_planned_mps,
+            toe_speed_simulated_mps,
         ]
     }
 
@@ -162,6 +178,9 @@ impl Metrics {
             waist_box_distance_m,
             max_zmp_error_m,
             duration_s,
+            max_tracking_error_rad,
+            toe_speed_planned_mps,
+            toe_speed_simulated_mps,
         ] = v;
         Metrics {
             fitness,
@@ -172,6 +191,9 @@ impl Metrics {
             waist_box_distance_m,
             max_zmp_error_m,
             duration_s,
+            max_tracking_error_rad,
+            toe_speed_planned_mps,
+            toe_speed_simulated_mps,
         }
     }
 }
@@ -243,10 +265,12 @@ mod tests {
 
     #[test]
     fn metrics_values_round_trip() {
-        let v = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0];
         let m = Metrics::from_values(v);
         assert_eq!(m.values(), v);
         assert_eq!(m.ball_distance_m, 2.0);
         assert_eq!(Metrics::NAMES[1], "ball_distance_m");
+        assert_eq!(m.toe_speed_simulated_mps, 11.0);
+        assert_eq!(Metrics::NAMES[10], "toe_speed_simulated_mps");
     }
 }
