@@ -37,6 +37,8 @@ pub enum Command {
     Resume(ResumeArgs),
     /// Show a motion, a run or a trace in the browser (or write one HTML file).
     View(ViewArgs),
+    /// Design a motion in the browser by rating candidate poses (interactive evolution).
+    Design(DesignArgs),
 }
 
 #[derive(Debug, Args)]
@@ -171,4 +173,32 @@ pub struct ViewArgs {
     /// Scene a motion file is simulated in.
     #[arg(long, value_enum, default_value = "kick")]
     pub task: MotionTask,
+}
+
+#[derive(Debug, Args)]
+pub struct DesignArgs {
+    /// Start from this motion file's keyframes instead of the standing pose.
+    #[arg(long, value_name = "MOTION.toml", conflicts_with = "resume")]
+    pub from: Option<PathBuf>,
+    /// Design directory (default: designs/design-<UTC timestamp>).
+    #[arg(long, value_name = "DIR", conflicts_with = "resume")]
+    pub out: Option<PathBuf>,
+    /// Candidates per generation (2 to 36) [default: 9].
+    #[arg(long, conflicts_with = "resume")]
+    pub population: Option<usize>,
+    /// Seed of the design's randomness [default: 1].
+    #[arg(long, conflicts_with = "resume")]
+    pub seed: Option<u64>,
+    /// Continue the design in DIR exactly where it stopped.
+    #[arg(long, value_name = "DIR")]
+    pub resume: Option<PathBuf>,
+    /// Port to listen on (0: any free port; the URL is printed).
+    #[arg(long, default_value_t = 0)]
+    pub port: u16,
+    /// Address to listen on; anything but loopback lets the network change the design.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub host: String,
+    /// Do not open the default browser.
+    #[arg(long)]
+    pub no_open: bool,
 }

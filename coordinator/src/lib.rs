@@ -6,6 +6,7 @@
 pub mod backend;
 pub mod cli;
 pub mod commands;
+mod design;
 pub mod error;
 pub mod interrupt;
 pub mod logging;

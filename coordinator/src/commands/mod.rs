@@ -1,5 +1,6 @@
 //! One module per subcommand of `hoap-evo`; `main` parses and calls [`dispatch`].
 
+pub mod design;
 pub mod evaluate;
 pub mod export;
 pub mod model;
@@ -29,6 +30,7 @@ pub fn dispatch(cli: &Cli) -> Result<(), Failure> {
         Command::Run(args) => run::run(args, ctx),
         Command::Resume(args) => resume::run(args, ctx),
         Command::View(args) => view::run(args, ctx),
+        Command::Design(args) => design::run(args, ctx),
     }
 }
 

@@ -83,7 +83,7 @@ fn default_run_dir(config: &RunConfig) -> PathBuf {
 }
 
 /// `YYYYMMDD-HHMMSS` of a Unix time (UTC; Hinnant's civil-from-days).
-fn utc_stamp(secs: u64) -> String {
+pub(crate) fn utc_stamp(secs: u64) -> String {
     let days = (secs / 86_400) as i64;
     let rem = secs % 86_400;
     let z = days + 719_468;

@@ -71,7 +71,7 @@ pub fn run(args: &ViewArgs, _ctx: Context) -> Result<(), Failure> {
     Ok(())
 }
 
-fn open_in_browser(url: &str) {
+pub(crate) fn open_in_browser(url: &str) {
     let opener = if cfg!(target_os = "macos") {
         "open"
     } else {
@@ -118,7 +118,10 @@ fn write_html(source: &dyn Source, out: &Path) -> Result<(), Failure> {
 fn api_failure(e: ApiError) -> Failure {
     match e {
         ApiError::Internal(m) => Failure::Internal(anyhow!(m)),
-        ApiError::BadRequest(m) | ApiError::NotFound(m) => Failure::Input(anyhow!(m)),
+        ApiError::BadRequest(m)
+        | ApiError::NotFound(m)
+        | ApiError::Conflict(m)
+        | ApiError::Unprocessable(m) => Failure::Input(anyhow!(m)),
     }
 }
 
@@ -146,7 +149,7 @@ fn open(target: &Path, task: MotionTask) -> Result<Arc<dyn Source>, Failure> {
     )))
 }
 
-fn model() -> Model {
+pub(crate) fn model() -> Model {
     Model {
         name: "hoap1".into(),
         urdf: HOAP1_URDF.to_string(),
@@ -206,7 +209,7 @@ fn finite(v: f64) -> Option<f64> {
 }
 
 /// Plans and simulates `motion` in `task`'s scene (about a second), logged.
-fn simulate_motion(motion: &Motion, task: MotionTask, title: &str) -> MotionData {
+pub(crate) fn simulate_motion(motion: &Motion, task: MotionTask, title: &str) -> MotionData {
     tracing::info!("{title}: planning and simulating the motion");
     let t0 = std::time::Instant::now();
     let (name, report, scene) = match task {

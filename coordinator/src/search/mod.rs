@@ -16,6 +16,9 @@ pub mod selection;
 pub use algorithm::Algorithm;
 pub use engine::{
     AlgorithmKind, Evolution, GenerationReport, SavedSearch, Search, SearchConfig, SearchError,
-    SearchState, resume, start,
+    RngState, SearchState, resume, start,
+};
+pub use operators::{
+    CrossoverConfig, CrossoverKind, MutationConfig, MutationKind, crossover, mutate,
 };
 pub use problem::{Individual, Problem};

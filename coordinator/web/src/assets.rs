@@ -32,6 +32,10 @@ pub const ASSETS: &[Asset] = &[
     asset!("js/player.js", JS),
     asset!("js/plots.js", JS),
     asset!("js/no-mesh-loader.js", JS),
+    asset!("design.css", "text/css; charset=utf-8"),
+    asset!("js/design.js", JS),
+    asset!("js/grid.js", JS),
+    asset!("js/footstep.js", JS),
     asset!("vendor/three/three.module.js", JS),
     asset!("vendor/three/three.core.js", JS),
     asset!("vendor/three/OrbitControls.js", JS),
@@ -44,6 +48,10 @@ pub const ASSETS: &[Asset] = &[
 /// The HTML template of the page (see `page`).
 pub const INDEX_TEMPLATE: &str =
     include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/index.html"));
+
+/// The HTML template of the design page (see `page`).
+pub const DESIGN_TEMPLATE: &str =
+    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/design.html"));
 
 /// The import map: bare specifier -> asset path. The page's own modules and
 /// urdf-loader import only these; urdf-loader's mesh loaders (STL, Collada)
@@ -70,6 +78,9 @@ pub const IMPORTS: &[(&str, &str)] = &[
     ("hoap/scene.js", "js/scene.js"),
     ("hoap/player.js", "js/player.js"),
     ("hoap/plots.js", "js/plots.js"),
+    ("hoap/design.js", "js/design.js"),
+    ("hoap/grid.js", "js/grid.js"),
+    ("hoap/footstep.js", "js/footstep.js"),
 ];
 
 /// Relative imports of the vendored modules, rewritten to bare specifiers

@@ -8,6 +8,9 @@
 //!   urdf-loader), embedded in the binary.
 //! - [`page`]: the page as served, or as one self-contained HTML file.
 //! - [`server`]: the axum server (loopback by default) and its JSON API.
+//! - [`Designer`]: the interactive design page's API (`hoap-evo design`),
+//!   implemented by the caller: this crate passes JSON to it and back and
+//!   knows nothing of what a design is.
 
 pub mod assets;
 pub mod data;
@@ -15,7 +18,7 @@ pub mod page;
 pub mod server;
 
 pub use data::*;
-pub use server::{ServeOptions, serve};
+pub use server::{ServeOptions, serve, serve_design};
 
 /// An answer the API refuses, with the HTTP status it maps to.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -24,6 +27,10 @@ pub enum ApiError {
     BadRequest(String),
     /// 404: nothing of that name.
     NotFound(String),
+    /// 409: a valid request that does not apply to the current state.
+    Conflict(String),
+    /// 422: well-formed, but nothing can be made of it.
+    Unprocessable(String),
     /// 500: the data could not be produced (a file of the run unreadable...).
     Internal(String),
 }
@@ -31,7 +38,11 @@ pub enum ApiError {
 impl std::fmt::Display for ApiError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            ApiError::BadRequest(m) | ApiError::NotFound(m) | ApiError::Internal(m) => {
+            ApiError::BadRequest(m)
+            | ApiError::NotFound(m)
+            | ApiError::Conflict(m)
+            | ApiError::Unprocessable(m)
+            | ApiError::Internal(m) => {
                 f.write_str(m)
             }
         }
@@ -49,6 +60,20 @@ pub trait Source: Send + Sync + 'static {
     fn run(&self) -> Result<RunData, ApiError>;
     /// The motion of front member `index` (as listed by [`Source::run`]).
     fn member(&self, index: usize) -> Result<MotionData, ApiError>;
+}
+
+/// The design page's data and actions (`hoap-evo design`). The page reads
+/// `state` after every action; `act` applies one action (`POST
+/// /api/design/{action}` with a JSON body) and returns its answer. Calls
+/// may block (they plan and simulate motions); the server runs them off its
+/// event loop, one at a time.
+pub trait Designer: Send + Sync + 'static {
+    fn title(&self) -> String;
+    fn model(&self) -> Model;
+    /// `GET /api/design`: the design as the page shows it.
+    fn state(&self) -> Result<serde_json::Value, ApiError>;
+    /// `POST /api/design/{action}`: `body` is the parsed JSON body.
+    fn act(&self, action: &str, body: serde_json::Value) -> Result<serde_json::Value, ApiError>;
 }
 
 /// Gathers everything a self-contained page needs; `members` are the front

@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::assets::{self, ASSETS, IMPORTS, INDEX_TEMPLATE, RELATIVE_IMPORTS};
+use crate::assets::{self, ASSETS, DESIGN_TEMPLATE, IMPORTS, INDEX_TEMPLATE, RELATIVE_IMPORTS};
 use crate::data::Bundle;
 
 const HEAD_MARK: &str = "<!--HOAP:HEAD-->";
@@ -33,6 +33,18 @@ pub fn served() -> String {
         import_map(|p| format!("./assets/{p}"))
     );
     INDEX_TEMPLATE
+        .replace(HEAD_MARK, &head)
+        .replace(BOOT_MARK, &boot)
+}
+
+/// The design page as served by the server (`hoap-evo design`).
+pub fn design_served() -> String {
+    let head = "<link rel=\"stylesheet\" href=\"assets/style.css\">\n<link rel=\"stylesheet\" href=\"assets/design.css\">".to_string();
+    let boot = format!(
+        "<script type=\"importmap\">{}</script>\n<script type=\"module\">import 'hoap/design.js';</script>",
+        import_map(|p| format!("./assets/{p}"))
+    );
+    DESIGN_TEMPLATE
         .replace(HEAD_MARK, &head)
         .replace(BOOT_MARK, &boot)
 }
@@ -122,6 +134,9 @@ mod tests {
     fn served_page_has_the_import_map_and_no_placeholders() {
         let html = served();
         assert!(html.contains("\"three\":\"./assets/vendor/three/three.module.js\""));
+        assert!(!html.contains("HOAP:"));
+        let html = design_served();
+        assert!(html.contains("import 'hoap/design.js'"));
         assert!(!html.contains("HOAP:"));
     }
 }

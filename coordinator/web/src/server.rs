@@ -4,7 +4,17 @@
 //! - `GET /api/view`, `/api/model`, `/api/motion`, `/api/run`,
 //!   `/api/run/member/{index}`: the JSON API (see [`crate::data`]).
 //!
-//! Only GET (and HEAD) exist; a request with a body over [`MAX_BODY_BYTES`]
+//! The design page ([`design_router`], `hoap-evo design`) has instead:
+//!
+//! - `GET /`: the design page; `GET /assets/{path}`; `GET /api/model`;
+//! - `GET /api/design`: the design (the [`Designer`]'s state);
+//! - `POST /api/design/{action}`: one action, with a JSON body (`Content-Type:
+//!   application/json`, which a cross-site form cannot send without a
+//!   preflight this server never answers). A body that is not JSON is 400,
+//!   another content type 415; the [`Designer`] answers the rest. Actions
+//!   run one at a time.
+//!
+//! The viewer has only GET (and HEAD); a request with a body over [`MAX_BODY_BYTES`]
 //! is refused with 413, a URI over [`MAX_URI_BYTES`] with 414, an unknown
 //! path with 404, a malformed index with 400; nothing reads the filesystem
 //! by a name from the request. Blocking work (reading a run's files,
@@ -20,9 +30,10 @@ use axum::extract::{Path, Request, State};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
-use axum::routing::get;
+use axum::body::Bytes;
+use axum::routing::{get, post};
 
-use crate::{ApiError, Source, assets, page};
+use crate::{ApiError, Designer, Source, assets, page};
 
 /// Largest request body accepted (the API takes none).
 pub const MAX_BODY_BYTES: u64 = 16 * 1024;
@@ -69,8 +80,45 @@ pub fn router(source: Arc<dyn Source>) -> Router {
         .with_state(state)
 }
 
-/// Serves until `options.stop` says so. Blocks; runs its own runtime.
+struct DesignState {
+    designer: Arc<dyn Designer>,
+    page: String,
+    /// One action at a time (and no state read in the middle of one).
+    lock: tokio::sync::Mutex<()>,
+}
+
+type DesignShared = Arc<DesignState>;
+
+/// The router of the design page, on `designer` (public for the API tests).
+pub fn design_router(designer: Arc<dyn Designer>) -> Router {
+    let state = Arc::new(DesignState {
+        designer,
+        page: page::design_served(),
+        lock: tokio::sync::Mutex::new(()),
+    });
+    Router::new()
+        .route("/", get(design_index))
+        .route("/index.html", get(design_index))
+        .route("/assets/{*path}", get(asset))
+        .route("/api/model", get(design_model))
+        .route("/api/design", get(design_state))
+        .route("/api/design/{action}", post(design_act))
+        .fallback(not_found)
+        .layer(middleware::from_fn(limits))
+        .with_state(state)
+}
+
+/// Serves the viewer of `source` until `options.stop` says so. Blocks; runs its own runtime.
 pub fn serve(source: Arc<dyn Source>, options: ServeOptions) -> std::io::Result<()> {
+    serve_router(router(source), "viewer", options)
+}
+
+/// Serves the design page of `designer` until `options.stop` says so. Blocks.
+pub fn serve_design(designer: Arc<dyn Designer>, options: ServeOptions) -> std::io::Result<()> {
+    serve_router(design_router(designer), "design page", options)
+}
+
+fn serve_router(app: Router, what: &'static str, options: ServeOptions) -> std::io::Result<()> {
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -80,8 +128,8 @@ pub fn serve(source: Arc<dyn Source>, options: ServeOptions) -> std::io::Result<
         if !options.host.is_loopback() {
             let line = "!".repeat(78);
             eprintln!(
-                "{line}\nWARNING: the viewer listens on {addr}, not on loopback: anyone who can \
-                 reach this machine can read the motion or run it shows.\n{line}"
+                "{line}\nWARNING: the {what} listens on {addr}, not on loopback: anyone who can \
+                 reach this machine can read (and, for a design, change) what it shows.\n{line}"
             );
             tracing::warn!("listening on a non-loopback address {addr}");
         }
@@ -92,15 +140,15 @@ pub fn serve(source: Arc<dyn Source>, options: ServeOptions) -> std::io::Result<
             IpAddr::V4(ip) => ip.to_string(),
         };
         let url = format!("http://{host}:{}/", bound.port());
-        tracing::info!("viewer listening on {url}");
+        tracing::info!("{what} listening on {url}");
         (options.on_ready)(&url);
         let stop = options.stop.clone();
-        axum::serve(listener, router(source))
+        axum::serve(listener, app)
             .with_graceful_shutdown(async move {
                 while !stop() {
                     tokio::time::sleep(Duration::from_millis(100)).await;
                 }
-                tracing::info!("viewer stopping");
+                tracing::info!("{what} stopping");
             })
             .await
     })?;
@@ -149,6 +197,8 @@ fn api_error(e: ApiError) -> Response {
     let status = match e {
         ApiError::BadRequest(_) => StatusCode::BAD_REQUEST,
         ApiError::NotFound(_) => StatusCode::NOT_FOUND,
+        ApiError::Conflict(_) => StatusCode::CONFLICT,
+        ApiError::Unprocessable(_) => StatusCode::UNPROCESSABLE_ENTITY,
         ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
     };
     refuse(status, e.to_string())
@@ -254,6 +304,63 @@ async fn member(State(s): State<Shared>, Path(index): Path<String>) -> Response 
     // caches motions by genome.
     let source = s.source.clone();
     match blocking(move || to_json(&source.member(index)?)).await {
+        Ok(t) => json_text(t),
+        Err(e) => api_error(e),
+    }
+}
+
+async fn design_index(State(s): State<DesignShared>) -> Response {
+    (
+        [(header::CONTENT_TYPE, "text/html; charset=utf-8")],
+        s.page.clone(),
+    )
+        .into_response()
+}
+
+async fn design_model(State(s): State<DesignShared>) -> Response {
+    match to_json(&s.designer.model()) {
+        Ok(t) => json_text(t),
+        Err(e) => api_error(e),
+    }
+}
+
+async fn design_state(State(s): State<DesignShared>) -> Response {
+    let _one = s.lock.lock().await;
+    let designer = s.designer.clone();
+    match blocking(move || to_json(&designer.state()?)).await {
+        Ok(t) => json_text(t),
+        Err(e) => api_error(e),
+    }
+}
+
+async fn design_act(
+    State(s): State<DesignShared>,
+    Path(action): Path<String>,
+    headers: axum::http::HeaderMap,
+    body: Bytes,
+) -> Response {
+    let json_type = headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.split(';').next().is_some_and(|t| t.trim() == "application/json"));
+    if !json_type {
+        return refuse(
+            StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            format!("POST /api/design/{action}: the body must be JSON (Content-Type: application/json)"),
+        );
+    }
+    let value: serde_json::Value = match serde_json::from_slice(&body) {
+        Ok(v) => v,
+        Err(e) => {
+            return refuse(
+                StatusCode::BAD_REQUEST,
+                format!("POST /api/design/{action}: the body is not valid JSON: {e}"),
+            );
+        }
+    };
+    let _one = s.lock.lock().await;
+    let designer = s.designer.clone();
+    match blocking(move || to_json(&designer.act(&action, value)?)).await {
         Ok(t) => json_text(t),
         Err(e) => api_error(e),
     }

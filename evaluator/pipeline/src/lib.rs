@@ -33,7 +33,9 @@ pub use hoap_evaluation::LethalReason;
 pub use motion::{
     Keyframe, Motion, MotionError, THREE_KEYFRAME_TIMES, random_three_keyframe_motion,
 };
-pub use pose::{GENE_COUNT, Pose, SupportType};
+pub use pose::{
+    Arms, GENE_COUNT, Landing, ParamRange, Pose, RANGES, SupportType, Swing, WAIST_WIDTH_M, Waist,
+};
 pub use trajectory::{Frame, Support, Trajectory};
 
 /// Knobs of the conversion. `Default` gives the values the project uses.

@@ -1,0 +1,874 @@
+//! One design: its state (`Design`, what the design directory holds) and the
+//! actions of the loop of §3.6, each of which either fails with a
+//! [`DesignError`] and changes nothing (in memory or on disk), or is applied
+//! and saved before it returns.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::anyhow;
+use hoap_models::{Robot, Side};
+use hoap_pipeline::{Keyframe, Landing, Motion, PipelineSettings, Plan, Pose, SupportType, plan};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::footstep::LandingArea;
+use super::genes::{self, IEC_GENES, pose_of};
+use super::store;
+use crate::search::{
+    CrossoverConfig, CrossoverKind, MutationConfig, MutationKind, RngState, crossover, mutate,
+};
+
+/// Ratings are in [0, RATING_MAX] (the sliders' range).
+pub(crate) const RATING_MAX: f64 = 10.0;
+/// Time from the last keyframe to a new one [s].
+const DT_RANGE_S: (f64, f64) = (0.3, 3.0);
+/// Draws allowed per wanted candidate before a generation gives up.
+const DRAWS_PER_CANDIDATE: usize = 30;
+/// Tournament size of the parents' selection.
+const TOURNAMENT: usize = 3;
+/// Time of the standing probe keyframe that tests a landing point [s].
+const PROBE_DT_S: f64 = 1.0;
+/// Every `SAMPLE`-th 2 ms frame is sent to the page (20 ms).
+const SAMPLE: usize = 10;
+const FORMAT: u32 = 1;
+
+fn cx() -> CrossoverConfig {
+    CrossoverConfig {
+        operator: CrossoverKind::Sbx,
+        probability: 0.9,
+        blx_alpha: 0.5,
+        sbx_eta: 10.0,
+    }
+}
+
+fn mutation() -> MutationConfig {
+    MutationConfig {
+        operator: MutationKind::Polynomial,
+        probability: Some(2.0 / IEC_GENES as f64),
+        polynomial_eta: 15.0,
+        gaussian_sigma: 0.1,
+    }
+}
+
+/// One generation of candidates for the open keyframe.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Generation {
+    /// The feasible candidates shown, 18 genes each.
+    pub(crate) candidates: Vec<Vec<f64>>,
+    /// The user's ratings, once given (bred from, or kept from).
+    pub(crate) ratings: Option<Vec<f64>>,
+    /// Poses drawn to find the candidates (feasible or not).
+    pub(crate) draws: usize,
+    /// Poses the pipeline rejected, by reason.
+    pub(crate) rejected: BTreeMap<String, usize>,
+}
+
+/// The keyframe being designed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Open {
+    pub(crate) support: SupportType,
+    pub(crate) time_s: f64,
+    pub(crate) landing: Landing,
+    pub(crate) generations: Vec<Generation>,
+}
+
+/// A keyframe designed and kept.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Designed {
+    pub(crate) keyframe: Keyframe,
+    pub(crate) generations: Vec<Generation>,
+    /// (generation, candidate) kept.
+    pub(crate) chosen: (usize, usize),
+}
+
+/// Everything a design is: the content of `design.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Design {
+    pub(crate) format: u32,
+    pub(crate) population: usize,
+    pub(crate) seed: u64,
+    /// The motion file the design started from, if any.
+    pub(crate) from: Option<String>,
+    /// The keyframes the design started with (the standing pose, or --from's).
+    pub(crate) base: Vec<Keyframe>,
+    pub(crate) designed: Vec<Designed>,
+    pub(crate) open: Option<Open>,
+    pub(crate) rng: RngState,
+    /// Actions applied so far.
+    pub(crate) actions: usize,
+    /// One line per action applied.
+    pub(crate) log: Vec<String>,
+}
+
+/// An action refused; nothing changed.
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum DesignError {
+    /// Malformed or out-of-range input (400).
+    #[error("{0}")]
+    BadRequest(String),
+    /// A generation or candidate that does not exist (404).
+    #[error("{0}")]
+    NotFound(String),
+    /// Valid input that does not apply to the design's current state (409).
+    #[error("{0}")]
+    Conflict(String),
+    /// The pipeline rejected every pose drawn (422).
+    #[error("{0}")]
+    Exhausted(String),
+    /// The design directory could not be written (500).
+    #[error("{0}")]
+    Io(String),
+}
+
+/// "add keyframe": a new keyframe after the last one.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct AddKeyframe {
+    pub(crate) support: SupportType,
+    /// Time after the last keyframe [s].
+    pub(crate) dt_s: f64,
+    /// Where the landing foot lands (only when a foot lands; absent: r = θ = φ = 0).
+    #[serde(default)]
+    pub(crate) landing: Option<Landing>,
+}
+
+/// "next generation": the ratings of the current generation.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Next {
+    pub(crate) generation: usize,
+    pub(crate) ratings: Vec<f64>,
+}
+
+/// "keep": a candidate's pose becomes the keyframe.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Keep {
+    pub(crate) generation: usize,
+    pub(crate) candidate: usize,
+    /// The ratings given to that generation, if any, recorded with it.
+    #[serde(default)]
+    pub(crate) ratings: Option<Vec<f64>>,
+}
+
+/// A motion's frames as the page plays them (every 20 ms).
+#[derive(Clone, Debug, Serialize)]
+pub(crate) struct Frames {
+    pub(crate) dt: f64,
+    pub(crate) duration_s: f64,
+    pub(crate) q: Vec<Vec<f32>>,
+    pub(crate) root: Vec<[f32; 7]>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub(crate) struct CandidateView {
+    pub(crate) index: usize,
+    pub(crate) genes: Vec<f64>,
+    pub(crate) rating: Option<f64>,
+    pub(crate) frames: Frames,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub(crate) struct OpenView {
+    pub(crate) support: SupportType,
+    pub(crate) time_s: f64,
+    pub(crate) landing: Option<Landing>,
+    pub(crate) generation: usize,
+    pub(crate) candidates: Vec<CandidateView>,
+    pub(crate) draws: usize,
+    pub(crate) rejected: BTreeMap<String, usize>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub(crate) struct KeyView {
+    pub(crate) time_s: f64,
+    pub(crate) support: SupportType,
+}
+
+/// `GET /api/design`: what the page shows.
+#[derive(Clone, Debug, Serialize)]
+pub(crate) struct SessionView {
+    pub(crate) dir: String,
+    pub(crate) population: usize,
+    pub(crate) seed: u64,
+    pub(crate) from: Option<String>,
+    pub(crate) actions: usize,
+    /// The kept keyframes (base and designed).
+    pub(crate) keyframes: Vec<KeyView>,
+    /// The motion so far (kept keyframes), if it has more than one keyframe.
+    pub(crate) kept: Option<Frames>,
+    pub(crate) open: Option<OpenView>,
+    /// Where the foot that lands in the next keyframe may land (when one does).
+    pub(crate) area: Option<LandingArea>,
+    /// Support types of a next keyframe in which that foot lands.
+    pub(crate) landing_supports: Vec<SupportType>,
+    /// Redrawn poses of the whole design, by reason.
+    pub(crate) rejected_total: BTreeMap<String, usize>,
+    pub(crate) status: String,
+    pub(crate) gene_names: Vec<&'static str>,
+    pub(crate) rating_max: f64,
+    pub(crate) dt_range_s: (f64, f64),
+    /// The sole rectangle: centre offset ahead of the ankle, half length, half width [m].
+    pub(crate) sole: [f64; 3],
+}
+
+/// A design in memory, with its directory and what is derived from it.
+pub(crate) struct Session {
+    dir: PathBuf,
+    design: Design,
+    robot: Robot,
+    settings: PipelineSettings,
+    /// Plans of the current generation's candidates (same order).
+    plans: Vec<Plan>,
+    /// Plan of the kept motion (None while it is one keyframe).
+    kept_plan: Option<Plan>,
+    area: Option<LandingArea>,
+}
+
+fn support_name(s: SupportType) -> &'static str {
+    match s {
+        SupportType::Both => "both",
+        SupportType::Left => "left",
+        SupportType::Right => "right",
+    }
+}
+
+fn reason_counts(into: &mut BTreeMap<String, usize>, from: &BTreeMap<String, usize>) {
+    for (k, v) in from {
+        *into.entry(k.clone()).or_default() += v;
+    }
+}
+
+fn reasons_text(r: &BTreeMap<String, usize>) -> String {
+    r.iter()
+        .map(|(k, v)| format!("{k} {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn frames(p: &Plan) -> Frames {
+    let f = &p.trajectory.frames;
+    let mut idx: Vec<usize> = (0..f.len()).step_by(SAMPLE).collect();
+    if idx.last() != Some(&(f.len() - 1)) {
+        idx.push(f.len() - 1);
+    }
+    Frames {
+        dt: p.trajectory.dt * SAMPLE as f64,
+        duration_s: p.trajectory.duration(),
+        q: idx
+            .iter()
+            .map(|&i| f[i].q.iter().map(|&v| v as f32).collect())
+            .collect(),
+        root: idx
+            .iter()
+            .map(|&i| {
+                let t = f[i].waist.translation.vector;
+                let r = f[i].waist.rotation.coords;
+                [t.x, t.y, t.z, r.x, r.y, r.z, r.w].map(|v| v as f32)
+            })
+            .collect(),
+    }
+}
+
+/// The foot that lands when a keyframe of `next` support follows one of `last`.
+fn landing_foot(last: SupportType, next: SupportType) -> Option<Side> {
+    let down = |s: SupportType, side: Side| match side {
+        Side::Left => s.left_down(),
+        Side::Right => s.right_down(),
+    };
+    Side::BOTH
+        .into_iter()
+        .find(|&side| !down(last, side) && down(next, side))
+}
+
+impl Design {
+    fn kept(&self) -> Vec<Keyframe> {
+        self.base
+            .iter()
+            .copied()
+            .chain(self.designed.iter().map(|d| d.keyframe))
+            .collect()
+    }
+}
+
+impl Session {
+    /// A new design in `dir` (which must not hold one), from the standing
+    /// pose or from `from`'s keyframes.
+    pub(crate) fn create(
+        dir: &Path,
+        from: Option<(String, Motion)>,
+        population: usize,
+        seed: u64,
+    ) -> anyhow::Result<Session> {
+        if !(2..=36).contains(&population) {
+            return Err(anyhow!(
+                "--population {population}: a design shows 2 to 36 candidates"
+            ));
+        }
+        if dir.join(store::DESIGN_FILE).exists() {
+            return Err(anyhow!(
+                "{} already holds a design; continue it with `hoap-evo design --resume {}`",
+                dir.display(),
+                dir.display()
+            ));
+        }
+        std::fs::create_dir_all(dir).map_err(|e| anyhow!("{}: cannot create: {e}", dir.display()))?;
+        let (from_name, base) = match from {
+            Some((name, m)) => (Some(name), m.keyframes),
+            None => (
+                None,
+                vec![Keyframe {
+                    time_s: 0.0,
+                    pose: Pose::upright(),
+                }],
+            ),
+        };
+        let design = Design {
+            format: FORMAT,
+            population,
+            seed,
+            from: from_name,
+            base,
+            designed: Vec::new(),
+            open: None,
+            rng: RngState::of(&ChaCha8Rng::seed_from_u64(seed)),
+            actions: 0,
+            log: vec![format!("created (population {population}, seed {seed})")],
+        };
+        let session = Session::on(dir, design)?;
+        store::save(dir, &session.design)?;
+        Ok(session)
+    }
+
+    /// The design in `dir`, exactly as last saved.
+    pub(crate) fn resume(dir: &Path) -> anyhow::Result<Session> {
+        let design = store::load(dir)?;
+        if design.format != FORMAT {
+            return Err(anyhow!(
+                "{}: design format {} (this hoap-evo reads {FORMAT})",
+                dir.join(store::DESIGN_FILE).display(),
+                design.format
+            ));
+        }
+        Session::on(dir, design)
+    }
+
+    fn on(dir: &Path, design: Design) -> anyhow::Result<Session> {
+        let mut s = Session {
+            dir: dir.to_path_buf(),
+            design,
+            robot: Robot::hoap1(),
+            settings: PipelineSettings::default(),
+            plans: Vec::new(),
+            kept_plan: None,
+            area: None,
+        };
+        s.kept_plan = s
+            .plan_kept(&s.design.kept())
+            .map_err(|e| anyhow!("the design's motion is infeasible: {e}"))?;
+        if let Some(open) = &s.design.open {
+            let kept = s.design.kept();
+            let last = open.generations.last().expect("an open keyframe has a generation");
+            s.plans = last
+                .candidates
+                .iter()
+                .map(|g| s.plan_candidate(&kept, open, g))
+                .collect::<Result<_, _>>()
+                .map_err(|e| anyhow!("a saved candidate is infeasible: {e}"))?;
+        }
+        s.area = s.compute_area(&s.design.kept());
+        Ok(s)
+    }
+
+    fn plan_kept(&self, kept: &[Keyframe]) -> Result<Option<Plan>, hoap_pipeline::Infeasible> {
+        if kept.len() < 2 {
+            return Ok(None);
+        }
+        let motion = Motion {
+            keyframes: kept.to_vec(),
+        };
+        plan(&self.robot, &motion, &self.settings).map(Some)
+    }
+
+    fn plan_candidate(
+        &self,
+        kept: &[Keyframe],
+        open: &Open,
+        genes: &[f64],
+    ) -> Result<Plan, hoap_pipeline::Infeasible> {
+        let mut keyframes = kept.to_vec();
+        keyframes.push(Keyframe {
+            time_s: open.time_s,
+            pose: pose_of(open.support, open.landing, genes),
+        });
+        plan(&self.robot, &Motion { keyframes }, &self.settings)
+    }
+
+    /// Plans the kept motion plus a standing keyframe landing at `landing`.
+    fn probe(&self, kept: &[Keyframe], landing: &Landing) -> Result<Plan, hoap_pipeline::Infeasible> {
+        let last = kept.last().expect("a design has a keyframe");
+        let mut pose = Pose::upright();
+        pose.landing = *landing;
+        let mut keyframes = kept.to_vec();
+        keyframes.push(Keyframe {
+            time_s: last.time_s + PROBE_DT_S,
+            pose,
+        });
+        plan(&self.robot, &Motion { keyframes }, &self.settings)
+    }
+
+    /// The landing area of the foot that is in the air in the last kept keyframe.
+    fn compute_area(&self, kept: &[Keyframe]) -> Option<LandingArea> {
+        let last = kept.last()?;
+        let foot = landing_foot(last.pose.support, SupportType::Both)?;
+        let sole = self.kept_plan.as_ref().and_then(|p| {
+            let f = p.trajectory.frames.last()?;
+            let s = match foot.opposite() {
+                Side::Left => f.support.left,
+                Side::Right => f.support.right,
+            }?;
+            let t = s.translation.vector;
+            Some([t.x, t.y, s.rotation.euler_angles().2])
+        })?;
+        Some(LandingArea::compute(foot, sole, |l| {
+            self.probe(kept, l).is_ok()
+        }))
+    }
+
+    pub(crate) fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// The motion designed so far (the kept keyframes).
+    pub(crate) fn motion(&self) -> Motion {
+        Motion {
+            keyframes: self.design.kept(),
+        }
+    }
+
+    /// Draws feasible candidates: `elite` first (if any), then poses from
+    /// `draw` until `population` are feasible or the draws run out.
+    fn fill(
+        &self,
+        kept: &[Keyframe],
+        open: &Open,
+        rng: &mut ChaCha8Rng,
+        elite: Option<Vec<f64>>,
+        mut draw: impl FnMut(&mut ChaCha8Rng) -> Vec<Vec<f64>>,
+    ) -> Result<(Generation, Vec<Plan>), DesignError> {
+        let want = self.design.population;
+        let mut g = Generation {
+            candidates: Vec::with_capacity(want),
+            ratings: None,
+            draws: 0,
+            rejected: BTreeMap::new(),
+        };
+        let mut plans = Vec::with_capacity(want);
+        let mut pending: Vec<Vec<f64>> = elite.into_iter().collect();
+        let max_draws = want * DRAWS_PER_CANDIDATE;
+        while g.candidates.len() < want && g.draws < max_draws {
+            if pending.is_empty() {
+                pending = draw(rng);
+                pending.reverse();
+            }
+            let genes = pending.pop().expect("a draw gives poses");
+            g.draws += 1;
+            match self.plan_candidate(kept, open, &genes) {
+                Ok(p) => {
+                    g.candidates.push(genes);
+                    plans.push(p);
+                }
+                Err(e) => *g.rejected.entry(format!("{:?}", e.reason)).or_default() += 1,
+            }
+        }
+        if g.candidates.is_empty() {
+            return Err(DesignError::Exhausted(format!(
+                "the pipeline rejected all {} poses drawn for a {} keyframe at {:.2} s ({}); \
+                 try another support type, time or landing point, or undo",
+                g.draws,
+                support_name(open.support),
+                open.time_s,
+                reasons_text(&g.rejected)
+            )));
+        }
+        Ok((g, plans))
+    }
+
+    fn commit(
+        &mut self,
+        mut design: Design,
+        what: String,
+        plans: Vec<Plan>,
+    ) -> Result<(), DesignError> {
+        design.actions += 1;
+        design.log.push(what);
+        store::save(&self.dir, &design).map_err(|e| DesignError::Io(format!("{e:#}")))?;
+        let kept_changed = design.kept() != self.design.kept();
+        self.design = design;
+        self.plans = plans;
+        if kept_changed {
+            let kept = self.design.kept();
+            self.kept_plan = self.plan_kept(&kept).ok().flatten();
+            self.area = self.compute_area(&kept);
+        }
+        Ok(())
+    }
+
+    /// Adds a keyframe after the last one and draws its first generation.
+    pub(crate) fn add_keyframe(&mut self, req: &AddKeyframe) -> Result<(), DesignError> {
+        if self.design.open.is_some() {
+            return Err(DesignError::Conflict(
+                "a keyframe is being designed: keep one of its poses or undo it first".into(),
+            ));
+        }
+        let (lo, hi) = DT_RANGE_S;
+        if !(req.dt_s >= lo && req.dt_s <= hi) {
+            return Err(DesignError::BadRequest(format!(
+                "dt_s = {}: the time after the last keyframe must be in [{lo}, {hi}] s",
+                req.dt_s
+            )));
+        }
+        let kept = self.design.kept();
+        let last = kept.last().expect("a design has a keyframe");
+        let lands = landing_foot(last.pose.support, req.support);
+        let landing = match (lands, req.landing) {
+            (None, Some(_)) => {
+                return Err(DesignError::BadRequest(format!(
+                    "no foot lands in a {} keyframe after a {} one: send no landing",
+                    support_name(req.support),
+                    support_name(last.pose.support)
+                )));
+            }
+            (None, None) => Landing {
+                r_m: 0.0,
+                theta_rad: 0.0,
+                phi_rad: 0.0,
+            },
+            (Some(foot), l) => {
+                let l = l.unwrap_or(Landing {
+                    r_m: 0.0,
+                    theta_rad: 0.0,
+                    phi_rad: 0.0,
+                });
+                let area = self.area.as_ref().ok_or_else(|| {
+                    DesignError::Conflict("no landing area for this keyframe".into())
+                })?;
+                if let Some(why) = area.refuse(&l) {
+                    return Err(DesignError::BadRequest(format!(
+                        "the {} foot's {why}",
+                        foot.name()
+                    )));
+                }
+                if let Err(e) = self.probe(&kept, &l) {
+                    return Err(DesignError::BadRequest(format!(
+                        "the {} foot cannot land at r = {:.3} m, θ = {:.3} rad, φ = {:.3} rad: {e}",
+                        foot.name(),
+                        l.r_m,
+                        l.theta_rad,
+                        l.phi_rad
+                    )));
+                }
+                l
+            }
+        };
+        let mut design = self.design.clone();
+        let mut open = Open {
+            support: req.support,
+            time_s: last.time_s + req.dt_s,
+            landing,
+            generations: Vec::new(),
+        };
+        let mut rng = design.rng.restore();
+        let (g, plans) = self.fill(&kept, &open, &mut rng, None, |rng| {
+            vec![(0..IEC_GENES).map(|_| rng.random::<f64>()).collect()]
+        })?;
+        design.rng = RngState::of(&rng);
+        let what = format!(
+            "keyframe {} ({}, {:.2} s{}): generation 0, {} candidates, {} draws",
+            kept.len(),
+            support_name(open.support),
+            open.time_s,
+            lands.map_or(String::new(), |f| format!(
+                ", {} foot lands at r {:.3} θ {:.3} φ {:.3}",
+                f.name(),
+                landing.r_m,
+                landing.theta_rad,
+                landing.phi_rad
+            )),
+            g.candidates.len(),
+            g.draws
+        );
+        open.generations.push(g);
+        design.open = Some(open);
+        self.commit(design, what, plans)
+    }
+
+    fn check_generation(&self, generation: usize) -> Result<&Open, DesignError> {
+        let open = self.design.open.as_ref().ok_or_else(|| {
+            DesignError::NotFound(format!(
+                "generation {generation} does not exist: no keyframe is being designed (add one)"
+            ))
+        })?;
+        let current = open.generations.len() - 1;
+        if generation > current {
+            return Err(DesignError::NotFound(format!(
+                "generation {generation} does not exist; the current generation is {current}"
+            )));
+        }
+        if generation < current {
+            return Err(DesignError::Conflict(format!(
+                "generation {generation} is past; the current generation is {current}"
+            )));
+        }
+        Ok(open)
+    }
+
+    fn check_ratings(&self, ratings: &[f64], candidates: usize) -> Result<(), DesignError> {
+        if ratings.len() != candidates {
+            return Err(DesignError::BadRequest(format!(
+                "{} ratings for {candidates} candidates",
+                ratings.len()
+            )));
+        }
+        if let Some((i, r)) = ratings
+            .iter()
+            .enumerate()
+            .find(|(_, r)| !(r.is_finite() && **r >= 0.0 && **r <= RATING_MAX))
+        {
+            return Err(DesignError::BadRequest(format!(
+                "rating {i} = {r} is outside [0, {RATING_MAX}]"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Records the ratings of the current generation and breeds the next.
+    pub(crate) fn next(&mut self, req: &Next) -> Result<(), DesignError> {
+        let open = self.check_generation(req.generation)?.clone();
+        let parents = open.generations.last().expect("a generation").candidates.clone();
+        self.check_ratings(&req.ratings, parents.len())?;
+        let ratings = req.ratings.clone();
+        let best = (0..parents.len())
+            .max_by(|&a, &b| ratings[a].total_cmp(&ratings[b]).then(b.cmp(&a)))
+            .expect("candidates");
+        let mut design = self.design.clone();
+        let mut rng = design.rng.restore();
+        let kept = design.kept();
+        let (cx, mutation) = (cx(), mutation());
+        let pick = |rng: &mut ChaCha8Rng| {
+            (0..TOURNAMENT)
+                .map(|_| rng.random_range(0..parents.len()))
+                .max_by(|&a, &b| ratings[a].total_cmp(&ratings[b]))
+                .expect("a tournament")
+        };
+        let (g, plans) = self.fill(&kept, &open, &mut rng, Some(parents[best].clone()), |rng| {
+            let (a, b) = (pick(rng), pick(rng));
+            let (mut c1, mut c2) = crossover(&cx, &parents[a], &parents[b], rng);
+            mutate(&mutation, &mut c1, rng);
+            mutate(&mutation, &mut c2, rng);
+            vec![c1, c2]
+        })?;
+        design.rng = RngState::of(&rng);
+        let what = format!(
+            "generation {} rated (best {best}: {}); generation {}: {} candidates, {} draws",
+            req.generation,
+            ratings[best],
+            req.generation + 1,
+            g.candidates.len(),
+            g.draws
+        );
+        let o = design.open.as_mut().expect("open");
+        o.generations.last_mut().expect("a generation").ratings = Some(ratings);
+        o.generations.push(g);
+        self.commit(design, what, plans)
+    }
+
+    /// Keeps a candidate's pose as the keyframe.
+    pub(crate) fn keep(&mut self, req: &Keep) -> Result<(), DesignError> {
+        let open = self.check_generation(req.generation)?.clone();
+        let n = open.generations.last().expect("a generation").candidates.len();
+        if req.candidate >= n {
+            return Err(DesignError::NotFound(format!(
+                "candidate {} does not exist; generation {} has {n} (0 to {})",
+                req.candidate,
+                req.generation,
+                n - 1
+            )));
+        }
+        if let Some(r) = &req.ratings {
+            self.check_ratings(r, n)?;
+        }
+        let mut design = self.design.clone();
+        let mut open = design.open.take().expect("open");
+        let genes = open.generations[req.generation].candidates[req.candidate].clone();
+        if let Some(r) = &req.ratings {
+            open.generations[req.generation].ratings = Some(r.clone());
+        }
+        let keyframe = Keyframe {
+            time_s: open.time_s,
+            pose: pose_of(open.support, open.landing, &genes),
+        };
+        let what = format!(
+            "kept candidate {} of generation {} as keyframe {} ({}, {:.2} s)",
+            req.candidate,
+            req.generation,
+            design.kept().len(),
+            support_name(open.support),
+            open.time_s
+        );
+        design.designed.push(Designed {
+            keyframe,
+            generations: open.generations,
+            chosen: (req.generation, req.candidate),
+        });
+        self.commit(design, what, Vec::new())
+    }
+
+    /// Undoes the keyframe being designed, or else the last designed keyframe.
+    pub(crate) fn undo(&mut self) -> Result<(), DesignError> {
+        let mut design = self.design.clone();
+        let what = if let Some(open) = design.open.take() {
+            format!(
+                "undid the open keyframe at {:.2} s ({} generations)",
+                open.time_s,
+                open.generations.len()
+            )
+        } else if let Some(d) = design.designed.pop() {
+            format!("undid keyframe {} at {:.2} s", design.kept().len(), d.keyframe.time_s)
+        } else {
+            return Err(DesignError::Conflict(
+                "nothing to undo: the design has only its starting keyframes".into(),
+            ));
+        };
+        self.commit(design, what, Vec::new())
+    }
+
+    /// Writes the motion so far as `motion.toml` in the design directory.
+    pub(crate) fn save_motion(&self) -> Result<PathBuf, DesignError> {
+        let motion = self.motion();
+        if motion.keyframes.len() < 2 {
+            return Err(DesignError::Conflict(
+                "the motion has one keyframe: keep a pose first".into(),
+            ));
+        }
+        let text = format!(
+            "# Designed with `hoap-evo design` (seed {}, population {}): {} keyframes.\n\
+             # Units: metres, radians, seconds. Field meanings: evaluator/pipeline/src/pose.rs.\n\n{}",
+            self.design.seed,
+            self.design.population,
+            motion.keyframes.len(),
+            motion.to_toml_string()
+        );
+        store::write_atomic(&self.dir, store::MOTION_FILE, text.as_bytes())
+            .map_err(|e| DesignError::Io(format!("{e:#}")))
+    }
+
+    fn status(&self) -> String {
+        let kept = self.design.kept();
+        let mut s = format!(
+            "{} keyframes, {:.2} s",
+            kept.len(),
+            kept.last().map_or(0.0, |k| k.time_s)
+        );
+        if let Some(open) = &self.design.open {
+            let g = open.generations.last().expect("a generation");
+            s.push_str(&format!(
+                " · designing keyframe {} ({}, {:.2} s) · generation {} · {} candidates",
+                kept.len(),
+                support_name(open.support),
+                open.time_s,
+                open.generations.len() - 1,
+                g.candidates.len()
+            ));
+            let redrawn: usize = g.rejected.values().sum();
+            if redrawn > 0 {
+                s.push_str(&format!(
+                    " · {redrawn} infeasible poses redrawn ({})",
+                    reasons_text(&g.rejected)
+                ));
+            }
+            if g.candidates.len() < self.design.population {
+                s.push_str(&format!(
+                    " · only {} of {} feasible after {} draws",
+                    g.candidates.len(),
+                    self.design.population,
+                    g.draws
+                ));
+            }
+        }
+        s
+    }
+
+    /// What the page shows.
+    pub(crate) fn view(&self) -> SessionView {
+        let kept = self.design.kept();
+        let mut rejected_total = BTreeMap::new();
+        for d in &self.design.designed {
+            for g in &d.generations {
+                reason_counts(&mut rejected_total, &g.rejected);
+            }
+        }
+        let open = self.design.open.as_ref().map(|o| {
+            for g in &o.generations {
+                reason_counts(&mut rejected_total, &g.rejected);
+            }
+            let g = o.generations.last().expect("a generation");
+            let last_support = kept.last().expect("a keyframe").pose.support;
+            OpenView {
+                support: o.support,
+                time_s: o.time_s,
+                landing: landing_foot(last_support, o.support).map(|_| o.landing),
+                generation: o.generations.len() - 1,
+                candidates: g
+                    .candidates
+                    .iter()
+                    .zip(&self.plans)
+                    .enumerate()
+                    .map(|(index, (genes, p))| CandidateView {
+                        index,
+                        genes: genes.clone(),
+                        rating: g.ratings.as_ref().map(|r| r[index]),
+                        frames: frames(p),
+                    })
+                    .collect(),
+                draws: g.draws,
+                rejected: g.rejected.clone(),
+            }
+        });
+        let last_support = kept.last().expect("a keyframe").pose.support;
+        let landing_supports = [SupportType::Both, SupportType::Left, SupportType::Right]
+            .into_iter()
+            .filter(|&s| landing_foot(last_support, s).is_some())
+            .collect();
+        let sole = &self.robot.sole;
+        SessionView {
+            dir: self.dir.display().to_string(),
+            population: self.design.population,
+            seed: self.design.seed,
+            from: self.design.from.clone(),
+            actions: self.design.actions,
+            keyframes: kept
+                .iter()
+                .map(|k| KeyView {
+                    time_s: k.time_s,
+                    support: k.pose.support,
+                })
+                .collect(),
+            kept: self.kept_plan.as_ref().map(frames),
+            open,
+            area: self.area.clone(),
+            landing_supports,
+            rejected_total,
+            status: self.status(),
+            gene_names: genes::names(),
+            rating_max: RATING_MAX,
+            dt_range_s: DT_RANGE_S,
+            sole: [sole.center_offset_x, sole.half_length, sole.half_width],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

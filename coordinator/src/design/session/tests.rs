@@ -1,0 +1,109 @@
+use super::*;
+
+fn scratch(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hoap-design-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn left(dt_s: f64) -> AddKeyframe {
+    AddKeyframe {
+        support: SupportType::Left,
+        dt_s,
+        landing: None,
+    }
+}
+
+/// Rates each candidate by closeness of its genes to `target` (10 at distance 0).
+fn rate(s: &Session, target: &[f64]) -> (Vec<f64>, f64) {
+    let v = s.view();
+    let o = v.open.expect("open");
+    let d: Vec<f64> = o
+        .candidates
+        .iter()
+        .map(|c| {
+            c.genes
+                .iter()
+                .zip(target)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect();
+    let best = d.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = (IEC_GENES as f64).sqrt();
+    (d.iter().map(|x| RATING_MAX * (1.0 - x / max)).collect(), best)
+}
+
+#[test]
+fn same_seed_and_ratings_give_the_same_candidates_and_resume_continues_exactly() {
+    let (a, b) = (scratch("det-a"), scratch("det-b"));
+    let mut s1 = Session::create(&a, None, 6, 11).unwrap();
+    let mut s2 = Session::create(&b, None, 6, 11).unwrap();
+    let target = vec![0.5; IEC_GENES];
+    let t0 = std::time::Instant::now();
+    s1.add_keyframe(&left(1.2)).unwrap();
+    eprintln!("first generation in {:.2} s", t0.elapsed().as_secs_f64());
+    s2.add_keyframe(&left(1.2)).unwrap();
+    for g in 0..2 {
+        let (r, _) = rate(&s1, &target);
+        s1.next(&Next { generation: g, ratings: r.clone() }).unwrap();
+        s2.next(&Next { generation: g, ratings: r }).unwrap();
+    }
+    assert_eq!(s1.design.open, s2.design.open);
+    assert_eq!(s1.design.rng, s2.design.rng);
+    // resume: the same state, and the next generation is the same as the live one's
+    let mut s3 = Session::resume(&a).unwrap();
+    assert_eq!(s3.design, s1.design);
+    let (r, _) = rate(&s1, &target);
+    s1.next(&Next { generation: 2, ratings: r.clone() }).unwrap();
+    s3.next(&Next { generation: 2, ratings: r }).unwrap();
+    assert_eq!(s3.design, s1.design);
+    // other ratings breed other candidates
+    let (mut r, _) = rate(&s2, &target);
+    r.reverse();
+    s2.next(&Next { generation: 2, ratings: r }).unwrap();
+    assert_ne!(s2.design.open, s1.design.open);
+}
+
+#[test]
+fn bad_input_changes_nothing() {
+    let dir = scratch("bad");
+    let mut s = Session::create(&dir, None, 4, 3).unwrap();
+    let file = || std::fs::read(dir.join(store::DESIGN_FILE)).unwrap();
+    assert!(matches!(s.next(&Next { generation: 0, ratings: vec![1.0; 4] }), Err(DesignError::NotFound(_))));
+    assert!(matches!(s.add_keyframe(&left(0.01)), Err(DesignError::BadRequest(_))));
+    // a landing where no foot lands
+    let bad = AddKeyframe {
+        landing: Some(Landing { r_m: 0.0, theta_rad: 0.0, phi_rad: 0.0 }),
+        ..left(1.0)
+    };
+    assert!(matches!(s.add_keyframe(&bad), Err(DesignError::BadRequest(_))));
+    s.add_keyframe(&left(1.0)).unwrap();
+    let before = file();
+    let n = s.view().open.unwrap().candidates.len();
+    for r in [vec![11.0; n], vec![-1.0; n], vec![f64::NAN; n], vec![1.0; n + 1]] {
+        assert!(matches!(s.next(&Next { generation: 0, ratings: r }), Err(DesignError::BadRequest(_))));
+    }
+    assert!(matches!(s.next(&Next { generation: 5, ratings: vec![1.0; n] }), Err(DesignError::NotFound(_))));
+    assert!(matches!(s.keep(&Keep { generation: 0, candidate: n, ratings: None }), Err(DesignError::NotFound(_))));
+    assert!(matches!(s.add_keyframe(&left(1.0)), Err(DesignError::Conflict(_))));
+    assert_eq!(file(), before);
+    // keep, then a both-feet keyframe: the right foot lands; outside the area is refused
+    s.keep(&Keep { generation: 0, candidate: 0, ratings: None }).unwrap();
+    let area = s.view().area.expect("the right foot lands next");
+    assert_eq!(area.foot, "right");
+    assert!(area.r_limit.iter().any(|r| r.is_some()), "{area:?}");
+    let before = file();
+    for l in [
+        Landing { r_m: 0.5, theta_rad: 0.0, phi_rad: 0.0 },
+        Landing { r_m: 0.0, theta_rad: 3.0, phi_rad: 0.0 },
+        Landing { r_m: 0.0, theta_rad: 0.0, phi_rad: 2.0 },
+    ] {
+        let req = AddKeyframe { support: SupportType::Both, dt_s: 1.0, landing: Some(l) };
+        assert!(matches!(s.add_keyframe(&req), Err(DesignError::BadRequest(_))), "{l:?}");
+    }
+    assert_eq!(file(), before);
+    s.undo().unwrap();
+    assert!(matches!(s.undo(), Err(DesignError::Conflict(_))));
+}
