@@ -4,6 +4,8 @@
 //! scratch directories, and reading /proc and /dev/shm to find a run's
 //! evaluator processes and iceoryx2 files.
 
+pub mod design;
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::sync::atomic::{AtomicU32, Ordering};

@@ -107,3 +107,47 @@ fn bad_input_changes_nothing() {
     s.undo().unwrap();
     assert!(matches!(s.undo(), Err(DesignError::Conflict(_))));
 }
+
+#[test]
+fn a_scripted_user_brings_the_best_candidate_closer_to_a_hidden_target() {
+    let mut improved = 0;
+    for seed in 0..10u64 {
+        let dir = scratch(&format!("user-{seed}"));
+        let mut s = Session::create(&dir, None, 9, seed).unwrap();
+        let mut hidden = ChaCha8Rng::seed_from_u64(1000 + seed);
+        let target: Vec<f64> = (0..IEC_GENES).map(|_| hidden.random::<f64>()).collect();
+        s.add_keyframe(&left(1.0)).unwrap();
+        let mut best = Vec::new();
+        for g in 0..10 {
+            let (r, b) = rate(&s, &target);
+            best.push(b);
+            s.next(&Next { generation: g, ratings: r }).unwrap();
+        }
+        best.push(rate(&s, &target).1);
+        eprintln!("seed {seed}: {}", best.iter().map(|b| format!("{b:.3}")).collect::<Vec<_>>().join(" "));
+        assert!(best.windows(2).all(|w| w[1] <= w[0] + 1e-12), "the elite keeps the best: {best:?}");
+        if best[10] < best[0] - 1e-9 {
+            improved += 1;
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    assert!(improved >= 9, "improved in {improved} of 10 seeds");
+}
+
+#[test]
+fn a_resumed_design_plans_its_candidates_to_the_same_frames() {
+    let dir = scratch("replan");
+    let mut s = Session::create(&dir, None, 4, 21).unwrap();
+    s.add_keyframe(&left(1.2)).unwrap();
+    let r = Session::resume(&dir).unwrap();
+    for (a, b) in s.plans.iter().zip(&r.plans) {
+        assert_eq!(a.trajectory.frames[0].q, b.trajectory.frames[0].q);
+    }
+    let kept = s.design.kept();
+    let open = s.design.open.clone().unwrap();
+    let g = &open.generations[0].candidates[0];
+    let p1 = s.plan_candidate(&kept, &open, g).unwrap();
+    let p2 = s.plan_candidate(&kept, &open, g).unwrap();
+    assert_eq!(p1.trajectory.frames[0].q, p2.trajectory.frames[0].q, "plan is repeatable");
+    assert_eq!(p1.trajectory.frames[0].q, s.plans[0].trajectory.frames[0].q, "same as the live plan");
+}

@@ -1,0 +1,229 @@
+//! `hoap-evo design` through its JSON API (the one the page uses), without a
+//! browser: a scripted user whose ratings are the closeness to a hidden
+//! target pose (the interactive GA must learn from ratings), bad input (4xx,
+//! a clear message, the design directory unchanged), and SIGKILL of the
+//! server followed by `--resume` (the same state, and the same candidates
+//! afterwards as a design that was never killed). The scripted user's
+//! figures are written to target/design-figures/scripted_user.csv.
+
+use std::path::Path;
+
+use hoap_tests::design::{DesignServer, candidate_genes, first_difference};
+use hoap_tests::{bin_dir, describe, hoap_evo, output, scratch_dir};
+use serde_json::{Value, json};
+
+const GENES: usize = 18;
+const RATING_MAX: f64 = 10.0;
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// A hidden target in [0, 1]^18 from `seed` (a small LCG: the test's own randomness).
+fn target(seed: u64) -> Vec<f64> {
+    let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    (0..GENES)
+        .map(|_| {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        })
+        .collect()
+}
+
+/// Ratings (10 at the target, 0 at the farthest corner) and the best distance.
+fn rate(state: &Value, target: &[f64]) -> (Vec<f64>, f64) {
+    let d: Vec<f64> = candidate_genes(state)
+        .iter()
+        .map(|g| distance(g, target))
+        .collect();
+    let max = (GENES as f64).sqrt();
+    let best = d.iter().copied().fold(f64::INFINITY, f64::min);
+    (d.iter().map(|x| RATING_MAX * (1.0 - x / max)).collect(), best)
+}
+
+fn design_file(dir: &Path) -> Vec<u8> {
+    std::fs::read(dir.join("design.json")).expect("design.json")
+}
+
+#[test]
+fn a_scripted_user_teaches_the_interactive_ga_in_at_least_9_of_10_seeds() {
+    const SEEDS: u64 = 10;
+    const GENERATIONS: usize = 10;
+    let mut rows = vec!["seed,generation,best_distance".to_string()];
+    let mut improved = 0;
+    let mut table: Vec<Vec<f64>> = Vec::new();
+    for seed in 0..SEEDS {
+        let dir = scratch_dir(&format!("design-user-{seed}"));
+        let server = DesignServer::new_design(&dir, seed, 9);
+        let target = target(seed);
+        server.ok("keyframe", &json!({"support": "left", "dt_s": 1.0}));
+        let mut best = Vec::new();
+        for g in 0..GENERATIONS {
+            let s = server.state();
+            assert_eq!(s["open"]["generation"], g);
+            assert_eq!(candidate_genes(&s).len(), 9);
+            let (ratings, b) = rate(&s, &target);
+            best.push(b);
+            server.ok("next", &json!({"generation": g, "ratings": ratings}));
+        }
+        best.push(rate(&server.state(), &target).1);
+        for (g, b) in best.iter().enumerate() {
+            rows.push(format!("{seed},{g},{b:.6}"));
+        }
+        assert!(
+            best.windows(2).all(|w| w[1] <= w[0] + 1e-12),
+            "seed {seed}: the best-rated candidate is carried over, so the best never gets worse: {best:?}"
+        );
+        if best[GENERATIONS] < best[0] - 1e-9 {
+            improved += 1;
+        }
+        eprintln!(
+            "seed {seed}: best distance {:.3} -> {:.3}",
+            best[0], best[GENERATIONS]
+        );
+        table.push(best);
+        server.stop();
+    }
+    let out = bin_dir().parent().unwrap().join("design-figures");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("scripted_user.csv"), rows.join("\n") + "\n").unwrap();
+    let mean = |g: usize| table.iter().map(|b| b[g]).sum::<f64>() / table.len() as f64;
+    eprintln!(
+        "mean best distance by generation: {}",
+        (0..=GENERATIONS)
+            .map(|g| format!("{:.3}", mean(g)))
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    assert!(improved >= 9, "the best candidate got closer in only {improved} of {SEEDS} seeds");
+}
+
+#[test]
+fn bad_input_is_refused_with_a_4xx_and_changes_nothing() {
+    let dir = scratch_dir("design-bad");
+    let server = DesignServer::new_design(&dir, 5, 4);
+    // no keyframe open yet: no generation exists
+    let a = server.post("next", &json!({"generation": 0, "ratings": [1, 2, 3, 4]}));
+    assert_eq!(a.status, 404, "{}", a.text);
+    server.ok("keyframe", &json!({"support": "left", "dt_s": 1.0}));
+    let before = design_file(&dir);
+    let state_before = server.state();
+    let n = candidate_genes(&state_before).len();
+    let cases: Vec<(&str, Value, u16, &str)> = vec![
+        ("next", json!({"generation": 0, "ratings": vec![11.0; n]}), 400, "outside [0, 10]"),
+        ("next", json!({"generation": 0, "ratings": vec![-0.5; n]}), 400, "outside [0, 10]"),
+        ("next", json!({"generation": 0, "ratings": vec![1.0; n + 1]}), 400, "ratings for"),
+        ("next", json!({"generation": 0, "ratings": "high"}), 400, "invalid type"),
+        ("next", json!({"generation": 7, "ratings": vec![1.0; n]}), 404, "does not exist"),
+        ("keep", json!({"generation": 3, "candidate": 0}), 404, "does not exist"),
+        ("keep", json!({"generation": 0, "candidate": n}), 404, "does not exist"),
+        ("keyframe", json!({"support": "left", "dt_s": 1.0}), 409, "being designed"),
+        ("next", json!({"generation": 0, "ratings": vec![1.0; n], "extra": 1}), 400, "unknown field"),
+        ("fly", json!({}), 404, "no design action"),
+    ];
+    for (action, body, status, words) in &cases {
+        let a = server.post(action, body);
+        assert_eq!(a.status, *status, "{action} {body}: {}", a.text);
+        let msg = a.body["error"].as_str().unwrap_or_default();
+        assert!(msg.contains(words), "{action} {body}: message {msg:?} lacks {words:?}");
+        assert_eq!(design_file(&dir), before, "{action} {body} changed design.json");
+    }
+    // a malformed body, and a body that is not declared JSON
+    for (ct, body, status) in [
+        ("application/json", &b"{\"generation\": 0, \"ratings\": [1,"[..], 400),
+        ("application/json", &b""[..], 400),
+        ("text/plain", &b"{\"generation\": 0, \"ratings\": [1, 1, 1, 1]}"[..], 415),
+    ] {
+        let a = server.request("POST", "/api/design/next", Some((ct, body)));
+        assert_eq!(a.status, status, "{ct} {:?}: {}", String::from_utf8_lossy(body), a.text);
+        assert!(a.body["error"].as_str().is_some_and(|m| !m.is_empty()), "{}", a.text);
+        assert_eq!(design_file(&dir), before);
+    }
+    assert_eq!(first_difference(&server.state(), &state_before), None);
+    // a footstep outside the feasible area: keep a left-support pose, then land the right foot
+    server.ok("keep", &json!({"generation": 0, "candidate": 0}));
+    let s = server.state();
+    let area = &s["area"];
+    assert_eq!(area["foot"], "right", "{area}");
+    let before = design_file(&dir);
+    for landing in [
+        json!({"r_m": 0.3, "theta_rad": 1.5, "phi_rad": 0.0}),
+        json!({"r_m": 0.0, "theta_rad": 2.5, "phi_rad": 0.0}),
+        json!({"r_m": 0.01, "theta_rad": 1.0, "phi_rad": 1.2}),
+    ] {
+        let a = server.post("keyframe", &json!({"support": "both", "dt_s": 1.0, "landing": landing}));
+        assert_eq!(a.status, 400, "{landing}: {}", a.text);
+        let msg = a.body["error"].as_str().unwrap();
+        assert!(msg.contains("right foot"), "{msg}");
+        assert_eq!(design_file(&dir), before, "{landing} changed design.json");
+    }
+    // a point inside is accepted
+    let theta = 1.5707963267948966;
+    let r = area["r_limit"][12].as_f64().expect("a feasible forward ray") / 2.0;
+    server.ok(
+        "keyframe",
+        &json!({"support": "both", "dt_s": 1.0, "landing": {"r_m": r, "theta_rad": theta, "phi_rad": 0.1}}),
+    );
+    assert_ne!(design_file(&dir), before);
+    server.stop();
+    // bad command lines exit 2
+    for args in [
+        vec!["design", "--resume", "/nonexistent/design", "--no-open"],
+        vec!["design", "--population", "1", "--no-open", "--out"],
+        vec!["design", "--resume", "x", "--seed", "3"],
+    ] {
+        let o = output(hoap_evo().args(&args));
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", describe(&o));
+    }
+    let o = output(
+        hoap_evo()
+            .args(["design", "--no-open", "--population", "1", "--out"])
+            .arg(scratch_dir("design-pop")),
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", describe(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("2 to 36"), "{}", describe(&o));
+}
+
+#[test]
+fn sigkill_then_resume_continues_exactly() {
+    let (a, b) = (scratch_dir("design-kill"), scratch_dir("design-twin"));
+    let killed = DesignServer::new_design(&a, 21, 6);
+    let twin = DesignServer::new_design(&b, 21, 6);
+    let target = target(99);
+    for s in [&killed, &twin] {
+        s.ok("keyframe", &json!({"support": "left", "dt_s": 1.2}));
+    }
+    for g in 0..2 {
+        let (r, _) = rate(&killed.state(), &target);
+        killed.ok("next", &json!({"generation": g, "ratings": r}));
+        twin.ok("next", &json!({"generation": g, "ratings": r}));
+    }
+    let before = killed.state();
+    let file = design_file(&a);
+    killed.kill9();
+    assert_eq!(design_file(&a), file, "SIGKILL leaves the last saved design");
+    let resumed = DesignServer::resume(&a);
+    let after = resumed.state();
+    assert_eq!(
+        first_difference(&after, &before),
+        None,
+        "the resumed design shows the same state"
+    );
+    // and continues as the design that was never killed
+    let (r, _) = rate(&twin.state(), &target);
+    resumed.ok("next", &json!({"generation": 2, "ratings": r}));
+    twin.ok("next", &json!({"generation": 2, "ratings": r}));
+    assert_eq!(candidate_genes(&resumed.state()), candidate_genes(&twin.state()));
+    let mut x = resumed.state();
+    let mut y = twin.state();
+    for v in [&mut x, &mut y] {
+        v["dir"] = Value::Null;
+    }
+    assert_eq!(first_difference(&x, &y), None);
+    resumed.stop();
+    twin.stop();
+}
