@@ -768,7 +768,7 @@ impl Session {
     fn status(&self) -> String {
         let kept = self.design.kept();
         let mut s = format!(
-            "{} keyframes, {:.2} s",
+            "keyframes: {}, {:.2} s",
             kept.len(),
             kept.last().map_or(0.0, |k| k.time_s)
         );

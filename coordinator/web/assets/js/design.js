@@ -203,5 +203,7 @@ window.hoapDesign = {
     };
   },
   footstepClientPoint: (r, theta) => page.foot.clientPoint(r, theta),
+  floorClientPoint: (x, y) => page.foot.clientOfFloor([x, y]),
+  floorPoint: (r, theta) => page.foot.point(r, theta),
   area: () => (page.design ? page.design.area : null),
 };

@@ -67,6 +67,12 @@ export class Footstep {
     const b = this.canvas.getBoundingClientRect();
     return [b.left + px * (b.width / this.canvas.width), b.top + py * (b.height / this.canvas.height)];
   }
+  /** Client coordinates of a floor point. */
+  clientOfFloor(p) {
+    const [px, py] = this.toCanvas(p);
+    const b = this.canvas.getBoundingClientRect();
+    return [b.left + px * (b.width / this.canvas.width), b.top + py * (b.height / this.canvas.height)];
+  }
   eventFloor(ev) {
     const b = this.canvas.getBoundingClientRect();
     return this.toFloor((ev.clientX - b.left) * (this.canvas.width / b.width), (ev.clientY - b.top) * (this.canvas.height / b.height));
@@ -79,9 +85,16 @@ export class Footstep {
     const ankle = this.point(this.landing.r_m, this.landing.theta_rad);
     if (Math.hypot(p[0] - ankle[0], p[1] - ankle[1]) < 0.012) {
       this.dragging = true;
+      this.moved = false;
+      this.pressedAt = p;
       this.canvas.setPointerCapture(ev.pointerId);
       return;
     }
+    this.place(p);
+  }
+
+  /** Sets (r, θ) to floor point `p` if it is inside the area. */
+  place(p) {
     const a = this.area;
     const d = [p[0] - a.origin[0], p[1] - a.origin[1]];
     const r = Math.hypot(d[0], d[1]);
@@ -103,6 +116,7 @@ export class Footstep {
     const ankle = this.point(this.landing.r_m, this.landing.theta_rad);
     const dx = p[0] - ankle[0]; const dy = p[1] - ankle[1];
     if (Math.hypot(dx, dy) < 0.01) return;
+    this.moved = true;
     const a = this.area;
     let phi = a.side_sign * (Math.atan2(dy, dx) - a.support_sole[2]);
     phi = Math.atan2(Math.sin(phi), Math.cos(phi));
@@ -111,7 +125,10 @@ export class Footstep {
   }
 
   up() {
-    if (this.dragging) { this.dragging = false; this.onChange(this.landing); }
+    if (!this.dragging) return;
+    this.dragging = false;
+    // a click on the footprint without a drag moves the point there
+    if (!this.moved) this.place(this.pressedAt); else this.onChange(this.landing);
   }
 
   foot(g, x, y, yaw, fill, stroke) {

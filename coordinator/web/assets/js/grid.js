@@ -15,7 +15,7 @@ export class Grid {
     this.canvas = canvas;
     this.cellsEl = cells;
     this.names = model.joint_names;
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, alpha: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     this.renderer.setScissorTest(true);
     this.renderer.autoClear = false;
@@ -116,7 +116,7 @@ export class Grid {
     this.canvas.style.top = `${this.scroller.scrollTop}px`;
     r.setScissor(0, 0, box.width, box.height);
     r.setViewport(0, 0, box.width, box.height);
-    r.setClearColor(0x0f1115, 1);
+    r.setClearColor(0x000000, 0);
     r.clear();
     for (const v of this.views) {
       const rect = v.view.getBoundingClientRect();
@@ -133,8 +133,8 @@ export class Grid {
       this.robot.updateMatrixWorld(true);
       const cx = f.root[0][0] * 0.5 + root[0] * 0.5;
       this.camera.aspect = rect.width / rect.height;
-      this.camera.position.set(cx + 0.72, -0.78, 0.42);
-      this.camera.lookAt(cx + 0.02, 0, 0.13);
+      this.camera.position.set(cx + 0.78, -0.86, 0.42);
+      this.camera.lookAt(cx + 0.02, 0, 0.15);
       this.camera.updateProjectionMatrix();
       r.setScissor(x, y, rect.width, rect.height);
       r.setViewport(x, y, rect.width, rect.height);
