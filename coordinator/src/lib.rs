@@ -1,7 +1,8 @@
 //! The coordinator: the search (`search`: GA, MOGA, NSGA-II, operators,
 //! islands), the evaluation backends (`backend`: iceoryx2 process pool, rayon
 //! threads), runs (`run`: configuration, checkpoints, outputs, plots,
-//! progress) and the `hoap-evo` command line (`cli`, `commands`).
+//! progress), the interactive design of a motion (`design`, the paper's phase
+//! 1) and the `hoap-evo` command line (`cli`, `commands`).
 
 pub mod backend;
 pub mod cli;

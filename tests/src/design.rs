@@ -150,7 +150,11 @@ impl DesignServer {
         let start = Instant::now();
         loop {
             if let Some(status) = self.child.try_wait().unwrap() {
-                assert_eq!(status.code(), Some(0), "the design server stops cleanly on Ctrl-C");
+                assert_eq!(
+                    status.code(),
+                    Some(0),
+                    "the design server stops cleanly on Ctrl-C"
+                );
                 return;
             }
             assert!(

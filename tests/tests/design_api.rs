@@ -25,10 +25,14 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
 
 /// A hidden target in [0, 1]^18 from `seed` (a small LCG: the test's own randomness).
 fn target(seed: u64) -> Vec<f64> {
-    let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    let mut x = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
     (0..GENES)
         .map(|_| {
-            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (x >> 11) as f64 / (1u64 << 53) as f64
         })
         .collect()
@@ -42,7 +46,10 @@ fn rate(state: &Value, target: &[f64]) -> (Vec<f64>, f64) {
         .collect();
     let max = (GENES as f64).sqrt();
     let best = d.iter().copied().fold(f64::INFINITY, f64::min);
-    (d.iter().map(|x| RATING_MAX * (1.0 - x / max)).collect(), best)
+    (
+        d.iter().map(|x| RATING_MAX * (1.0 - x / max)).collect(),
+        best,
+    )
 }
 
 fn design_file(dir: &Path) -> Vec<u8> {
@@ -99,7 +106,10 @@ fn a_scripted_user_teaches_the_interactive_ga_in_at_least_9_of_10_seeds() {
             .collect::<Vec<_>>()
             .join(" ")
     );
-    assert!(improved >= 9, "the best candidate got closer in only {improved} of {SEEDS} seeds");
+    assert!(
+        improved >= 9,
+        "the best candidate got closer in only {improved} of {SEEDS} seeds"
+    );
 }
 
 #[test]
@@ -114,33 +124,103 @@ fn bad_input_is_refused_with_a_4xx_and_changes_nothing() {
     let state_before = server.state();
     let n = candidate_genes(&state_before).len();
     let cases: Vec<(&str, Value, u16, &str)> = vec![
-        ("next", json!({"generation": 0, "ratings": vec![11.0; n]}), 400, "outside [0, 10]"),
-        ("next", json!({"generation": 0, "ratings": vec![-0.5; n]}), 400, "outside [0, 10]"),
-        ("next", json!({"generation": 0, "ratings": vec![1.0; n + 1]}), 400, "ratings for"),
-        ("next", json!({"generation": 0, "ratings": "high"}), 400, "invalid type"),
-        ("next", json!({"generation": 7, "ratings": vec![1.0; n]}), 404, "does not exist"),
-        ("keep", json!({"generation": 3, "candidate": 0}), 404, "does not exist"),
-        ("keep", json!({"generation": 0, "candidate": n}), 404, "does not exist"),
-        ("keyframe", json!({"support": "left", "dt_s": 1.0}), 409, "being designed"),
-        ("next", json!({"generation": 0, "ratings": vec![1.0; n], "extra": 1}), 400, "unknown field"),
+        (
+            "next",
+            json!({"generation": 0, "ratings": vec![11.0; n]}),
+            400,
+            "outside [0, 10]",
+        ),
+        (
+            "next",
+            json!({"generation": 0, "ratings": vec![-0.5; n]}),
+            400,
+            "outside [0, 10]",
+        ),
+        (
+            "next",
+            json!({"generation": 0, "ratings": vec![1.0; n + 1]}),
+            400,
+            "ratings for",
+        ),
+        (
+            "next",
+            json!({"generation": 0, "ratings": "high"}),
+            400,
+            "invalid type",
+        ),
+        (
+            "next",
+            json!({"generation": 7, "ratings": vec![1.0; n]}),
+            404,
+            "does not exist",
+        ),
+        (
+            "keep",
+            json!({"generation": 3, "candidate": 0}),
+            404,
+            "does not exist",
+        ),
+        (
+            "keep",
+            json!({"generation": 0, "candidate": n}),
+            404,
+            "does not exist",
+        ),
+        (
+            "keyframe",
+            json!({"support": "left", "dt_s": 1.0}),
+            409,
+            "being designed",
+        ),
+        (
+            "next",
+            json!({"generation": 0, "ratings": vec![1.0; n], "extra": 1}),
+            400,
+            "unknown field",
+        ),
         ("fly", json!({}), 404, "no design action"),
     ];
     for (action, body, status, words) in &cases {
         let a = server.post(action, body);
         assert_eq!(a.status, *status, "{action} {body}: {}", a.text);
         let msg = a.body["error"].as_str().unwrap_or_default();
-        assert!(msg.contains(words), "{action} {body}: message {msg:?} lacks {words:?}");
-        assert_eq!(design_file(&dir), before, "{action} {body} changed design.json");
+        assert!(
+            msg.contains(words),
+            "{action} {body}: message {msg:?} lacks {words:?}"
+        );
+        assert_eq!(
+            design_file(&dir),
+            before,
+            "{action} {body} changed design.json"
+        );
     }
     // a malformed body, and a body that is not declared JSON
     for (ct, body, status) in [
-        ("application/json", &b"{\"generation\": 0, \"ratings\": [1,"[..], 400),
+        (
+            "application/json",
+            &b"{\"generation\": 0, \"ratings\": [1,"[..],
+            400,
+        ),
         ("application/json", &b""[..], 400),
-        ("text/plain", &b"{\"generation\": 0, \"ratings\": [1, 1, 1, 1]}"[..], 415),
+        (
+            "text/plain",
+            &b"{\"generation\": 0, \"ratings\": [1, 1, 1, 1]}"[..],
+            415,
+        ),
     ] {
         let a = server.request("POST", "/api/design/next", Some((ct, body)));
-        assert_eq!(a.status, status, "{ct} {:?}: {}", String::from_utf8_lossy(body), a.text);
-        assert!(a.body["error"].as_str().is_some_and(|m| !m.is_empty()), "{}", a.text);
+        assert_eq!(
+            a.status,
+            status,
+            "{ct} {:?}: {}",
+            String::from_utf8_lossy(body),
+            a.text
+        );
+        assert!(
+            a.body["error"].as_str().is_some_and(|m| !m.is_empty()),
+            "{}",
+            a.text
+        );
         assert_eq!(design_file(&dir), before);
     }
     assert_eq!(first_difference(&server.state(), &state_before), None);
@@ -155,15 +235,21 @@ fn bad_input_is_refused_with_a_4xx_and_changes_nothing() {
         json!({"r_m": 0.0, "theta_rad": 2.5, "phi_rad": 0.0}),
         json!({"r_m": 0.01, "theta_rad": 1.0, "phi_rad": 1.2}),
     ] {
-        let a = server.post("keyframe", &json!({"support": "both", "dt_s": 1.0, "landing": landing}));
+        let a = server.post(
+            "keyframe",
+            &json!({"support": "both", "dt_s": 1.0, "landing": landing}),
+        );
         assert_eq!(a.status, 400, "{landing}: {}", a.text);
         let msg = a.body["error"].as_str().unwrap();
         assert!(msg.contains("right foot"), "{msg}");
         assert_eq!(design_file(&dir), before, "{landing} changed design.json");
     }
     // a point inside is accepted
-    let theta = 1.5707963267948966;
-    let r = area["r_limit"][12].as_f64().expect("a feasible forward ray") / 2.0;
+    let theta = std::f64::consts::FRAC_PI_2;
+    let r = area["r_limit"][12]
+        .as_f64()
+        .expect("a feasible forward ray")
+        / 2.0;
     server.ok(
         "keyframe",
         &json!({"support": "both", "dt_s": 1.0, "landing": {"r_m": r, "theta_rad": theta, "phi_rad": 0.1}}),
@@ -185,7 +271,11 @@ fn bad_input_is_refused_with_a_4xx_and_changes_nothing() {
             .arg(scratch_dir("design-pop")),
     );
     assert_eq!(o.status.code(), Some(2), "{}", describe(&o));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("2 to 36"), "{}", describe(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("2 to 36"),
+        "{}",
+        describe(&o)
+    );
 }
 
 #[test]
@@ -205,7 +295,11 @@ fn sigkill_then_resume_continues_exactly() {
     let before = killed.state();
     let file = design_file(&a);
     killed.kill9();
-    assert_eq!(design_file(&a), file, "SIGKILL leaves the last saved design");
+    assert_eq!(
+        design_file(&a),
+        file,
+        "SIGKILL leaves the last saved design"
+    );
     let resumed = DesignServer::resume(&a);
     let after = resumed.state();
     assert_eq!(
@@ -217,7 +311,10 @@ fn sigkill_then_resume_continues_exactly() {
     let (r, _) = rate(&twin.state(), &target);
     resumed.ok("next", &json!({"generation": 2, "ratings": r}));
     twin.ok("next", &json!({"generation": 2, "ratings": r}));
-    assert_eq!(candidate_genes(&resumed.state()), candidate_genes(&twin.state()));
+    assert_eq!(
+        candidate_genes(&resumed.state()),
+        candidate_genes(&twin.state())
+    );
     let mut x = resumed.state();
     let mut y = twin.state();
     for v in [&mut x, &mut y] {

@@ -59,7 +59,11 @@ fn screenshot(tab: &Tab, name: &str) {
     let png = tab
         .capture_screenshot(CaptureScreenshotFormatOption::Png, None, None, true)
         .expect("screenshot");
-    assert!(png.len() > 10_000, "{name}: a {}-byte screenshot", png.len());
+    assert!(
+        png.len() > 10_000,
+        "{name}: a {}-byte screenshot",
+        png.len()
+    );
     let dir = bin_dir().parent().unwrap().join("design-screenshots");
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join(name), png).unwrap();
@@ -79,7 +83,10 @@ fn js(tab: &Tab, expr: &str) -> Value {
 }
 
 fn state(tab: &Tab) -> Value {
-    js(tab, "window.hoapDesign ? window.hoapDesign.state() : {loading_page: true, error: null}")
+    js(
+        tab,
+        "window.hoapDesign ? window.hoapDesign.state() : {loading_page: true, error: null}",
+    )
 }
 
 fn wait_for(tab: &Tab, secs: u64, what: &str, ok: impl Fn(&Value) -> bool) -> Value {
@@ -118,11 +125,16 @@ fn navigate(tab: &Tab, url: &str) {
         if r.starts_with(url) && r.ends_with("complete object") {
             break;
         }
-        assert!(start.elapsed() < Duration::from_secs(60), "the page at {url} did not load: {r}");
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the page at {url} did not load: {r}"
+        );
         std::thread::sleep(Duration::from_millis(200));
     }
     js(tab, "window.hoapDesign.ready.then(() => true)");
-    wait_for(tab, 60, "the page to draw", |s| s["frames_drawn"].as_u64() > Some(1));
+    wait_for(tab, 60, "the page to draw", |s| {
+        s["frames_drawn"].as_u64() > Some(1)
+    });
 }
 
 /// Clicks a button of the page (a real mouse click) and waits for the action to finish.
@@ -171,14 +183,20 @@ fn ratings_towards_calm(server: &DesignServer) -> Vec<f64> {
     candidate_genes(&server.state())
         .iter()
         .map(|g| {
-            let d = g.iter().zip(&calm).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+            let d = g
+                .iter()
+                .zip(&calm)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt();
             ((10.0 * (1.0 - d / 2.0)).clamp(0.0, 10.0) * 2.0).round() / 2.0
         })
         .collect()
 }
 
 fn mouse(tab: &Tab, kind: Input::DispatchMouseEventTypeOption, x: f64, y: f64) {
-    let pressed = !matches!(kind, Input::DispatchMouseEventTypeOption::MouseMoved);
+    // the left button is held from the press until the release
+    let held = !matches!(kind, Input::DispatchMouseEventTypeOption::MouseReleased);
     tab.call_method(Input::DispatchMouseEvent {
         Type: kind,
         x,
@@ -186,7 +204,7 @@ fn mouse(tab: &Tab, kind: Input::DispatchMouseEventTypeOption, x: f64, y: f64) {
         modifiers: None,
         timestamp: None,
         button: Some(Input::MouseButton::Left),
-        buttons: Some(if pressed { 1 } else { 1 }),
+        buttons: Some(if held { 1 } else { 0 }),
         click_count: Some(1),
         force: None,
         tangential_pressure: None,
@@ -220,9 +238,14 @@ fn design_a_motion_through_the_page_and_run_it() {
     let s = click(&tab, "add");
     assert_eq!(s["open"]["generation"], 0, "{s}");
     assert_eq!(s["views"], 9, "nine candidates play side by side");
-    assert!(s["status_line"].as_str().unwrap().contains("generation 0"), "{s}");
+    assert!(
+        s["status_line"].as_str().unwrap().contains("generation 0"),
+        "{s}"
+    );
     let drawn = s["frames_drawn"].as_u64().unwrap();
-    wait_for(&tab, 30, "the grid to animate", |s| s["frames_drawn"].as_u64().unwrap() > drawn + 5);
+    wait_for(&tab, 30, "the grid to animate", |s| {
+        s["frames_drawn"].as_u64().unwrap() > drawn + 5
+    });
     for g in 0..3 {
         let r = ratings_towards_calm(&server);
         set_sliders(&tab, &r);
@@ -258,7 +281,11 @@ fn design_a_motion_through_the_page_and_run_it() {
     server.kill9();
     assert_eq!(std::fs::read(dir.join("design.json")).unwrap(), server_file);
     let server = DesignServer::resume(&dir);
-    assert_eq!(first_difference(&server.state(), &before), None, "resumed to the same state");
+    assert_eq!(
+        first_difference(&server.state(), &before),
+        None,
+        "resumed to the same state"
+    );
     let _ = tab.close(true);
     let tab = open(&browser, &server.url);
     assert_eq!(state(&tab)["keyframes"], 2);
@@ -275,26 +302,47 @@ fn design_a_motion_through_the_page_and_run_it() {
     set_control(&tab, "support", "both", "change");
     let s = state(&tab);
     assert_eq!(s["footstep_shown"], true, "{s}");
-    js(&tab, "(() => { document.getElementById('footstep').scrollIntoView({block: 'center'}); return true; })()");
+    js(
+        &tab,
+        "(() => { document.getElementById('footstep').scrollIntoView({block: 'center'}); return true; })()",
+    );
     let area = js(&tab, "window.hoapDesign.area()");
     assert_eq!(area["foot"], "right");
     let theta = area["thetas"][10].as_f64().unwrap();
     let limit = area["r_limit"][10].as_f64().expect("a feasible ray at 60°");
     let r = (0.5 * limit).min(0.02);
-    let (cx, cy) = xy(&js(&tab, &format!("window.hoapDesign.footstepClientPoint({r}, {theta})")));
+    let (cx, cy) = xy(&js(
+        &tab,
+        &format!("window.hoapDesign.footstepClientPoint({r}, {theta})"),
+    ));
     tab.click_point(headless_chrome::browser::tab::point::Point { x: cx, y: cy })
         .expect("click in the top view");
     let l = state(&tab)["landing"].clone();
-    assert!((l["r_m"].as_f64().unwrap() - r).abs() < 0.002, "{l} (clicked r {r})");
-    assert!((l["theta_rad"].as_f64().unwrap() - theta).abs() < 0.1, "{l} (clicked θ {theta})");
+    assert!(
+        (l["r_m"].as_f64().unwrap() - r).abs() < 0.002,
+        "{l} (clicked r {r})"
+    );
+    assert!(
+        (l["theta_rad"].as_f64().unwrap() - theta).abs() < 0.1,
+        "{l} (clicked θ {theta})"
+    );
     // drag the footprint's toe 0.15 rad outward (the right foot: clockwise seen from above)
-    let ankle = js(&tab, &format!("window.hoapDesign.floorPoint({}, {})", l["r_m"], l["theta_rad"]));
+    let ankle = js(
+        &tab,
+        &format!(
+            "window.hoapDesign.floorPoint({}, {})",
+            l["r_m"], l["theta_rad"]
+        ),
+    );
     let yaw = area["support_sole"][2].as_f64().unwrap() - 0.15;
     let toe = (
         ankle[0].as_f64().unwrap() + 0.04 * yaw.cos(),
         ankle[1].as_f64().unwrap() + 0.04 * yaw.sin(),
     );
-    let (tx, ty) = xy(&js(&tab, &format!("window.hoapDesign.floorClientPoint({}, {})", toe.0, toe.1)));
+    let (tx, ty) = xy(&js(
+        &tab,
+        &format!("window.hoapDesign.floorClientPoint({}, {})", toe.0, toe.1),
+    ));
     use Input::DispatchMouseEventTypeOption as M;
     mouse(&tab, M::MousePressed, cx, cy);
     for k in 1..=8 {
@@ -303,13 +351,22 @@ fn design_a_motion_through_the_page_and_run_it() {
     }
     mouse(&tab, M::MouseReleased, tx, ty);
     let l = state(&tab)["landing"].clone();
-    assert!((l["phi_rad"].as_f64().unwrap() - 0.15).abs() < 0.03, "dragged φ: {l}");
-    assert!((l["r_m"].as_f64().unwrap() - r).abs() < 0.002, "the drag keeps the point: {l}");
+    assert!(
+        (l["phi_rad"].as_f64().unwrap() - 0.15).abs() < 0.03,
+        "dragged φ: {l}"
+    );
+    assert!(
+        (l["r_m"].as_f64().unwrap() - r).abs() < 0.002,
+        "the drag keeps the point: {l}"
+    );
     screenshot(&tab, "footstep.png");
     set_control(&tab, "dt", "1.2", "input");
     let s = click(&tab, "add");
     let landed = &s["open"]["landing"];
-    assert!((landed["phi_rad"].as_f64().unwrap() - l["phi_rad"].as_f64().unwrap()).abs() < 1e-9, "{s}");
+    assert!(
+        (landed["phi_rad"].as_f64().unwrap() - l["phi_rad"].as_f64().unwrap()).abs() < 1e-9,
+        "{s}"
+    );
     set_sliders(&tab, &ratings_towards_calm(&server));
     let s = click(&tab, "keep");
     assert_eq!(s["keyframes"], 4, "{s}");
@@ -321,10 +378,19 @@ fn design_a_motion_through_the_page_and_run_it() {
     let s = click(&tab, "simulate");
     std::thread::sleep(Duration::from_millis(800));
     screenshot(&tab, "simulation.png");
-    assert_eq!(s["simulated"], "ok", "the designed motion stands in the simulation: {s}");
+    assert_eq!(
+        s["simulated"], "ok",
+        "the designed motion stands in the simulation: {s}"
+    );
 
     // the saved file: export and evaluate take it, and it does not fall
-    let o = output(hoap_evo().arg("export").arg(&saved).arg("--out").arg(dir.join("export")));
+    let o = output(
+        hoap_evo()
+            .arg("export")
+            .arg(&saved)
+            .arg("--out")
+            .arg(dir.join("export")),
+    );
     assert!(o.status.success(), "export: {}", describe(&o));
     let o = output(hoap_evo().args(["--json", "evaluate"]).arg(&saved));
     assert!(o.status.success(), "evaluate: {}", describe(&o));
@@ -336,7 +402,10 @@ fn design_a_motion_through_the_page_and_run_it() {
     let config = dir.join("run.toml");
     std::fs::write(
         &config,
-        format!("task = \"kick\"\n\n[kick]\nmotion = {:?}\n", saved.display().to_string()),
+        format!(
+            "task = \"kick\"\n\n[kick]\nmotion = {:?}\n",
+            saved.display().to_string()
+        ),
     )
     .unwrap();
     let run = dir.join("run");
@@ -344,11 +413,32 @@ fn design_a_motion_through_the_page_and_run_it() {
         hoap_evo()
             .args(["--json", "run", "--config"])
             .arg(&config)
-            .args(["--algorithm", "moga", "--islands", "1", "--population", "4", "--generations", "1"])
-            .args(["--backend", "threads", "--evaluators", "1", "--seed", "2", "--out"])
+            .args([
+                "--algorithm",
+                "moga",
+                "--islands",
+                "1",
+                "--population",
+                "4",
+                "--generations",
+                "1",
+            ])
+            .args([
+                "--backend",
+                "threads",
+                "--evaluators",
+                "1",
+                "--seed",
+                "2",
+                "--out",
+            ])
             .arg(&run),
     );
-    assert!(o.status.success(), "kick run on the designed motion: {}", describe(&o));
+    assert!(
+        o.status.success(),
+        "kick run on the designed motion: {}",
+        describe(&o)
+    );
     let summary: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(summary["finished"], true, "{summary}");
     assert!(run.join("front.json").is_file());

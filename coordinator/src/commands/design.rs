@@ -27,7 +27,7 @@ use crate::design::{AddKeyframe, DesignError, Keep, Next, Session};
 use crate::error::{Failure, ResultExt};
 use crate::interrupt;
 
-/// Candidates per generation unless `--population` says otherwise (the paper's Fig. 10 shows 9... per screen).
+/// Candidates per generation unless `--population` says otherwise (a 3 × 3 grid).
 const DEFAULT_POPULATION: usize = 9;
 const DEFAULT_SEED: u64 = 1;
 

@@ -98,7 +98,10 @@ impl LandingArea {
             radii,
             feasible: grid,
             r_limit,
-            origin: [x + outward[0] * WAIST_WIDTH_M, y + outward[1] * WAIST_WIDTH_M],
+            origin: [
+                x + outward[0] * WAIST_WIDTH_M,
+                y + outward[1] * WAIST_WIDTH_M,
+            ],
             outward,
             forward,
             support_sole,
@@ -129,7 +132,10 @@ impl LandingArea {
 
     /// Why `landing` is outside the area, if it is.
     pub(crate) fn refuse(&self, l: &Landing) -> Option<String> {
-        if ![l.r_m, l.theta_rad, l.phi_rad].iter().all(|v| v.is_finite()) {
+        if ![l.r_m, l.theta_rad, l.phi_rad]
+            .iter()
+            .all(|v| v.is_finite())
+        {
             return Some("the landing point must be finite numbers".into());
         }
         if !(l.phi_rad >= self.phi_range.0 && l.phi_rad <= self.phi_range.1) {
@@ -183,8 +189,20 @@ mod tests {
         assert!(area.refuse(&half(1.0)).is_none());
         assert!(area.refuse(&half(-1.0)).is_some());
         // the isolated feasible point at r = 0.09 is not inside the area
-        assert!(area.refuse(&Landing { r_m: 0.09, ..half(1.0) }).is_some());
-        assert!(area.refuse(&Landing { phi_rad: 0.9, ..half(1.0) }).is_some());
+        assert!(
+            area.refuse(&Landing {
+                r_m: 0.09,
+                ..half(1.0)
+            })
+            .is_some()
+        );
+        assert!(
+            area.refuse(&Landing {
+                phi_rad: 0.9,
+                ..half(1.0)
+            })
+            .is_some()
+        );
         assert!(area.refuse(&half(2.0)).is_some());
         assert!(area.refuse(&half(f64::NAN)).is_some());
         // right foot: outward is -y; the origin is the waist width out of the support sole

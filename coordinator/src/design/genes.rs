@@ -48,7 +48,10 @@ mod tests {
         assert_eq!(n[5], "swing.yaw_rad");
         assert!(n[6..14].iter().all(|s| s.starts_with("arms.")));
         assert_eq!(n[14], "waist.height_m");
-        assert_eq!(&n[15..], ["waist.roll_rad", "waist.pitch_rad", "waist.yaw_rad"]);
+        assert_eq!(
+            &n[15..],
+            ["waist.roll_rad", "waist.pitch_rad", "waist.yaw_rad"]
+        );
     }
 
     #[test]
@@ -64,7 +67,11 @@ mod tests {
         let v = p.params();
         for k in 0..IEC_GENES {
             let want = RANGES[FIRST + k].gene.1;
-            assert!((v[FIRST + k] - want).abs() < 1e-12, "{}", RANGES[FIRST + k].name);
+            assert!(
+                (v[FIRST + k] - want).abs() < 1e-12,
+                "{}",
+                RANGES[FIRST + k].name
+            );
         }
         let p = pose_of(SupportType::Both, landing, &[0.0; IEC_GENES]);
         assert_eq!(p.waist.height_m, RANGES[FIRST + 14].gene.0);

@@ -314,7 +314,8 @@ impl Session {
                 dir.display()
             ));
         }
-        std::fs::create_dir_all(dir).map_err(|e| anyhow!("{}: cannot create: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow!("{}: cannot create: {e}", dir.display()))?;
         let (from_name, base) = match from {
             Some((name, m)) => (Some(name), m.keyframes),
             None => (
@@ -370,7 +371,10 @@ impl Session {
             .map_err(|e| anyhow!("the design's motion is infeasible: {e}"))?;
         if let Some(open) = &s.design.open {
             let kept = s.design.kept();
-            let last = open.generations.last().expect("an open keyframe has a generation");
+            let last = open
+                .generations
+                .last()
+                .expect("an open keyframe has a generation");
             s.plans = last
                 .candidates
                 .iter()
@@ -407,7 +411,11 @@ impl Session {
     }
 
     /// Plans the kept motion plus a standing keyframe landing at `landing`.
-    fn probe(&self, kept: &[Keyframe], landing: &Landing) -> Result<Plan, hoap_pipeline::Infeasible> {
+    fn probe(
+        &self,
+        kept: &[Keyframe],
+        landing: &Landing,
+    ) -> Result<Plan, hoap_pipeline::Infeasible> {
         let last = kept.last().expect("a design has a keyframe");
         let mut pose = Pose::upright();
         pose.landing = *landing;
@@ -647,7 +655,12 @@ impl Session {
     /// Records the ratings of the current generation and breeds the next.
     pub(crate) fn next(&mut self, req: &Next) -> Result<(), DesignError> {
         let open = self.check_generation(req.generation)?.clone();
-        let parents = open.generations.last().expect("a generation").candidates.clone();
+        let parents = open
+            .generations
+            .last()
+            .expect("a generation")
+            .candidates
+            .clone();
         self.check_ratings(&req.ratings, parents.len())?;
         let ratings = req.ratings.clone();
         let best = (0..parents.len())
@@ -688,7 +701,12 @@ impl Session {
     /// Keeps a candidate's pose as the keyframe.
     pub(crate) fn keep(&mut self, req: &Keep) -> Result<(), DesignError> {
         let open = self.check_generation(req.generation)?.clone();
-        let n = open.generations.last().expect("a generation").candidates.len();
+        let n = open
+            .generations
+            .last()
+            .expect("a generation")
+            .candidates
+            .len();
         if req.candidate >= n {
             return Err(DesignError::NotFound(format!(
                 "candidate {} does not exist; generation {} has {n} (0 to {})",
@@ -736,7 +754,11 @@ impl Session {
                 open.generations.len()
             )
         } else if let Some(d) = design.designed.pop() {
-            format!("undid keyframe {} at {:.2} s", design.kept().len(), d.keyframe.time_s)
+            format!(
+                "undid keyframe {} at {:.2} s",
+                design.kept().len(),
+                d.keyframe.time_s
+            )
         } else {
             return Err(DesignError::Conflict(
                 "nothing to undo: the design has only its starting keyframes".into(),

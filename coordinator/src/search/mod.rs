@@ -15,8 +15,8 @@ pub mod selection;
 
 pub use algorithm::Algorithm;
 pub use engine::{
-    AlgorithmKind, Evolution, GenerationReport, SavedSearch, Search, SearchConfig, SearchError,
-    RngState, SearchState, resume, start,
+    AlgorithmKind, Evolution, GenerationReport, RngState, SavedSearch, Search, SearchConfig,
+    SearchError, SearchState, resume, start,
 };
 pub use operators::{
     CrossoverConfig, CrossoverKind, MutationConfig, MutationKind, crossover, mutate,

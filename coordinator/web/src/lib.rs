@@ -42,9 +42,7 @@ impl std::fmt::Display for ApiError {
             | ApiError::NotFound(m)
             | ApiError::Conflict(m)
             | ApiError::Unprocessable(m)
-            | ApiError::Internal(m) => {
-                f.write_str(m)
-            }
+            | ApiError::Internal(m) => f.write_str(m),
         }
     }
 }

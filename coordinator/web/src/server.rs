@@ -26,16 +26,16 @@ use std::time::Duration;
 
 use axum::Router;
 use axum::body::Body;
+use axum::body::Bytes;
 use axum::extract::{Path, Request, State};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
-use axum::body::Bytes;
 use axum::routing::{get, post};
 
 use crate::{ApiError, Designer, Source, assets, page};
 
-/// Largest request body accepted (the API takes none).
+/// Largest request body accepted (the viewer takes none; a design action is a few hundred bytes).
 pub const MAX_BODY_BYTES: u64 = 16 * 1024;
 /// Longest request URI accepted.
 pub const MAX_URI_BYTES: usize = 2048;
@@ -182,7 +182,7 @@ async fn limits(req: Request, next: Next) -> Response {
     if req.headers().contains_key(header::TRANSFER_ENCODING) {
         return refuse(
             StatusCode::BAD_REQUEST,
-            "the viewer takes no request bodies".into(),
+            "chunked request bodies are not accepted: send a Content-Length".into(),
         );
     }
     next.run(req).await
@@ -342,11 +342,17 @@ async fn design_act(
     let json_type = headers
         .get(header::CONTENT_TYPE)
         .and_then(|v| v.to_str().ok())
-        .is_some_and(|v| v.split(';').next().is_some_and(|t| t.trim() == "application/json"));
+        .is_some_and(|v| {
+            v.split(';')
+                .next()
+                .is_some_and(|t| t.trim() == "application/json")
+        });
     if !json_type {
         return refuse(
             StatusCode::UNSUPPORTED_MEDIA_TYPE,
-            format!("POST /api/design/{action}: the body must be JSON (Content-Type: application/json)"),
+            format!(
+                "POST /api/design/{action}: the body must be JSON (Content-Type: application/json)"
+            ),
         );
     }
     let value: serde_json::Value = match serde_json::from_slice(&body) {

@@ -32,7 +32,10 @@ fn rate(s: &Session, target: &[f64]) -> (Vec<f64>, f64) {
         .collect();
     let best = d.iter().copied().fold(f64::INFINITY, f64::min);
     let max = (IEC_GENES as f64).sqrt();
-    (d.iter().map(|x| RATING_MAX * (1.0 - x / max)).collect(), best)
+    (
+        d.iter().map(|x| RATING_MAX * (1.0 - x / max)).collect(),
+        best,
+    )
 }
 
 #[test]
@@ -47,8 +50,16 @@ fn same_seed_and_ratings_give_the_same_candidates_and_resume_continues_exactly()
     s2.add_keyframe(&left(1.2)).unwrap();
     for g in 0..2 {
         let (r, _) = rate(&s1, &target);
-        s1.next(&Next { generation: g, ratings: r.clone() }).unwrap();
-        s2.next(&Next { generation: g, ratings: r }).unwrap();
+        s1.next(&Next {
+            generation: g,
+            ratings: r.clone(),
+        })
+        .unwrap();
+        s2.next(&Next {
+            generation: g,
+            ratings: r,
+        })
+        .unwrap();
     }
     assert_eq!(s1.design.open, s2.design.open);
     assert_eq!(s1.design.rng, s2.design.rng);
@@ -56,13 +67,25 @@ fn same_seed_and_ratings_give_the_same_candidates_and_resume_continues_exactly()
     let mut s3 = Session::resume(&a).unwrap();
     assert_eq!(s3.design, s1.design);
     let (r, _) = rate(&s1, &target);
-    s1.next(&Next { generation: 2, ratings: r.clone() }).unwrap();
-    s3.next(&Next { generation: 2, ratings: r }).unwrap();
+    s1.next(&Next {
+        generation: 2,
+        ratings: r.clone(),
+    })
+    .unwrap();
+    s3.next(&Next {
+        generation: 2,
+        ratings: r,
+    })
+    .unwrap();
     assert_eq!(s3.design, s1.design);
     // other ratings breed other candidates
     let (mut r, _) = rate(&s2, &target);
     r.reverse();
-    s2.next(&Next { generation: 2, ratings: r }).unwrap();
+    s2.next(&Next {
+        generation: 2,
+        ratings: r,
+    })
+    .unwrap();
     assert_ne!(s2.design.open, s1.design.open);
 }
 
@@ -71,37 +94,104 @@ fn bad_input_changes_nothing() {
     let dir = scratch("bad");
     let mut s = Session::create(&dir, None, 4, 3).unwrap();
     let file = || std::fs::read(dir.join(store::DESIGN_FILE)).unwrap();
-    assert!(matches!(s.next(&Next { generation: 0, ratings: vec![1.0; 4] }), Err(DesignError::NotFound(_))));
-    assert!(matches!(s.add_keyframe(&left(0.01)), Err(DesignError::BadRequest(_))));
+    assert!(matches!(
+        s.next(&Next {
+            generation: 0,
+            ratings: vec![1.0; 4]
+        }),
+        Err(DesignError::NotFound(_))
+    ));
+    assert!(matches!(
+        s.add_keyframe(&left(0.01)),
+        Err(DesignError::BadRequest(_))
+    ));
     // a landing where no foot lands
     let bad = AddKeyframe {
-        landing: Some(Landing { r_m: 0.0, theta_rad: 0.0, phi_rad: 0.0 }),
+        landing: Some(Landing {
+            r_m: 0.0,
+            theta_rad: 0.0,
+            phi_rad: 0.0,
+        }),
         ..left(1.0)
     };
-    assert!(matches!(s.add_keyframe(&bad), Err(DesignError::BadRequest(_))));
+    assert!(matches!(
+        s.add_keyframe(&bad),
+        Err(DesignError::BadRequest(_))
+    ));
     s.add_keyframe(&left(1.0)).unwrap();
     let before = file();
     let n = s.view().open.unwrap().candidates.len();
-    for r in [vec![11.0; n], vec![-1.0; n], vec![f64::NAN; n], vec![1.0; n + 1]] {
-        assert!(matches!(s.next(&Next { generation: 0, ratings: r }), Err(DesignError::BadRequest(_))));
+    for r in [
+        vec![11.0; n],
+        vec![-1.0; n],
+        vec![f64::NAN; n],
+        vec![1.0; n + 1],
+    ] {
+        assert!(matches!(
+            s.next(&Next {
+                generation: 0,
+                ratings: r
+            }),
+            Err(DesignError::BadRequest(_))
+        ));
     }
-    assert!(matches!(s.next(&Next { generation: 5, ratings: vec![1.0; n] }), Err(DesignError::NotFound(_))));
-    assert!(matches!(s.keep(&Keep { generation: 0, candidate: n, ratings: None }), Err(DesignError::NotFound(_))));
-    assert!(matches!(s.add_keyframe(&left(1.0)), Err(DesignError::Conflict(_))));
+    assert!(matches!(
+        s.next(&Next {
+            generation: 5,
+            ratings: vec![1.0; n]
+        }),
+        Err(DesignError::NotFound(_))
+    ));
+    assert!(matches!(
+        s.keep(&Keep {
+            generation: 0,
+            candidate: n,
+            ratings: None
+        }),
+        Err(DesignError::NotFound(_))
+    ));
+    assert!(matches!(
+        s.add_keyframe(&left(1.0)),
+        Err(DesignError::Conflict(_))
+    ));
     assert_eq!(file(), before);
     // keep, then a both-feet keyframe: the right foot lands; outside the area is refused
-    s.keep(&Keep { generation: 0, candidate: 0, ratings: None }).unwrap();
+    s.keep(&Keep {
+        generation: 0,
+        candidate: 0,
+        ratings: None,
+    })
+    .unwrap();
     let area = s.view().area.expect("the right foot lands next");
     assert_eq!(area.foot, "right");
     assert!(area.r_limit.iter().any(|r| r.is_some()), "{area:?}");
     let before = file();
     for l in [
-        Landing { r_m: 0.5, theta_rad: 0.0, phi_rad: 0.0 },
-        Landing { r_m: 0.0, theta_rad: 3.0, phi_rad: 0.0 },
-        Landing { r_m: 0.0, theta_rad: 0.0, phi_rad: 2.0 },
+        Landing {
+            r_m: 0.5,
+            theta_rad: 0.0,
+            phi_rad: 0.0,
+        },
+        Landing {
+            r_m: 0.0,
+            theta_rad: 3.0,
+            phi_rad: 0.0,
+        },
+        Landing {
+            r_m: 0.0,
+            theta_rad: 0.0,
+            phi_rad: 2.0,
+        },
     ] {
-        let req = AddKeyframe { support: SupportType::Both, dt_s: 1.0, landing: Some(l) };
-        assert!(matches!(s.add_keyframe(&req), Err(DesignError::BadRequest(_))), "{l:?}");
+        let req = AddKeyframe {
+            support: SupportType::Both,
+            dt_s: 1.0,
+            landing: Some(l),
+        };
+        assert!(
+            matches!(s.add_keyframe(&req), Err(DesignError::BadRequest(_))),
+            "{l:?}"
+        );
     }
     assert_eq!(file(), before);
     s.undo().unwrap();
@@ -121,11 +211,24 @@ fn a_scripted_user_brings_the_best_candidate_closer_to_a_hidden_target() {
         for g in 0..10 {
             let (r, b) = rate(&s, &target);
             best.push(b);
-            s.next(&Next { generation: g, ratings: r }).unwrap();
+            s.next(&Next {
+                generation: g,
+                ratings: r,
+            })
+            .unwrap();
         }
         best.push(rate(&s, &target).1);
-        eprintln!("seed {seed}: {}", best.iter().map(|b| format!("{b:.3}")).collect::<Vec<_>>().join(" "));
-        assert!(best.windows(2).all(|w| w[1] <= w[0] + 1e-12), "the elite keeps the best: {best:?}");
+        eprintln!(
+            "seed {seed}: {}",
+            best.iter()
+                .map(|b| format!("{b:.3}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+        assert!(
+            best.windows(2).all(|w| w[1] <= w[0] + 1e-12),
+            "the elite keeps the best: {best:?}"
+        );
         if best[10] < best[0] - 1e-9 {
             improved += 1;
         }
@@ -148,6 +251,12 @@ fn a_resumed_design_plans_its_candidates_to_the_same_frames() {
     let g = &open.generations[0].candidates[0];
     let p1 = s.plan_candidate(&kept, &open, g).unwrap();
     let p2 = s.plan_candidate(&kept, &open, g).unwrap();
-    assert_eq!(p1.trajectory.frames[0].q, p2.trajectory.frames[0].q, "plan is repeatable");
-    assert_eq!(p1.trajectory.frames[0].q, s.plans[0].trajectory.frames[0].q, "same as the live plan");
+    assert_eq!(
+        p1.trajectory.frames[0].q, p2.trajectory.frames[0].q,
+        "plan is repeatable"
+    );
+    assert_eq!(
+        p1.trajectory.frames[0].q, s.plans[0].trajectory.frames[0].q,
+        "same as the live plan"
+    );
 }
