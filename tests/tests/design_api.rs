@@ -324,3 +324,37 @@ fn sigkill_then_resume_continues_exactly() {
     resumed.stop();
     twin.stop();
 }
+
+#[test]
+fn a_design_from_a_motion_file_keeps_its_keyframes() {
+    let dir = scratch_dir("design-from");
+    let kick = hoap_tests::repo_root().join("models/motions/kick.toml");
+    let d = dir.display().to_string();
+    let k = kick.display().to_string();
+    let server = DesignServer::start(&dir, &["--from", &k, "--out", &d, "--seed", "4"]);
+    let s = server.state();
+    let times: Vec<f64> = s["keyframes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|k| k["time_s"].as_f64().unwrap())
+        .collect();
+    assert_eq!(times, [0.0, 1.6, 2.6, 4.4], "kick.toml's keyframes");
+    assert_eq!(s["population"], 9, "the default population");
+    assert!(
+        s["kept"]["duration_s"].as_f64().unwrap() > 4.3,
+        "the motion so far plays"
+    );
+    assert!(
+        s["area"].is_null(),
+        "kick.toml ends on both feet: no foot lands next"
+    );
+    server.ok("keyframe", &json!({"support": "right", "dt_s": 1.0}));
+    assert_eq!(candidate_genes(&server.state()).len(), 9);
+    let saved = server.ok("undo", &json!({}));
+    assert_eq!(saved["ok"], true);
+    let a = server.ok("save", &json!({}));
+    let text = std::fs::read_to_string(a["path"].as_str().unwrap()).unwrap();
+    assert_eq!(text.matches("[[keyframe]]").count(), 4, "{text}");
+    server.stop();
+}
