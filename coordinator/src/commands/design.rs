@@ -31,7 +31,7 @@ use crate::interrupt;
 const DEFAULT_POPULATION: usize = 9;
 const DEFAULT_SEED: u64 = 1;
 
-pub fn run(args: &DesignArgs, _ctx: Context) -> Result<(), Failure> {
+pub(crate) fn run(args: &DesignArgs, _ctx: Context) -> Result<(), Failure> {
     let host: IpAddr = args.host.parse().map_err(|e| {
         Failure::Input(anyhow!(
             "--host {}: not an IP address: {e} (use 127.0.0.1, ::1 or 0.0.0.0)",
