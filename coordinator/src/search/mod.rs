@@ -15,6 +15,7 @@ pub(crate) mod selection;
 
 pub use algorithm::Algorithm;
 pub use engine::InitConfig;
+pub(crate) use engine::RngState;
 pub use engine::{
     AlgorithmKind, Evolution, GenerationReport, SavedSearch, Search, SearchConfig, SearchError,
     SearchState, front_hypervolume, resume, start,
@@ -23,4 +24,5 @@ pub use ga::GaConfig;
 pub use island::MigrationConfig;
 pub use moga::MogaConfig;
 pub use operators::{CrossoverConfig, CrossoverKind, MutationConfig, MutationKind};
+pub(crate) use operators::{crossover, mutate};
 pub use problem::{Individual, Problem};
