@@ -60,7 +60,7 @@ fn hoap1_servos_reach_a_step_in_0_15_s_near_their_5_rad_per_s_top_speed() {
     let top = top_joint_speed(&trace);
     eprintln!("hoap1: settled in {t:.3} s, top joint speed {top:.2} rad/s");
     // 0.5 rad at 5 rad/s takes 0.1 s; the servo settles within 50 ms more.
-    assert!(t >= 0.1 && t <= 0.15, "settled in {t} s");
+    assert!((0.1..=0.15).contains(&t), "settled in {t} s");
     assert!(top <= 5.0 * 1.1, "a joint moved at {top} rad/s");
 }
 
