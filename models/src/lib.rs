@@ -25,6 +25,16 @@ pub use side::{JOINT_NAMES, Side, arm_joints, leg_joints};
 /// Number of actuated joints of HOAP-1.
 pub const JOINT_COUNT: usize = 20;
 
+/// Largest URDF file read [bytes].
+pub const MAX_URDF_BYTES: u64 = 4 << 20;
+/// Deepest element nesting of a URDF (HOAP-1's is 5): the XML reader
+/// underneath recurses per level, so deeper input is refused before it runs.
+pub const MAX_URDF_DEPTH: usize = 32;
+/// Largest magnitude of a URDF length, position or angle [m, rad].
+pub const MAX_URDF_LENGTH: f64 = 100.0;
+/// Largest mass [kg], inertia entry [kg m^2], effort [N m] or velocity [rad/s] of a URDF.
+pub const MAX_URDF_QUANTITY: f64 = 1e6;
+
 /// One angle per joint, in the order of [`JOINT_NAMES`] (radians).
 pub type JointVector = [f64; JOINT_COUNT];
 

@@ -104,11 +104,25 @@ impl Robot {
 
     /// Loads and validates a URDF file.
     pub fn from_urdf_file(path: &Path) -> Result<Robot, ModelError> {
+        use std::io::Read;
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|error| ModelError::Read {
+        let read = |error| ModelError::Read {
             file: file.clone(),
             error,
-        })?;
+        };
+        let mut text = String::new();
+        std::fs::File::open(path)
+            .map_err(read)?
+            .take(crate::MAX_URDF_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(read)?;
+        if text.len() as u64 > crate::MAX_URDF_BYTES {
+            return Err(ModelError::Parse {
+                file,
+                line: None,
+                message: format!("larger than {} bytes", crate::MAX_URDF_BYTES),
+            });
+        }
         Robot::from_urdf_str(&text, &file)
     }
 

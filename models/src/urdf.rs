@@ -9,12 +9,22 @@ use std::collections::HashMap;
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::robot::{BoxShape, Joint, LegGeometry, Link, Robot};
-use crate::{JOINT_COUNT, JOINT_NAMES, ModelError, Side, SoleRect};
+use crate::{
+    JOINT_COUNT, JOINT_NAMES, MAX_URDF_DEPTH, MAX_URDF_LENGTH, MAX_URDF_QUANTITY, ModelError,
+    Side, SoleRect,
+};
 
 /// Tolerance for the geometric shape checks (m, or unit-vector components).
 const SHAPE_TOL: f64 = 1e-9;
 
 pub(crate) fn load(text: &str, file: &str) -> Result<Robot, ModelError> {
+    if let Some((line, message)) = too_deep(text) {
+        return Err(ModelError::Parse {
+            file: file.to_string(),
+            line: Some(line),
+            message,
+        });
+    }
     let urdf =
         urdf_rs::read_from_string(text).map_err(|e| parse_error(file, text, &e.to_string()))?;
     check_joint_names(file, &urdf.joints)?;
@@ -60,6 +70,36 @@ fn parse_error(file: &str, text: &str, message: &str) -> ModelError {
         file: file.to_string(),
         line,
         message,
+    }
+}
+
+/// Where an XML text nests deeper than [`MAX_URDF_DEPTH`], without recursion.
+fn too_deep(text: &str) -> Option<(usize, String)> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(text);
+    let mut depth = 0usize;
+    loop {
+        let before = reader.buffer_position();
+        match reader.read_event() {
+            // Malformed XML is reported (with its line) by the real parse.
+            Err(_) | Ok(Event::Eof) => return None,
+            Ok(Event::Start(_)) => {
+                depth += 1;
+                if depth > MAX_URDF_DEPTH {
+                    let pos = (before as usize).min(text.len());
+                    let line = 1 + text.as_bytes()[..pos]
+                        .iter()
+                        .filter(|&&b| b == b'\n')
+                        .count();
+                    return Some((
+                        line,
+                        format!("elements nested deeper than {MAX_URDF_DEPTH} levels"),
+                    ));
+                }
+            }
+            Ok(Event::End(_)) => depth = depth.saturating_sub(1),
+            Ok(_) => {}
+        }
     }
 }
 
@@ -278,8 +318,18 @@ fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
     )
 }
 
+/// Finite and within [`MAX_URDF_LENGTH`] (so that sums of poses stay finite).
 fn pose_is_finite(p: &urdf_rs::Pose) -> bool {
-    p.xyz.0.iter().chain(&p.rpy.0).all(|v| v.is_finite())
+    p.xyz
+        .0
+        .iter()
+        .chain(&p.rpy.0)
+        .all(|v| v.is_finite() && v.abs() <= MAX_URDF_LENGTH)
+}
+
+/// A finite number of magnitude at most [`MAX_URDF_QUANTITY`].
+fn bounded(v: f64) -> bool {
+    v.is_finite() && v.abs() <= MAX_URDF_QUANTITY
 }
 
 fn convert_link(
@@ -293,13 +343,16 @@ fn convert_link(
         reason,
     };
     let mass = l.inertial.mass.value;
-    if !(mass.is_finite() && mass > 0.0) {
+    if !(bounded(mass) && mass > 0.0) {
         return Err(bad(format!(
-            "mass {mass} must be positive and finite (is the <inertial> element missing?)"
+            "mass {mass} must be positive and at most {MAX_URDF_QUANTITY} (is the <inertial> element missing?)"
         )));
     }
     if !pose_is_finite(&l.inertial.origin) {
-        return Err(bad("inertial origin is not finite".into()));
+        return Err(bad(format!(
+            "inertial origin {:?} {:?} is not finite within {MAX_URDF_LENGTH}",
+            l.inertial.origin.xyz.0, l.inertial.origin.rpy.0
+        )));
     }
     let i = &l.inertial.inertia;
     let local = Matrix3::new(
@@ -307,8 +360,10 @@ fn convert_link(
         i.ixy, i.iyy, i.iyz, //
         i.ixz, i.iyz, i.izz,
     );
-    if local.iter().any(|v| !v.is_finite()) {
-        return Err(bad("inertia is not finite".into()));
+    if local.iter().any(|v| !bounded(*v)) {
+        return Err(bad(format!(
+            "inertia is not finite within {MAX_URDF_QUANTITY}"
+        )));
     }
     let frame = pose(&l.inertial.origin);
     let rot = frame.rotation.to_rotation_matrix();
@@ -323,9 +378,14 @@ fn convert_link(
                 c.geometry
             )));
         };
-        if !pose_is_finite(&c.origin) || size.0.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+        if !pose_is_finite(&c.origin)
+            || size
+                .0
+                .iter()
+                .any(|s| !(s.is_finite() && *s > 0.0 && *s <= MAX_URDF_LENGTH))
+        {
             return Err(bad(format!(
-                "collision box {:?} is not finite and positive",
+                "collision box {:?} (or its origin) is not positive and within {MAX_URDF_LENGTH}",
                 size.0
             )));
         }
@@ -388,29 +448,34 @@ fn convert_joints(
                 });
             }
             if !pose_is_finite(&j.origin) {
-                return Err(bad("origin is not finite".into()));
+                return Err(bad(format!(
+                    "origin is not finite within {MAX_URDF_LENGTH}"
+                )));
             }
             let axis = Vector3::from(j.axis.xyz.0);
-            if axis.iter().any(|v| !v.is_finite()) || axis.norm() < 1e-12 {
+            if axis.iter().any(|v| !bounded(*v)) || axis.norm() < 1e-12 {
                 return Err(bad(format!(
                     "axis {:?} is not a finite non-zero vector",
                     j.axis.xyz.0
                 )));
             }
             let lim = &j.limit;
-            if !(lim.lower.is_finite() && lim.upper.is_finite() && lim.lower <= lim.upper) {
+            if !(lim.lower.abs() <= MAX_URDF_LENGTH
+                && lim.upper.abs() <= MAX_URDF_LENGTH
+                && lim.lower <= lim.upper)
+            {
                 return Err(bad(format!(
-                    "limits [{}, {}] must be finite with lower <= upper (is <limit> missing?)",
+                    "limits [{}, {}] must be finite within {MAX_URDF_LENGTH} with lower <= upper (is <limit> missing?)",
                     lim.lower, lim.upper
                 )));
             }
-            if !(lim.effort.is_finite() && lim.effort > 0.0) {
+            if !(bounded(lim.effort) && lim.effort > 0.0) {
                 return Err(bad(format!(
                     "effort {} must be positive and finite",
                     lim.effort
                 )));
             }
-            if !(lim.velocity.is_finite() && lim.velocity > 0.0) {
+            if !(bounded(lim.velocity) && lim.velocity > 0.0) {
                 return Err(bad(format!(
                     "velocity {} must be positive and finite",
                     lim.velocity

@@ -14,7 +14,9 @@
 //! while its answer travels; a dead, hung or garbage-answering evaluator is
 //! killed and replaced, the job it was running is charged a try (after
 //! [`PoolConfig::max_tries`] it is marked `Error(Failed)` and counted lost)
-//! and the jobs queued behind it are re-sent uncharged. Evaluation is a pure
+//! and the jobs queued behind it are re-sent uncharged. An evaluator killed
+//! from outside (SIGKILL, SIGTERM) costs its job no try, only time (see
+//! `scheduler::MAX_KILLS`). Evaluation is a pure
 //! function of (task, genes), so faults never change a result.
 //!
 //! The task reaches evaluators as a task file in the runtime directory (path

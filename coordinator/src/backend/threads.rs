@@ -1,6 +1,10 @@
 //! The in-process backend: a dedicated rayon thread pool evaluates each batch
 //! with `TaskSpec::evaluate`, results in input order. No evaluator processes;
 //! the same results as the process pool because evaluation is pure.
+//!
+//! A stop (Ctrl-C, SIGTERM) is seen between evaluations: no new one starts,
+//! the running ones finish (one evaluation, about a second for a kick), and
+//! the batch is dropped; resume re-runs it from the last checkpoint.
 
 use hoap_tasks::{Evaluation, TaskSpec};
 use rayon::prelude::*;
@@ -39,9 +43,16 @@ impl ThreadsBackend {
 impl Backend for ThreadsBackend {
     fn evaluate_batch(&mut self, genomes: &[Vec<f64>]) -> Result<Vec<Evaluation>, BackendError> {
         let task = &self.task;
-        let results: Vec<Evaluation> = self
-            .pool
-            .install(|| genomes.par_iter().map(|g| task.evaluate(g)).collect());
+        let results: Option<Vec<Evaluation>> = self.pool.install(|| {
+            genomes
+                .par_iter()
+                .map(|g| (!crate::interrupt::requested()).then(|| task.evaluate(g)))
+                .collect()
+        });
+        let Some(results) = results.filter(|_| !crate::interrupt::requested()) else {
+            tracing::info!("threads: stop requested; the batch is dropped, resume re-runs it");
+            return Err(BackendError::Interrupted);
+        };
         self.stats.evaluations += results.len() as u64;
         Ok(results)
     }

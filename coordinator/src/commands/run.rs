@@ -57,6 +57,15 @@ pub(crate) fn make_backend(
             ThreadsBackend::new(task.clone(), workers).internal()?,
         )),
         BackendKind::Processes => {
+            if task.gene_count() > hoap_protocol::MAX_GENES {
+                return Err(Failure::Input(anyhow!(
+                    "task {} has {} genes, more than the {} the process pool's wire carries; \
+                     use fewer genes (zdt.genes) or --backend threads",
+                    task.name(),
+                    task.gene_count(),
+                    hoap_protocol::MAX_GENES
+                )));
+            }
             let pool_config = PoolConfig {
                 evaluators: workers,
                 ..PoolConfig::default()

@@ -8,6 +8,16 @@
 //! temporary file, synced, read back and verified; only then does the current
 //! one become `checkpoint.prev.bin` and the new one `checkpoint.bin`. A file
 //! that fails any check is refused with a message saying which.
+//!
+//! The checksum detects accidents (a truncated or partly copied file, flipped
+//! bits), not edits: it is not a signature, and whoever can write the run
+//! directory can write a checkpoint that passes it (as they can edit
+//! `config.toml`). The run directory is trusted like any input file; the
+//! decoder still refuses every malformed payload with a typed error.
+//!
+//! Resuming reads `checkpoint.bin`; when it is unreadable (missing, corrupt,
+//! undecodable) and `checkpoint.prev.bin` is good, the run continues from the
+//! previous one, one generation earlier, with a warning.
 
 use std::fs::{self, File};
 use std::io::Write;
@@ -165,9 +175,43 @@ pub fn any_written(dir: &Path) -> bool {
     dir.join(FILE_NAME).exists() || dir.join(PREVIOUS_FILE_NAME).exists()
 }
 
-/// Reads and verifies `dir/checkpoint.bin` against the expected hashes.
+/// Reads and verifies `dir/checkpoint.bin` against the expected hashes; if
+/// it is unreadable, falls back (loudly) to `dir/checkpoint.prev.bin`. A
+/// checkpoint of another configuration or task is refused without a fallback.
 pub fn read(dir: &Path, config_hash: u64, task_hash: u64) -> Result<Checkpoint, CheckpointError> {
-    let path = dir.join(FILE_NAME);
+    let current = read_one(&dir.join(FILE_NAME), config_hash, task_hash);
+    match current {
+        Ok(c) => Ok(c),
+        Err(e @ CheckpointError::Mismatch { .. }) => Err(e),
+        Err(e) => {
+            let prev = dir.join(PREVIOUS_FILE_NAME);
+            if !prev.exists() {
+                return Err(e);
+            }
+            match read_one(&prev, config_hash, task_hash) {
+                Ok(c) => {
+                    tracing::warn!(
+                        "{e}; resuming from {} instead (one generation earlier)",
+                        prev.display()
+                    );
+                    Ok(c)
+                }
+                Err(prev_error) => {
+                    tracing::error!("the previous checkpoint is no better: {prev_error}");
+                    Err(e)
+                }
+            }
+        }
+    }
+}
+
+/// Reads and verifies one checkpoint file against the expected hashes.
+fn read_one(
+    path: &Path,
+    config_hash: u64,
+    task_hash: u64,
+) -> Result<Checkpoint, CheckpointError> {
+    let path = path.to_path_buf();
     let bytes = fs::read(&path).map_err(|source| CheckpointError::Io {
         path: path.clone(),
         source,

@@ -28,6 +28,29 @@ pub(crate) const DEFAULT_GENERATIONS: usize = 8;
 /// Default size of the front archive.
 pub(crate) const DEFAULT_ARCHIVE_CAPACITY: usize = 200;
 
+/// Upper bounds of the numbers a configuration (or a flag) may hold. They are
+/// checked before anything is allocated or looped over, so that a typo such
+/// as `population = 2147483648` is an error naming the field instead of an
+/// allocation that aborts, and they fit the machines this project runs on
+/// (a few cores, a few GB). To go beyond one, change the constant here.
+pub mod limits {
+    /// Islands of a run.
+    pub const MAX_ISLANDS: usize = 256;
+    /// Individuals per island.
+    pub const MAX_POPULATION: usize = 100_000;
+    /// Individuals of all islands together (islands x population).
+    pub const MAX_INDIVIDUALS: usize = 1_000_000;
+    /// Generations of a run.
+    pub const MAX_GENERATIONS: usize = 1_000_000;
+    /// Evaluator processes or threads.
+    pub const MAX_EVALUATORS: usize = 256;
+    /// Members of the front archive.
+    pub const MAX_ARCHIVE_CAPACITY: usize = 100_000;
+    /// Size of a configuration file [bytes].
+    pub const MAX_CONFIG_BYTES: u64 = 1 << 20;
+}
+use limits::*;
+
 /// Where evaluations run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -158,6 +181,28 @@ impl ConfigSource {
     }
 }
 
+/// Reads a configuration file of at most [`MAX_CONFIG_BYTES`].
+pub(crate) fn read_bounded(path: &Path) -> Result<String, ConfigError> {
+    use std::io::Read;
+    let read_error = |e| ConfigError::Read {
+        file: path.display().to_string(),
+        source: e,
+    };
+    let file = std::fs::File::open(path).map_err(read_error)?;
+    let mut text = String::new();
+    file.take(MAX_CONFIG_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(read_error)?;
+    if text.len() as u64 > MAX_CONFIG_BYTES {
+        return Err(ConfigError::Invalid {
+            place: path.display().to_string(),
+            field: "(file)".into(),
+            message: format!("is larger than {MAX_CONFIG_BYTES} bytes"),
+        });
+    }
+    Ok(text)
+}
+
 /// The 1-based line where `field` (`key` or `table.key`) is set in TOML `text`.
 fn find_line(text: &str, field: &str) -> Option<usize> {
     let (table, key) = match field.rsplit_once('.') {
@@ -210,10 +255,7 @@ impl RunConfig {
         let mut source = ConfigSource::default();
         let mut config = match &args.config {
             Some(path) => {
-                let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Read {
-                    file: path.display().to_string(),
-                    source: e,
-                })?;
+                let text = read_bounded(path)?;
                 let c = RunConfig::parse(&text, path)?;
                 source.file = Some(path.clone());
                 source.text = text;
@@ -264,14 +306,65 @@ impl RunConfig {
         set
     }
 
-    /// Checks values that need no task; the search re-checks against the problem.
+    /// Checks values that need no task; the search re-checks against the
+    /// problem. Every count is bounded here (see [`limits`]) before anything
+    /// is allocated for it, and products are checked for overflow.
     pub fn validate(&self, source: &ConfigSource) -> Result<(), ConfigError> {
-        if self.evaluators == Some(0) {
-            return Err(source.invalid(
-                "evaluators",
-                "must be at least 1 (leave it out for one per core)",
-            ));
+        let range = |field: &str, value: usize, low: usize, high: usize| {
+            if (low..=high).contains(&value) {
+                Ok(())
+            } else {
+                Err(source.invalid(
+                    field,
+                    format!(
+                        "{value} is outside [{low}, {high}] (upper bounds: `limits` in coordinator/src/run/config.rs)"
+                    ),
+                ))
+            }
+        };
+        if let Some(e) = self.evaluators {
+            if e == 0 {
+                return Err(source.invalid(
+                    "evaluators",
+                    "must be at least 1 (leave it out for one per core)",
+                ));
+            }
+            range("evaluators", e, 1, MAX_EVALUATORS)?;
         }
+        range("islands", self.islands, 1, MAX_ISLANDS)?;
+        range("population", self.population, 2, MAX_POPULATION)?;
+        match self.islands.checked_mul(self.population) {
+            Some(n) if n <= MAX_INDIVIDUALS => {}
+            _ => {
+                let field = if source.flags.contains(&"population") || !source.flags.contains(&"islands") {
+                    "population"
+                } else {
+                    "islands"
+                };
+                return Err(source.invalid(
+                    field,
+                    format!(
+                        "islands x population = {} x {} is more than {MAX_INDIVIDUALS} individuals",
+                        self.islands, self.population
+                    ),
+                ));
+            }
+        }
+        range("generations", self.generations, 0, MAX_GENERATIONS)?;
+        range(
+            "archive_capacity",
+            self.archive_capacity,
+            2,
+            MAX_ARCHIVE_CAPACITY,
+        )?;
+        range(
+            "migration.migrants",
+            self.migration.migrants,
+            0,
+            self.population - 1,
+        )?;
+        range("ga.elites", self.ga.elites, 0, self.population - 1)?;
+        range("ga.tournament", self.ga.tournament, 1, self.population)?;
         if self.seed > i64::MAX as u64 {
             return Err(source.invalid("seed", format!("must be at most {}", i64::MAX)));
         }

@@ -4,6 +4,7 @@
 pub mod checkpoint;
 pub(crate) mod config;
 pub(crate) mod driver;
+pub(crate) mod lock;
 pub(crate) mod observer;
 pub(crate) mod outputs;
 pub(crate) mod plots;
@@ -11,7 +12,8 @@ pub(crate) mod progress;
 pub(crate) mod record;
 pub mod session;
 
-pub use config::{BackendKind, ConfigSource, RunConfig};
+pub use config::{BackendKind, ConfigSource, RunConfig, limits};
+pub use lock::{LOCK_FILE, LockError};
 pub use observer::Outcome;
 
 use std::path::PathBuf;

@@ -45,6 +45,9 @@ pub enum SessionError {
     /// The run directory can't be used as asked.
     #[error("{0}")]
     Directory(String),
+    /// Another process runs in the directory (or its lock can't be made).
+    #[error(transparent)]
+    Claim(#[from] super::lock::LockError),
     /// The checkpoint to resume from is refused.
     #[error("{0}")]
     Checkpoint(CheckpointError),
@@ -78,9 +81,25 @@ pub fn execute(
         config_hash: config.result_hash(),
         task_hash: task.hash(),
     };
+    // Held until this function returns: no other run or resume can use `dir` meanwhile.
+    let _claim = match start {
+        Start::Fresh => {
+            create_dir(dir)?;
+            super::lock::claim(dir)?
+        }
+        Start::Resume => {
+            if !dir.is_dir() {
+                return Err(SessionError::Directory(format!(
+                    "{}: no such run directory",
+                    dir.display()
+                )));
+            }
+            super::lock::claim(dir)?
+        }
+    };
     let (mut search, mut record) = match start {
         Start::Fresh => {
-            prepare_fresh_dir(dir)?;
+            refuse_used_dir(dir)?;
             outputs::write_config(dir, &config.to_toml())?;
             let search = search::start(search_config, problem.clone(), task.seed_genome())
                 .map_err(|e| source.search_error(e))?;
@@ -131,9 +150,13 @@ pub fn execute(
     ))
 }
 
-/// Creates `dir` if needed; refuses a directory that already holds a run.
-fn prepare_fresh_dir(dir: &Path) -> Result<(), SessionError> {
-    for name in [checkpoint::FILE_NAME, outputs::CONFIG_FILE] {
+/// Refuses a directory that already holds a run (checked under the claim).
+fn refuse_used_dir(dir: &Path) -> Result<(), SessionError> {
+    for name in [
+        checkpoint::FILE_NAME,
+        checkpoint::PREVIOUS_FILE_NAME,
+        outputs::CONFIG_FILE,
+    ] {
         if dir.join(name).exists() {
             return Err(SessionError::Directory(format!(
                 "{} already holds a run ({name}); continue it with `hoap-evo resume {}` or choose another --out",
@@ -142,6 +165,11 @@ fn prepare_fresh_dir(dir: &Path) -> Result<(), SessionError> {
             )));
         }
     }
+    Ok(())
+}
+
+/// Creates the run directory `dir` if needed.
+fn create_dir(dir: &Path) -> Result<(), SessionError> {
     std::fs::create_dir_all(dir).map_err(|e| {
         SessionError::Directory(format!(
             "{}: cannot create the run directory: {e}",
@@ -153,10 +181,7 @@ fn prepare_fresh_dir(dir: &Path) -> Result<(), SessionError> {
 /// Reads the configuration a run directory was run with.
 pub fn read_run_config(dir: &Path) -> Result<(RunConfig, ConfigSource), ConfigError> {
     let path = dir.join(outputs::CONFIG_FILE);
-    let text = std::fs::read_to_string(&path).map_err(|e| ConfigError::Read {
-        file: path.display().to_string(),
-        source: e,
-    })?;
+    let text = super::config::read_bounded(&path)?;
     let config = RunConfig::parse(&text, &path)?;
     let source = ConfigSource {
         file: Some(path),

@@ -32,7 +32,8 @@ pub use balance::Balancer;
 pub use feasibility::Infeasible;
 pub use hoap_evaluation::LethalReason;
 pub use motion::{
-    Keyframe, Motion, MotionError, THREE_KEYFRAME_TIMES, random_three_keyframe_motion,
+    Keyframe, MAX_KEYFRAMES, MAX_MOTION_BYTES, MAX_MOTION_DURATION_S, MAX_PLAN_DURATION_S,
+    MIN_KEYFRAME_GAP_S, Motion, MotionError, THREE_KEYFRAME_TIMES, random_three_keyframe_motion,
     three_keyframe_motion,
 };
 pub use pose::{

@@ -29,6 +29,21 @@ use toml::Spanned;
 use super::pose::{Arms, Pose, RANGES, SupportType, Swing};
 use crate::toml_place::place;
 
+/// Largest motion file read [bytes].
+pub const MAX_MOTION_BYTES: u64 = 1 << 20;
+/// Most keyframes of a motion file.
+pub const MAX_KEYFRAMES: usize = 64;
+/// Latest keyframe time of a motion file [s] (30,000 frames at 2 ms). The
+/// pipeline itself plans up to [`MAX_PLAN_DURATION_S`], room for the kick
+/// genome's durations of up to 3 times its base motion's.
+pub const MAX_MOTION_DURATION_S: f64 = 60.0;
+/// Smallest time between two keyframes of a motion file [s]: one 2 ms control period.
+pub const MIN_KEYFRAME_GAP_S: f64 = 0.002;
+/// Longest motion `plan` converts [s] (100,000 frames at 2 ms, about 100 MB
+/// of buffers); a longer one is infeasible (`KeyframeTimes`). Raise both
+/// bounds together.
+pub const MAX_PLAN_DURATION_S: f64 = 200.0;
+
 /// One keyframe: the pose to reach at `time_s`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Keyframe {
@@ -213,10 +228,27 @@ impl Motion {
     pub fn load(path: impl AsRef<Path>) -> Result<Motion, MotionError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| MotionError::Io {
+        let io = |source| MotionError::Io {
             file: file.clone(),
             source,
-        })?;
+        };
+        let mut text = String::new();
+        {
+            use std::io::Read;
+            std::fs::File::open(path)
+                .map_err(io)?
+                .take(MAX_MOTION_BYTES + 1)
+                .read_to_string(&mut text)
+                .map_err(io)?;
+        }
+        if text.len() as u64 > MAX_MOTION_BYTES {
+            return Err(MotionError::Invalid {
+                file,
+                line: 1,
+                field: "(file)".into(),
+                message: format!("is larger than {MAX_MOTION_BYTES} bytes"),
+            });
+        }
         Motion::from_toml_str(&text, &file)
     }
 
@@ -244,6 +276,16 @@ impl Motion {
                 "a motion needs at least one [[keyframe]]".into(),
             ));
         }
+        if raw.keyframes.len() > MAX_KEYFRAMES {
+            return Err(check.error(
+                raw.keyframes[MAX_KEYFRAMES].time_s.span(),
+                "keyframe".into(),
+                format!(
+                    "{} keyframes; a motion has at most {MAX_KEYFRAMES}",
+                    raw.keyframes.len()
+                ),
+            ));
+        }
         let mut keyframes = Vec::with_capacity(raw.keyframes.len());
         let mut previous_time = f64::NEG_INFINITY;
         for (k, key) in raw.keyframes.iter().enumerate() {
@@ -254,6 +296,16 @@ impl Motion {
                     key.time_s.span(),
                     time_field,
                     format!("{t} is not a time >= 0"),
+                ));
+            }
+            if t > MAX_MOTION_DURATION_S {
+                return Err(check.error(
+                    key.time_s.span(),
+                    time_field,
+                    format!(
+                        "{t} s is later than {MAX_MOTION_DURATION_S} s, the longest motion \
+                         (MAX_MOTION_DURATION_S in evaluator/pipeline/src/motion.rs)"
+                    ),
                 ));
             }
             if k == 0 && t != 0.0 {
@@ -268,6 +320,16 @@ impl Motion {
                     key.time_s.span(),
                     time_field,
                     format!("{t} s does not come after the previous keyframe's {previous_time} s"),
+                ));
+            }
+            if t - previous_time < MIN_KEYFRAME_GAP_S {
+                return Err(check.error(
+                    key.time_s.span(),
+                    time_field,
+                    format!(
+                        "{t} s is less than {MIN_KEYFRAME_GAP_S} s (one control period) after \
+                         the previous keyframe's {previous_time} s"
+                    ),
                 ));
             }
             previous_time = t;

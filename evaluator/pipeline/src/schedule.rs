@@ -342,11 +342,14 @@ pub(crate) fn key_states(robot: &Robot, motion: &Motion) -> Result<Vec<KeyState>
             None => t != 0.0,
             Some(prev) => t <= prev.time_s,
         };
-        if bad_time || !t.is_finite() {
+        if bad_time || !t.is_finite() || t > crate::motion::MAX_PLAN_DURATION_S {
             return Err(Infeasible::new(
                 LethalReason::KeyframeTimes,
                 t,
-                format!("keyframe {k} at {t} s: times must start at 0 and strictly increase"),
+                format!(
+                    "keyframe {k} at {t} s: times must start at 0, strictly increase and end by {} s",
+                    crate::motion::MAX_PLAN_DURATION_S
+                ),
             ));
         }
         if let Some((i, _)) = key

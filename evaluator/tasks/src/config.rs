@@ -91,6 +91,13 @@ pub struct SitOptions {
     pub motion: Option<PathBuf>,
 }
 
+/// Most decision variables of a ZDT problem (the literature uses 30; the
+/// process pool's wire carries at most `hoap_protocol::MAX_GENES`).
+pub const MAX_ZDT_GENES: usize = 10_000;
+
+/// Largest chest-speed limit `[kick] v_limit_mps` [m/s].
+pub const MAX_V_LIMIT_MPS: f64 = 100.0;
+
 /// `[zdt]`: options of the ZDT benchmarks.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -118,8 +125,11 @@ impl TaskOptions<'_> {
         if self.zdt.genes < 2 {
             return Err(("zdt.genes", "must be at least 2"));
         }
-        if !(self.kick.v_limit_mps > 0.0 && self.kick.v_limit_mps.is_finite()) {
-            return Err(("kick.v_limit_mps", "must be positive"));
+        if self.zdt.genes > MAX_ZDT_GENES {
+            return Err(("zdt.genes", "must be at most 10000 (MAX_ZDT_GENES)"));
+        }
+        if !(self.kick.v_limit_mps > 0.0 && self.kick.v_limit_mps <= MAX_V_LIMIT_MPS) {
+            return Err(("kick.v_limit_mps", "must lie in (0, 100] m/s"));
         }
         Ok(())
     }

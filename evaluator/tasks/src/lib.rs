@@ -16,7 +16,9 @@ mod sit;
 pub mod stability;
 mod zdt;
 
-pub use config::{KickOptions, SitOptions, TaskKind, TaskOptions, ZdtOptions};
+pub use config::{
+    KickOptions, MAX_V_LIMIT_MPS, MAX_ZDT_GENES, SitOptions, TaskKind, TaskOptions, ZdtOptions,
+};
 pub use cpu::thread_cpu_seconds;
 pub use dance::DanceTask;
 pub use describe::{Better, Headline, ObjectiveSpec, Quantity, Sense, TaskDescription};

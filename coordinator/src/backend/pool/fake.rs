@@ -16,7 +16,7 @@ use hoap_protocol::{Hello, RefusalCode, Request, WIRE_VERSION};
 use hoap_tasks::TaskSpec;
 
 use super::PoolError;
-use super::transport::{Event, Transport, WorkerId};
+use super::transport::{Event, Exit, Transport, WorkerId};
 
 /// A misbehaviour on one job.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,8 +35,10 @@ pub(crate) enum JobFault {
     BadStatus,
     /// The reply claims to come from another worker.
     WrongEvaluatorId,
-    /// The worker dies (SIGKILL) when it gets to the job.
+    /// The job crashes the worker (an abort) when it gets to it.
     Die,
+    /// The worker is killed from outside (SIGKILL) when it gets to the job.
+    Killed,
 }
 
 /// A misbehaviour of a worker starting.
@@ -81,6 +83,8 @@ struct FakeWorker {
     busy_until: Instant,
     /// When it dies (it processes nothing from then on).
     dies_at: Option<Instant>,
+    /// Whether it is killed from outside (SIGKILL) rather than crashing.
+    killed: bool,
 }
 
 /// In-process workers of one task on a virtual clock.
@@ -187,6 +191,7 @@ impl Transport for FakeTransport {
             id: worker,
             busy_until: hello_at,
             dies_at,
+            killed: false,
         });
         Ok(())
     }
@@ -210,9 +215,10 @@ impl Transport for FakeTransport {
             return Ok(());
         }
         let begin = w.busy_until.max(clock);
-        if fault == Some(JobFault::Die) {
+        if let Some(f @ (JobFault::Die | JobFault::Killed)) = fault {
             w.dies_at = Some(begin);
-            self.log.faults.push((n, JobFault::Die));
+            w.killed = f == JobFault::Killed;
+            self.log.faults.push((n, f));
             return Ok(());
         }
         let delay = match fault {
@@ -301,12 +307,18 @@ impl Transport for FakeTransport {
         false
     }
 
-    fn exited(&mut self, worker: WorkerId) -> Option<String> {
+    fn exited(&mut self, worker: WorkerId) -> Option<Exit> {
         let clock = self.clock;
         let w = self.worker(worker)?;
-        w.dies_at
-            .filter(|&t| t <= clock)
-            .map(|_| "signal: 9 (SIGKILL)".to_string())
+        let killed = w.killed;
+        w.dies_at.filter(|&t| t <= clock).map(|_| Exit {
+            status: if killed {
+                "signal: 9 (SIGKILL)".into()
+            } else {
+                "signal: 6 (SIGABRT)".into()
+            },
+            killed,
+        })
     }
 
     fn kill(&mut self, worker: WorkerId) {

@@ -34,7 +34,7 @@ use iceoryx2::prelude::*;
 use super::runtime_dir::{self, PoolRuntimeDir};
 use super::slot::{Slot, SpawnSpec};
 use super::spawner::Spawner;
-use super::transport::{Event, Transport, WorkerId};
+use super::transport::{Event, Exit, Transport, WorkerId};
 use super::{PoolConfig, PoolError};
 
 /// How long an evaluator gets to exit after SIGTERM at shutdown.
@@ -204,9 +204,17 @@ impl Transport for Iceoryx2Transport {
         self.shared().node.wait(Duration::ZERO).is_err()
     }
 
-    fn exited(&mut self, worker: WorkerId) -> Option<String> {
+    fn exited(&mut self, worker: WorkerId) -> Option<Exit> {
+        use std::os::unix::process::ExitStatusExt;
         let status = self.slot(worker).ok()?.exited()?;
-        Some(status.to_string())
+        let killed = matches!(
+            status.signal(),
+            Some(libc::SIGKILL | libc::SIGTERM | libc::SIGINT | libc::SIGHUP)
+        );
+        Some(Exit {
+            status: status.to_string(),
+            killed,
+        })
     }
 
     fn kill(&mut self, worker: WorkerId) {

@@ -13,9 +13,16 @@
 //!   or answers garbage (a job it does not hold, a wrong task hash or
 //!   evaluator id, a malformed or refused reply) is killed and replaced. Only
 //!   the job it was running (the oldest it holds, or the one it garbled) is
-//!   charged a try; the jobs queued behind it go back to the queue uncharged.
-//!   A job charged [`SchedulerConfig::max_tries`] times is marked
-//!   `Error(Failed)` and counted lost. A duplicate of a reply already taken is
+//!   charged; the jobs queued behind it go back to the queue uncharged, as
+//!   do all of a worker's jobs if it dies idle or while starting. A worker
+//!   that crashed (an abort, a segfault, an exit code), hung or answered
+//!   garbage charges its job a *try*: a job charged
+//!   [`SchedulerConfig::max_tries`] tries (the same genes crashed that many
+//!   evaluators) is marked `Error(Failed)`, counted lost, and its genome
+//!   logged. A worker *killed from outside* (SIGKILL, SIGTERM: an operator,
+//!   a preemption, the OOM killer) charges its job a *kill* instead, which
+//!   costs only time: only a job running at [`MAX_KILLS`] such deaths in a
+//!   row (one that makes the OOM killer strike every time) is lost. A duplicate of a reply already taken is
 //!   dropped. Replies that arrived before a worker's death are taken before
 //!   its jobs are re-queued.
 //! - **Respawn.** Every retired worker is replaced by a fresh one;
@@ -35,7 +42,7 @@ use hoap_protocol::{Hello, MAX_GENES, Reply, Request, WIRE_VERSION};
 use hoap_tasks::{ErrorKind, Evaluation, Status, TaskSpec};
 
 use super::timeout::{JobTimeout, TimeoutPolicy};
-use super::transport::{Event, Transport, WorkerId};
+use super::transport::{Event, Exit, Transport, WorkerId};
 use super::{PoolConfig, PoolError};
 use crate::backend::BackendStats;
 
@@ -44,6 +51,12 @@ pub(crate) const LIVENESS_TICK: Duration = Duration::from_millis(100);
 
 /// Consecutive failed worker starts after which the pool gives up.
 pub(crate) const MAX_FAILED_STARTS: u32 = 5;
+
+/// External kills (SIGKILL, SIGTERM) of the workers running one job after
+/// which the job itself is taken to be the cause (it makes the OOM killer
+/// strike) and is marked failed. Random kills hit the same job this many
+/// times in a row with negligible probability.
+pub(crate) const MAX_KILLS: u32 = 10;
 
 /// Answered job ids a worker remembers, to tell a duplicate from garbage.
 const REMEMBERED_ANSWERS: usize = 64;
@@ -111,8 +124,10 @@ struct Worker {
 /// One job of the current batch.
 #[derive(Debug, Clone)]
 struct Job {
-    /// Tries charged so far.
+    /// Tries charged so far (crashes, hangs, garbage while running it).
     tries: u32,
+    /// External kills of the workers running it so far.
+    kills: u32,
     /// Given up: its result is `Error(Failed)`.
     lost: bool,
     result: Option<Evaluation>,
@@ -134,6 +149,7 @@ impl<'a> Batch<'a> {
             jobs: vec![
                 Job {
                     tries: 0,
+                    kills: 0,
                     lost: false,
                     result: None,
                 };
@@ -148,7 +164,7 @@ impl<'a> Batch<'a> {
 /// Why a worker is taken out of service.
 #[derive(Debug, Clone)]
 enum Fault {
-    Exited(String),
+    Exited(Exit),
     Hung(Duration),
     /// A bad reply, and the job id it answered if the worker held that job.
     Garbage {
@@ -212,9 +228,10 @@ impl<T: Transport> Scheduler<T> {
             scheduler.take_events(&mut nothing)?;
             for i in 0..scheduler.workers.len() {
                 let id = scheduler.workers[i].id;
-                if let Some(status) = scheduler.transport.exited(id) {
+                if let Some(exit) = scheduler.transport.exited(id) {
                     return Err(PoolError::StartFailed(format!(
-                        "evaluator {id} exited during start-up ({status})"
+                        "evaluator {id} exited during start-up ({})",
+                        exit.status
                     )));
                 }
             }
@@ -457,11 +474,11 @@ impl<T: Transport> Scheduler<T> {
 
     /// Finds workers that exited, hung or never started, and retires them.
     fn check_liveness(&mut self, batch: &mut Batch) -> Result<(), PoolError> {
-        let mut exited: Vec<(WorkerId, String)> = Vec::new();
+        let mut exited: Vec<(WorkerId, Exit)> = Vec::new();
         for i in 0..self.workers.len() {
             let id = self.workers[i].id;
-            if let Some(status) = self.transport.exited(id) {
-                exited.push((id, status));
+            if let Some(exit) = self.transport.exited(id) {
+                exited.push((id, exit));
             }
         }
         if !exited.is_empty() {
@@ -472,8 +489,8 @@ impl<T: Transport> Scheduler<T> {
         let timeout = self.timeout.current();
         let mut faulty = Vec::new();
         for worker in &self.workers {
-            if let Some((_, status)) = exited.iter().find(|(id, _)| *id == worker.id) {
-                faulty.push((worker.id, Fault::Exited(status.clone())));
+            if let Some((_, exit)) = exited.iter().find(|(id, _)| *id == worker.id) {
+                faulty.push((worker.id, Fault::Exited(exit.clone())));
             } else if worker.state == WorkerState::Starting {
                 if now.duration_since(worker.started_at) > self.config.startup_timeout {
                     faulty.push((worker.id, Fault::StartTimeout));
@@ -498,7 +515,11 @@ impl<T: Transport> Scheduler<T> {
         };
         let worker = self.workers.remove(i);
         let what = match &fault {
-            Fault::Exited(status) => format!("died ({status})"),
+            Fault::Exited(Exit {
+                status,
+                killed: true,
+            }) => format!("died ({status}, killed from outside)"),
+            Fault::Exited(Exit { status, .. }) => format!("died ({status})"),
             Fault::Hung(t) => format!("hung (no answer for {t:?})"),
             Fault::Garbage { what, .. } => format!("answered garbage: {what}"),
             Fault::StartTimeout => format!(
@@ -506,6 +527,7 @@ impl<T: Transport> Scheduler<T> {
                 self.config.startup_timeout
             ),
         };
+        let killed = matches!(&fault, Fault::Exited(Exit { killed: true, .. }));
         // The culprit: the job it garbled, else the one it was running.
         let culprit = match fault {
             Fault::Garbage {
@@ -527,12 +549,21 @@ impl<T: Transport> Scheduler<T> {
                 continue;
             }
             if Some(flight.job_id) == culprit {
-                job.tries += 1;
-                if job.tries >= self.config.max_tries {
-                    tracing::warn!(
-                        "pool: job {} failed on {} evaluators in a row; marked failed (Error(Failed)), its result is lost",
+                let out_of_tries = if killed {
+                    job.kills += 1;
+                    job.kills >= MAX_KILLS
+                } else {
+                    job.tries += 1;
+                    job.tries >= self.config.max_tries
+                };
+                if out_of_tries {
+                    tracing::error!(
+                        "pool: job {} ended {} evaluators ({} crashed, {} killed); marked failed (Error(Failed)), its result is lost; genome {:?}",
                         flight.job,
-                        job.tries
+                        job.tries + job.kills,
+                        job.tries,
+                        job.kills,
+                        batch.genomes[flight.job]
                     );
                     job.result = Some(Evaluation::rejected(
                         Status::Error(ErrorKind::Failed),
@@ -580,7 +611,7 @@ impl<T: Transport> Scheduler<T> {
                 let Some(&job) = batch.queue.front() else {
                     break;
                 };
-                let suspect = batch.jobs[job].tries > 0;
+                let suspect = batch.jobs[job].tries + batch.jobs[job].kills > 0;
                 if suspect && !worker.in_flight.is_empty() {
                     break;
                 }
@@ -847,6 +878,63 @@ mod tests {
         assert_eq!(results[1].status, Status::Error(ErrorKind::Failed));
         let expected = in_process(&task, &batch);
         for i in (0..20).filter(|&i| i != 1) {
+            assert!(results[i].same_result(&expected[i]), "job {i}");
+        }
+    }
+
+    #[test]
+    fn a_worker_killed_from_outside_costs_its_job_no_try() {
+        // One try only, as above: had the external kill charged job 1 a try,
+        // it would be lost. A kill costs time only.
+        let task = zdt();
+        let batch = genomes(20, 30, 8);
+        let fake = FakeTransport::new(&task)
+            .with(Trigger::Request(1), JobFault::Killed)
+            .with(Trigger::Request(7), JobFault::Killed);
+        let mut cfg = config(2, 4);
+        cfg.max_tries = 1;
+        let s = run_one(fake, &task, cfg, &batch);
+        let (lost, retried, restarts) = faults(&s);
+        assert_eq!((lost, restarts), (0, 2), "retried {retried}");
+        assert!(retried >= 2, "{retried}");
+        assert_eq!(s.stats().evaluations, 20);
+    }
+
+    #[test]
+    fn a_storm_of_external_kills_loses_nothing() {
+        // Kill the worker running every third request, 60 kills over three
+        // batches: some jobs are killed several times in a row, none is lost.
+        let task = zdt();
+        let mut fake = FakeTransport::new(&task);
+        fake.job_faults = (0..60)
+            .map(|k| (Trigger::Request(3 * k + 1), JobFault::Killed))
+            .collect();
+        let mut s = start(fake, &task, config(3, 3));
+        for seed in 0..3 {
+            let batch = genomes(40, 30, 100 + seed);
+            let results = s.run_batch(&batch).unwrap();
+            assert_same(&results, &in_process(&task, &batch));
+        }
+        let (lost, _, restarts) = faults(&s);
+        assert_eq!(lost, 0);
+        assert!(restarts >= 20, "{restarts} kills");
+        assert_eq!(s.stats().evaluations, 120);
+    }
+
+    #[test]
+    fn a_job_whose_worker_is_killed_every_time_is_marked_failed_after_max_kills() {
+        let task = null();
+        let mut batch = genomes(12, 4, 9);
+        batch[3][0] = 0.5;
+        let fake = FakeTransport::new(&task).with(Trigger::FirstGene(0.5), JobFault::Killed);
+        let mut s = start(fake, &task, config(2, 3));
+        let results = s.run_batch(&batch).unwrap();
+        let stats = s.stats();
+        assert_eq!(stats.lost_evaluations, 1, "{stats:?}");
+        assert_eq!(stats.evaluator_restarts, u64::from(MAX_KILLS), "{stats:?}");
+        assert_eq!(results[3].status, Status::Error(ErrorKind::Failed));
+        let expected = in_process(&task, &batch);
+        for i in (0..12).filter(|&i| i != 3) {
             assert!(results[i].same_result(&expected[i]), "job {i}");
         }
     }

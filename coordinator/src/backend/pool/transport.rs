@@ -19,6 +19,17 @@ use super::PoolError;
 /// (the evaluator id of the wire types).
 pub(crate) type WorkerId = u32;
 
+/// How a worker ended.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Exit {
+    /// Its exit status, for humans (`signal: 9 (SIGKILL)`).
+    pub status: String,
+    /// Ended by a signal sent from outside (SIGKILL, SIGTERM, SIGINT,
+    /// SIGHUP: an operator, a cluster's preemption or the OOM killer) rather
+    /// than by crashing itself (an abort, a segfault, an exit code).
+    pub killed: bool,
+}
+
 /// Something that arrived from the workers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Event {
@@ -51,8 +62,8 @@ pub(crate) trait Transport {
     /// Whether a stop (Ctrl-C, SIGTERM) was reported through the transport.
     fn stop_requested(&self) -> bool;
 
-    /// Why `worker` is gone (its exit status), or `None` while it lives.
-    fn exited(&mut self, worker: WorkerId) -> Option<String>;
+    /// How `worker` ended, or `None` while it lives.
+    fn exited(&mut self, worker: WorkerId) -> Option<Exit>;
 
     /// Ends `worker` at once and forgets it: no event of it arrives afterwards.
     fn kill(&mut self, worker: WorkerId);
