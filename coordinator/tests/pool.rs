@@ -117,6 +117,46 @@ fn zdt() -> TaskSpec {
     })
 }
 
+/// The run's runtime directory is closed to other users, and no file of the
+/// run (below it, or its shared memory) is writable by them.
+fn assert_private(run_id: &str, dir: &std::path::Path) {
+    use std::os::unix::fs::MetadataExt;
+    let mode = std::fs::metadata(dir).unwrap().mode();
+    assert_eq!(mode & 0o077, 0, "{} has mode {:o}", dir.display(), mode & 0o777);
+    let mut files = shm_files(run_id);
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        files.push(d.clone());
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            if e.file_type().unwrap().is_dir() {
+                stack.push(e.path());
+            } else {
+                files.push(e.path());
+            }
+        }
+    }
+    assert!(files.len() > 3, "{files:?}");
+    for f in files {
+        let mode = std::fs::symlink_metadata(&f).unwrap().mode();
+        assert_eq!(mode & 0o022, 0, "{} is writable by others ({:o})", f.display(), mode & 0o777);
+    }
+}
+
+#[test]
+fn a_runtime_base_open_to_others_is_refused_naming_it() {
+    use std::os::unix::fs::PermissionsExt;
+    let base = runtime_dir("open");
+    std::fs::create_dir_all(&base).unwrap();
+    std::fs::set_permissions(&base, std::fs::Permissions::from_mode(0o777)).unwrap();
+    let e = ProcessPool::start(zdt(), config("open", 1))
+        .err()
+        .expect("an open base is refused")
+        .to_string();
+    assert!(e.contains(&base.display().to_string()), "{e}");
+    assert!(e.contains("0700"), "{e}");
+    std::fs::remove_dir_all(&base).unwrap();
+}
+
 #[test]
 fn pool_results_equal_in_process_results_and_nothing_is_left() {
     let task = zdt();
@@ -133,6 +173,7 @@ fn pool_results_equal_in_process_results_and_nothing_is_left() {
         "the run's shared memory carries its prefix"
     );
     let first = pool.evaluate_batch(&batch).unwrap();
+    assert_private(&run_id, &dir);
     assert_same(&first, &in_process(&task, &batch));
     let second = pool.evaluate_batch(&bad).unwrap();
     assert_same(&second, &in_process(&task, &bad));

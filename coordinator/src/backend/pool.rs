@@ -60,7 +60,8 @@ pub struct PoolConfig {
     /// The evaluator binary; default: `$HOAP_EVALUATOR_BIN`, else
     /// `hoap-evaluator` next to the current executable or in its parent directory.
     pub evaluator_bin: Option<PathBuf>,
-    /// Base directory of the pools' runtime directories (default: `$TMPDIR/hoap-evo-pool`).
+    /// Base directory of the pools' runtime directories, private to the user
+    /// (default: `$XDG_RUNTIME_DIR/hoap-evo-pool`, else `$TMPDIR/hoap-evo-pool-<uid>`).
     pub runtime_dir: Option<PathBuf>,
     /// The per-job timeout.
     pub job_timeout: TimeoutPolicy,
@@ -103,6 +104,8 @@ pub enum PoolError {
     TooManyGenes(usize),
     #[error("pool runtime directory: {0}")]
     Io(#[from] std::io::Error),
+    #[error("pool runtime directory {path}: {message}")]
+    RuntimeDir { path: PathBuf, message: String },
     #[error("iceoryx2: {0}")]
     Ipc(String),
     #[error("cannot start evaluator {bin}: {message}")]

@@ -97,7 +97,11 @@ impl Iceoryx2Transport {
     }
 
     fn connect(&mut self, task: &TaskSpec) -> Result<(), PoolError> {
-        wire::write_task_file(&self.dir.task_file(), &task.encode())?;
+        let task_file = self.dir.task_file();
+        wire::write_task_file(&task_file, &task.encode()).map_err(|e| PoolError::RuntimeDir {
+            path: task_file.clone(),
+            message: format!("cannot write the task file: {e}"),
+        })?;
         let iox_config = run_config(self.dir.run_id(), &self.dir.iceoryx2_root())
             .map_err(|e| PoolError::Config(e.to_string()))?;
         let node = services::create_node(&iox_config, COORDINATOR_NODE_NAME).map_err(ipc)?;
@@ -107,6 +111,8 @@ impl Iceoryx2Transport {
             return Err(PoolError::Interrupted);
         }
         let run = services::create_run(&node, self.dir.run_id(), self.limits).map_err(ipc)?;
+        // iceoryx2 creates its global_mgmt segment 0666: close it to other users.
+        runtime_dir::restrict_shm(self.dir.run_id());
         self.shared = Some(Shared { node, run });
         Ok(())
     }

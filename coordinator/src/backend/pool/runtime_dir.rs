@@ -8,6 +8,13 @@
 //! service files). Its shared memory lives in /dev/shm under the run's prefix
 //! (`hoap_protocol::iceoryx2_prefix`). Removing a run removes both.
 //!
+//! The base is private to the user: `$XDG_RUNTIME_DIR/hoap-evo-pool` when
+//! that is set (a directory of this user's, mode 0700), else
+//! `$TMPDIR/hoap-evo-pool-<uid>`; it is created 0700 and refused, naming
+//! it, when another user owns it or others may write to it. Each run's own
+//! directory below it is 0700. Every file of a run lies there, except the run's shared memory in /dev/shm, which is made
+//! 0600 once created (iceoryx2 creates its 16-byte `global_mgmt` file 0666).
+//!
 //! At start, runs under the same base whose owner process is gone (a crashed
 //! or SIGKILLed coordinator) are removed the same way. (A recycled pid keeps a
 //! dead run's files until that process exits; nothing worse.)
@@ -18,9 +25,85 @@ use std::sync::atomic::{AtomicU32, Ordering};
 /// Where iceoryx2 puts shared memory on Linux.
 pub(crate) const SHM_DIR: &str = "/dev/shm";
 
-/// The default base directory of pool runtime directories.
+use std::os::unix::fs::{DirBuilderExt, MetadataExt, PermissionsExt};
+
+use super::PoolError;
+
+/// This process's effective user id.
+fn uid() -> u32 {
+    // SAFETY: geteuid has no preconditions and cannot fail.
+    unsafe { libc::geteuid() }
+}
+
+/// The default base directory of pool runtime directories, private to the user.
 pub(crate) fn default_base() -> PathBuf {
-    std::env::temp_dir().join("hoap-evo-pool")
+    if let Some(xdg) = std::env::var_os("XDG_RUNTIME_DIR").map(PathBuf::from)
+        && xdg.is_absolute()
+        && std::fs::metadata(&xdg)
+            .is_ok_and(|m| m.is_dir() && m.uid() == uid() && m.mode() & 0o077 == 0)
+    {
+        return xdg.join("hoap-evo-pool");
+    }
+    std::env::temp_dir().join(format!("hoap-evo-pool-{}", uid()))
+}
+
+fn dir_error(path: &Path, message: impl std::fmt::Display) -> PoolError {
+    PoolError::RuntimeDir {
+        path: path.to_path_buf(),
+        message: message.to_string(),
+    }
+}
+
+/// Creates `base` (mode 0700) if needed and checks that it is this user's
+/// and that no one else may write to it.
+pub(crate) fn ensure_private(base: &Path) -> Result<(), PoolError> {
+    if let Some(parent) = base.parent() {
+        std::fs::create_dir_all(parent).map_err(|e| dir_error(base, e))?;
+    }
+    match std::fs::DirBuilder::new().mode(0o700).create(base) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+        Err(e) => return Err(dir_error(base, format!("cannot create it: {e}"))),
+    }
+    let meta = std::fs::symlink_metadata(base).map_err(|e| dir_error(base, e))?;
+    if !meta.is_dir() {
+        return Err(dir_error(base, "is not a directory"));
+    }
+    if meta.uid() != uid() {
+        return Err(dir_error(
+            base,
+            format!(
+                "belongs to uid {}, not to this user (uid {}); set another runtime directory",
+                meta.uid(),
+                uid()
+            ),
+        ));
+    }
+    if meta.mode() & 0o022 != 0 {
+        return Err(dir_error(
+            base,
+            format!(
+                "has mode {:o}, writable by other users; make it 0700 (chmod 700 it)",
+                meta.mode() & 0o777
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Makes the run's shared-memory files readable and writable by this user only.
+pub(crate) fn restrict_shm(run_id: &str) {
+    for file in shm_files(run_id) {
+        let Ok(meta) = std::fs::metadata(&file) else {
+            continue;
+        };
+        if meta.mode() & 0o077 != 0
+            && let Err(e) =
+                std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o600))
+        {
+            tracing::warn!("pool: cannot make {} private: {e}", file.display());
+        }
+    }
 }
 
 /// A fresh run id, short because it ends up in socket paths: pid, a few bits
@@ -45,23 +128,29 @@ pub(crate) struct PoolRuntimeDir {
 }
 
 impl PoolRuntimeDir {
-    /// Creates `<base>/<run id>/` for a fresh run id, with its owner file.
-    pub(crate) fn create(base: &Path) -> std::io::Result<PoolRuntimeDir> {
-        std::fs::create_dir_all(base)?;
+    /// Creates `<base>/<run id>/` (0700) for a fresh run id, with its owner
+    /// file; `base` must be private to the user (see [`ensure_private`]).
+    pub(crate) fn create(base: &Path) -> Result<PoolRuntimeDir, PoolError> {
+        ensure_private(base)?;
         let mut attempts = 0;
         let (run_id, dir) = loop {
             let run_id = fresh_run_id();
             let dir = base.join(&run_id);
-            match std::fs::create_dir(&dir) {
+            match std::fs::DirBuilder::new().mode(0o700).create(&dir) {
                 Ok(()) => break (run_id, dir),
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempts < 100 => {
                     attempts += 1
                 }
-                Err(e) => return Err(e),
+                Err(e) => return Err(dir_error(&dir, format!("cannot create it: {e}"))),
             }
         };
-        std::fs::write(dir.join("owner"), std::process::id().to_string())?;
-        std::fs::create_dir(dir.join("iox"))?;
+        let owner = dir.join("owner");
+        std::fs::write(&owner, std::process::id().to_string()).map_err(|e| dir_error(&owner, e))?;
+        let iox = dir.join("iox");
+        std::fs::DirBuilder::new()
+            .mode(0o700)
+            .create(&iox)
+            .map_err(|e| dir_error(&iox, e))?;
         Ok(PoolRuntimeDir { run_id, dir })
     }
 
