@@ -47,6 +47,9 @@ pub(crate) struct EvaluateReport {
 
 pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     let motion = Motion::load(&args.motion).input()?;
+    if let Some(dir) = &args.trace {
+        super::writable_dir(dir, "--trace")?;
+    }
     let record = args.trace.is_some();
     let (task, report) = match args.task {
         MotionTask::Kick => ("kick", KickTask::builtin().evaluate_motion(&motion, record)),

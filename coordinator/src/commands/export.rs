@@ -35,6 +35,7 @@ struct ExportSummary {
 
 pub(crate) fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
     let motion = Motion::load(&args.motion).input()?;
+    super::writable_dir(&args.out, "--out")?;
     let robot = Robot::hoap1();
     let name = args.motion.display().to_string();
     let result = hoap_pipeline::plan(&robot, &motion, &PipelineSettings::default());

@@ -39,3 +39,24 @@ pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> 
     println!("{text}");
     Ok(())
 }
+
+/// Creates the output directory `dir` (given by `flag`) and checks that it
+/// can be written to, before any work is done for it: an unusable path is
+/// the user's input error (exit 2), naming the directory.
+pub(crate) fn writable_dir(dir: &std::path::Path, flag: &str) -> Result<(), Failure> {
+    let refuse = |e: std::io::Error| {
+        Failure::Input(anyhow::anyhow!(
+            "{flag} {}: cannot write there: {e}",
+            dir.display()
+        ))
+    };
+    std::fs::create_dir_all(dir).map_err(refuse)?;
+    let probe = dir.join(format!(".hoap-evo-probe-{}", std::process::id()));
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(refuse)?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
