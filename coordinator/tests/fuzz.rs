@@ -7,7 +7,7 @@
 //! is a typed error.
 //!
 //! A fixed case budget and a fixed seed per target keep CI deterministic and
-//! short (`FUZZ_CASES`, default 300 per target). A longer run:
+//! short (`FUZZ_CASES`, default 2000 per target). A longer run:
 //! `FUZZ_CASES=20000 cargo test --release -p hoap-coordinator --test fuzz`
 //! (see the README for its result). `FUZZ_SEED` changes the seed.
 
@@ -151,7 +151,7 @@ fn cases() -> u32 {
     std::env::var("FUZZ_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(300)
+        .unwrap_or(2000)
 }
 
 /// A runner with the case budget and a fixed seed per target.

@@ -10,7 +10,7 @@ use hoap_tests::{Background, describe, front, hoap_evo, repo_root, scratch_dir};
 
 /// Runs `hoap-evo args`, killing it if it takes more than 120 s (a hang).
 fn evo(args: &[&str], dir: &Path) -> Output {
-    let mut child = hoap_evo()
+    let child = hoap_evo()
         .args(args)
         .current_dir(dir)
         .stdin(Stdio::null())
@@ -262,9 +262,9 @@ fn ctrl_c_with_threads_stops_without_waiting_for_the_batch() {
     hoap_tests::signal(pid, "-INT");
     let done = run.finish();
     assert_eq!(done.code, Some(130), "{done}");
-    assert!(
-        !out.join("generations.csv").exists() && !out.join("checkpoint.bin").exists(),
-        "the stop waited for the whole batch:\n{done}"
-    );
+    let s = done.summary();
+    assert_eq!(s["evaluations"], 0, "the stop waited for the whole batch:\n{done}");
+    assert!(!out.join("checkpoint.bin").exists(), "{done}");
+    assert!(done.stderr.contains("the batch is dropped"), "{done}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -251,7 +251,6 @@ fn pool_run(evo: &Path, evaluator: &Path, out: &Path) -> Command {
 #[test]
 fn the_pool_runs_for_two_users_on_one_machine() {
     use std::os::unix::fs::PermissionsExt;
-    use std::os::unix::process::CommandExt;
     assert!(
         is_root(),
         "THIS TEST NEEDS ROOT: it creates a second user (useradd) to run the pool as two \
@@ -279,11 +278,23 @@ fn the_pool_runs_for_two_users_on_one_machine() {
     // Ours first, so that our pool directory exists when theirs starts.
     let ours = pool_run(&evo, &evaluator, &mine).spawn().unwrap();
     std::thread::sleep(Duration::from_millis(300));
-    let mut cmd = pool_run(&evo, &evaluator, &theirs.join("run"));
-    cmd.uid(user.uid)
-        .gid(user.gid)
-        .groups(&[user.gid])
-        .env_remove("XDG_RUNTIME_DIR")
+    // As the other user, with none of root's groups (setpriv, util-linux).
+    let inner = pool_run(&evo, &evaluator, &theirs.join("run"));
+    let mut cmd = Command::new("setpriv");
+    cmd.args([
+        format!("--reuid={}", user.uid),
+        format!("--regid={}", user.gid),
+        "--clear-groups".to_string(),
+        "--".to_string(),
+    ])
+    .arg(inner.get_program())
+    .args(inner.get_args())
+    .env("HOAP_EVALUATOR_BIN", &evaluator)
+    .env("NO_COLOR", "1")
+    .stdin(Stdio::null())
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped());
+    cmd.env_remove("XDG_RUNTIME_DIR")
         .env("HOME", &theirs)
         .current_dir(&theirs);
     let other = cmd.spawn().unwrap();
