@@ -92,7 +92,8 @@ fn numbers(text: &[u8]) -> Vec<(usize, usize)> {
     let mut i = 0;
     while i < text.len() {
         let c = text[i];
-        let starts = c.is_ascii_digit() || (c == b'-' && text.get(i + 1).is_some_and(u8::is_ascii_digit));
+        let starts =
+            c.is_ascii_digit() || (c == b'-' && text.get(i + 1).is_some_and(u8::is_ascii_digit));
         if starts && (i == 0 || !text[i - 1].is_ascii_alphanumeric() && text[i - 1] != b'_') {
             let s = i;
             i += 1;
@@ -178,7 +179,10 @@ fn edits() -> impl Strategy<Value = Vec<Edit>> {
 
 /// Counts of (accepted, rejected) for the report line.
 fn report(target: &str, accepted: usize, rejected: usize) {
-    eprintln!("fuzz {target}: {} cases, {accepted} accepted, {rejected} rejected with a typed error, 0 panics", accepted + rejected);
+    eprintln!(
+        "fuzz {target}: {} cases, {accepted} accepted, {rejected} rejected with a typed error, 0 panics",
+        accepted + rejected
+    );
 }
 
 #[test]
@@ -237,7 +241,8 @@ fn fuzz_run_config() {
             // Accepted: within the documented bounds, and the task builds.
             prop_assert!(config.islands <= hoap_coordinator::run::limits::MAX_ISLANDS);
             prop_assert!(
-                config.islands * config.population <= hoap_coordinator::run::limits::MAX_INDIVIDUALS
+                config.islands * config.population
+                    <= hoap_coordinator::run::limits::MAX_INDIVIDUALS
             );
             if config.task != TaskKind::Kick && config.task != TaskKind::Sit {
                 let _ = TaskSpec::build(config.task, config.task_options());
@@ -274,8 +279,14 @@ fn fuzz_urdf_reader() {
         .unwrap();
     // Deep nesting, built rather than mutated.
     for depth in [40, 1_000, 20_000] {
-        let deep = format!("<robot name=\"x\">{}{}</robot>", "<a>".repeat(depth), "</a>".repeat(depth));
-        let err = Robot::from_urdf_str(&deep, "deep.urdf").unwrap_err().to_string();
+        let deep = format!(
+            "<robot name=\"x\">{}{}</robot>",
+            "<a>".repeat(depth),
+            "</a>".repeat(depth)
+        );
+        let err = Robot::from_urdf_str(&deep, "deep.urdf")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("nested deeper"), "{err}");
     }
     report("urdf", ok.get(), bad.get());

@@ -122,7 +122,13 @@ fn zdt() -> TaskSpec {
 fn assert_private(run_id: &str, dir: &std::path::Path) {
     use std::os::unix::fs::MetadataExt;
     let mode = std::fs::metadata(dir).unwrap().mode();
-    assert_eq!(mode & 0o077, 0, "{} has mode {:o}", dir.display(), mode & 0o777);
+    assert_eq!(
+        mode & 0o077,
+        0,
+        "{} has mode {:o}",
+        dir.display(),
+        mode & 0o777
+    );
     let mut files = shm_files(run_id);
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -138,7 +144,13 @@ fn assert_private(run_id: &str, dir: &std::path::Path) {
     assert!(files.len() > 3, "{files:?}");
     for f in files {
         let mode = std::fs::symlink_metadata(&f).unwrap().mode();
-        assert_eq!(mode & 0o022, 0, "{} is writable by others ({:o})", f.display(), mode & 0o777);
+        assert_eq!(
+            mode & 0o022,
+            0,
+            "{} is writable by others ({:o})",
+            f.display(),
+            mode & 0o777
+        );
     }
 }
 

@@ -10,8 +10,8 @@ use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::robot::{BoxShape, Joint, LegGeometry, Link, Robot};
 use crate::{
-    JOINT_COUNT, JOINT_NAMES, MAX_URDF_DEPTH, MAX_URDF_LENGTH, MAX_URDF_QUANTITY, ModelError,
-    Side, SoleRect,
+    JOINT_COUNT, JOINT_NAMES, MAX_URDF_DEPTH, MAX_URDF_LENGTH, MAX_URDF_QUANTITY, ModelError, Side,
+    SoleRect,
 };
 
 /// Tolerance for the geometric shape checks (m, or unit-vector components).

@@ -34,7 +34,11 @@ fn refused(out: &Output, names: &[&str]) {
     assert_eq!(out.status.code(), Some(2), "{}", describe(out));
     assert!(!err.contains("panicked"), "{}", describe(out));
     for n in names {
-        assert!(err.contains(n), "stderr does not name {n:?}:\n{}", describe(out));
+        assert!(
+            err.contains(n),
+            "stderr does not name {n:?}:\n{}",
+            describe(out)
+        );
     }
 }
 
@@ -61,7 +65,10 @@ fn huge_motion_times_are_refused_naming_the_field() {
     let dir = scratch_dir("bad-motion");
     for time in ["1e19", "1e15", "1e6", "61.0"] {
         std::fs::write(dir.join("m.toml"), kick_with_time(time)).unwrap();
-        refused(&evo(&["evaluate", "m.toml"], &dir), &["m.toml:", "keyframe[1].time_s"]);
+        refused(
+            &evo(&["evaluate", "m.toml"], &dir),
+            &["m.toml:", "keyframe[1].time_s"],
+        );
         refused(
             &evo(&["export", "m.toml", "--out", "x"], &dir),
             &["keyframe[1].time_s"],
@@ -81,13 +88,24 @@ fn huge_motion_times_are_refused_naming_the_field() {
 fn huge_counts_in_flags_and_configs_are_refused_naming_the_field() {
     let dir = scratch_dir("bad-counts");
     let run = |extra: &[&str]| {
-        let mut args = vec!["run", "--task", "zdt1", "--backend", "threads", "--out", "r"];
+        let mut args = vec![
+            "run",
+            "--task",
+            "zdt1",
+            "--backend",
+            "threads",
+            "--out",
+            "r",
+        ];
         args.extend_from_slice(extra);
         evo(&args, &dir)
     };
     refused(&run(&["--population", "2147483648"]), &["--population"]);
     refused(&run(&["--islands", "9223372036854775807"]), &["--islands"]);
-    refused(&run(&["--generations", "18446744073709551615"]), &["--generations"]);
+    refused(
+        &run(&["--generations", "18446744073709551615"]),
+        &["--generations"],
+    );
     refused(&run(&["--evaluators", "100000"]), &["--evaluators"]);
     refused(
         &run(&["--islands", "200", "--population", "90000"]),
@@ -95,10 +113,19 @@ fn huge_counts_in_flags_and_configs_are_refused_naming_the_field() {
     );
     for (text, field) in [
         ("[zdt]\ngenes = 2147483648\n", "zdt.genes"),
-        ("[migration]\nmigrants = 9223372036854775807\n", "migration.migrants"),
+        (
+            "[migration]\nmigrants = 9223372036854775807\n",
+            "migration.migrants",
+        ),
         ("[migration]\nmigrants = 9223372036854775808\n", "migrants"),
-        ("population = 4\n[ga]\ntournament = 99999\n", "ga.tournament"),
-        ("archive_capacity = 18446744073709551615\n", "archive_capacity"),
+        (
+            "population = 4\n[ga]\ntournament = 99999\n",
+            "ga.tournament",
+        ),
+        (
+            "archive_capacity = 18446744073709551615\n",
+            "archive_capacity",
+        ),
         ("[kick]\nv_limit_mps = 1e308\n", "kick.v_limit_mps"),
     ] {
         std::fs::write(dir.join("c.toml"), text).unwrap();
@@ -107,7 +134,17 @@ fn huge_counts_in_flags_and_configs_are_refused_naming_the_field() {
     // More genes than the pool's wire carries: the user's input, before any evaluator starts.
     std::fs::write(dir.join("g.toml"), "[zdt]\ngenes = 100\n").unwrap();
     let o = evo(
-        &["run", "--task", "zdt1", "--backend", "processes", "--config", "g.toml", "--out", "g"],
+        &[
+            "run",
+            "--task",
+            "zdt1",
+            "--backend",
+            "processes",
+            "--config",
+            "g.toml",
+            "--out",
+            "g",
+        ],
         &dir,
     );
     refused(&o, &["zdt.genes", "64"]);
@@ -156,7 +193,18 @@ fn unwritable_output_paths_are_refused_before_any_work() {
         &["--trace", "file/x"],
     );
     refused(
-        &evo(&["run", "--task", "zdt1", "--backend", "threads", "--out", "file/x"], &dir),
+        &evo(
+            &[
+                "run",
+                "--task",
+                "zdt1",
+                "--backend",
+                "threads",
+                "--out",
+                "file/x",
+            ],
+            &dir,
+        ),
         &["file/x"],
     );
     let _ = std::fs::remove_dir_all(&dir);
@@ -189,7 +237,10 @@ fn zdt_run(out: &str, extra: &[&str]) -> Vec<String> {
 fn resume_falls_back_to_the_previous_checkpoint_loudly() {
     let dir = scratch_dir("prev-ckpt");
     let straight = evo(
-        &zdt_run("straight", &[]).iter().map(String::as_str).collect::<Vec<_>>(),
+        &zdt_run("straight", &[])
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>(),
         &dir,
     );
     assert!(straight.status.success(), "{}", describe(&straight));
@@ -263,7 +314,10 @@ fn ctrl_c_with_threads_stops_without_waiting_for_the_batch() {
     let done = run.finish();
     assert_eq!(done.code, Some(130), "{done}");
     let s = done.summary();
-    assert_eq!(s["evaluations"], 0, "the stop waited for the whole batch:\n{done}");
+    assert_eq!(
+        s["evaluations"], 0,
+        "the stop waited for the whole batch:\n{done}"
+    );
     assert!(!out.join("checkpoint.bin").exists(), "{done}");
     assert!(done.stderr.contains("the batch is dropped"), "{done}");
     let _ = std::fs::remove_dir_all(&dir);

@@ -29,17 +29,31 @@ fn sigkill(pid: u32) -> bool {
         .is_ok_and(|s| s.success())
 }
 
-fn kick(backend: &str) -> RunFlags<'_> {
+fn kick(backend: &str, generations: usize) -> RunFlags<'_> {
     RunFlags {
         task: "kick",
         algorithm: "moga",
         islands: 2,
-        population: 6,
-        generations: 12,
+        population: 4,
+        generations,
         seed: 5,
         backend,
         evaluators: 2,
     }
+}
+
+/// Generations of the stormy run: enough for it to last about 45 s at this
+/// machine's speed (measured by a 1-generation run), so that kills every
+/// 1-3 s number at least 20 on a fast machine and a slow one alike; kills
+/// only slow the run down further.
+fn storm_generations(root: &Path) -> usize {
+    let t = Instant::now();
+    let probe =
+        Background::start(&kick("threads", 1).args(&root.join("probe")), root, "probe").finish();
+    assert_eq!(probe.code, Some(0), "{probe}");
+    let per_evaluation = t.elapsed().as_secs_f64() / 16.0;
+    let evaluations = 45.0 / per_evaluation;
+    ((evaluations / 8.0).ceil() as usize).clamp(3, 60)
 }
 
 #[test]
@@ -47,7 +61,12 @@ fn evaluators_killed_every_one_to_three_seconds_lose_nothing_and_change_nothing(
     let root = scratch_dir("storm");
     let calm_dir = root.join("calm");
     let storm_dir = root.join("storm");
-    let storm = Background::start(&kick("processes").args(&storm_dir), &root, "storm");
+    let generations = storm_generations(&root);
+    let storm = Background::start(
+        &kick("processes", generations).args(&storm_dir),
+        &root,
+        "storm",
+    );
     let coordinator = storm.pid();
     let mut rng = Xorshift(0x9e37_79b9_7f4a_7c15);
     let mut kills = 0usize;
@@ -93,15 +112,16 @@ fn evaluators_killed_every_one_to_three_seconds_lose_nothing_and_change_nothing(
         s["retried_evaluations"].as_u64().is_some_and(|n| n > 0),
         "{s}"
     );
-    assert_eq!(s["evaluations"], 2 * 6 * 13, "{s}");
-    let calm = Background::start(&kick("threads").args(&calm_dir), &root, "calm").finish();
+    assert_eq!(s["evaluations"], 2 * 4 * (generations + 1), "{s}");
+    let calm =
+        Background::start(&kick("threads", generations).args(&calm_dir), &root, "calm").finish();
     assert_eq!(calm.code, Some(0), "{calm}");
     assert!(
         front(&storm_dir) == front(&calm_dir),
         "front.json after {kills} kills differs from the straight run"
     );
     eprintln!(
-        "storm: {kills} evaluators killed, {} jobs retried, 0 lost, front.json identical",
+        "storm: {generations} generations, {kills} evaluators killed, {} jobs retried, 0 lost, front.json identical",
         s["retried_evaluations"]
     );
     let _ = std::fs::remove_dir_all(&root);
@@ -162,7 +182,12 @@ fn two_runs_started_at_once_on_one_out_never_both_run() {
         let winners = codes.iter().filter(|c| **c == Some(0)).count();
         assert_eq!(winners, 1, "trial {trial}: {}", describe());
         let loser = outs.iter().find(|o| o.status.code() != Some(0)).unwrap();
-        assert_eq!(loser.status.code(), Some(2), "trial {trial}: {}", describe());
+        assert_eq!(
+            loser.status.code(),
+            Some(2),
+            "trial {trial}: {}",
+            describe()
+        );
         let message = String::from_utf8_lossy(&loser.stderr);
         assert!(
             message.contains(&out.display().to_string()),
@@ -193,7 +218,13 @@ impl TestUser {
     fn create() -> TestUser {
         let name = format!("hoape2e{}", std::process::id());
         let status = Command::new("useradd")
-            .args(["--no-create-home", "--shell", "/bin/sh", "--user-group", &name])
+            .args([
+                "--no-create-home",
+                "--shell",
+                "/bin/sh",
+                "--user-group",
+                &name,
+            ])
             .status()
             .expect("useradd runs (Debian's passwd package)");
         assert!(status.success(), "useradd {name} failed");
@@ -320,7 +351,12 @@ fn the_pool_runs_for_two_users_on_one_machine() {
         use std::os::unix::fs::MetadataExt;
         let m = std::fs::metadata(&pool_base).unwrap();
         assert_eq!(m.uid(), user.uid, "{}", pool_base.display());
-        assert_eq!(m.mode() & 0o077, 0, "{} is open to others", pool_base.display());
+        assert_eq!(
+            m.mode() & 0o077,
+            0,
+            "{} is open to others",
+            pool_base.display()
+        );
         let _ = std::fs::remove_dir_all(&pool_base);
     }
     let _ = std::fs::remove_dir_all(&root);

@@ -206,11 +206,7 @@ pub fn read(dir: &Path, config_hash: u64, task_hash: u64) -> Result<Checkpoint, 
 }
 
 /// Reads and verifies one checkpoint file against the expected hashes.
-fn read_one(
-    path: &Path,
-    config_hash: u64,
-    task_hash: u64,
-) -> Result<Checkpoint, CheckpointError> {
+fn read_one(path: &Path, config_hash: u64, task_hash: u64) -> Result<Checkpoint, CheckpointError> {
     let path = path.to_path_buf();
     let bytes = fs::read(&path).map_err(|source| CheckpointError::Io {
         path: path.clone(),

@@ -336,11 +336,12 @@ impl RunConfig {
         match self.islands.checked_mul(self.population) {
             Some(n) if n <= MAX_INDIVIDUALS => {}
             _ => {
-                let field = if source.flags.contains(&"population") || !source.flags.contains(&"islands") {
-                    "population"
-                } else {
-                    "islands"
-                };
+                let field =
+                    if source.flags.contains(&"population") || !source.flags.contains(&"islands") {
+                        "population"
+                    } else {
+                        "islands"
+                    };
                 return Err(source.invalid(
                     field,
                     format!(

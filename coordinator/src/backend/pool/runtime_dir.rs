@@ -98,8 +98,7 @@ pub(crate) fn restrict_shm(run_id: &str) {
             continue;
         };
         if meta.mode() & 0o077 != 0
-            && let Err(e) =
-                std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o600))
+            && let Err(e) = std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o600))
         {
             tracing::warn!("pool: cannot make {} private: {e}", file.display());
         }
