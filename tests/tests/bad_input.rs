@@ -108,6 +108,10 @@ fn huge_counts_in_flags_and_configs_are_refused_naming_the_field() {
     );
     refused(&run(&["--evaluators", "100000"]), &["--evaluators"]);
     refused(
+        &evo(&["stability", "--trials", "9223372036854775807"], &dir),
+        &["--trials"],
+    );
+    refused(
         &run(&["--islands", "200", "--population", "90000"]),
         &["--population", "1000000"],
     );

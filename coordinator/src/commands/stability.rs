@@ -32,9 +32,12 @@ fn draws(seed: u64, stream: u64, i: usize, n: usize) -> Vec<f64> {
 }
 
 pub(crate) fn run(args: &StabilityArgs, ctx: Context) -> Result<(), Failure> {
-    if args.trials == 0 {
+    // Two methods' results are held per trial: bounded before anything is allocated.
+    const MAX_TRIALS: usize = 1_000_000;
+    if !(1..=MAX_TRIALS).contains(&args.trials) {
         return Err(Failure::Input(anyhow::anyhow!(
-            "--trials must be at least 1"
+            "--trials {} is outside [1, {MAX_TRIALS}]",
+            args.trials
         )));
     }
     let start = std::time::Instant::now();

@@ -55,8 +55,11 @@ pub(crate) const MAX_FAILED_STARTS: u32 = 5;
 /// External kills (SIGKILL, SIGTERM) of the workers running one job after
 /// which the job itself is taken to be the cause (it makes the OOM killer
 /// strike) and is marked failed. Random kills hit the same job this many
-/// times in a row with negligible probability.
-pub(crate) const MAX_KILLS: u32 = 10;
+/// times in a row with negligible probability even when a kill comes more
+/// often than an evaluation ends (a run killed every 2 s on a loaded machine
+/// where a kick takes 3 s: about 0.65^50 = 4e-10 per job); a job that does
+/// bring the OOM killer costs 50 evaluator restarts, then is reported.
+pub(crate) const MAX_KILLS: u32 = 50;
 
 /// Answered job ids a worker remembers, to tell a duplicate from garbage.
 const REMEMBERED_ANSWERS: usize = 64;
