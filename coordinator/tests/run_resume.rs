@@ -146,6 +146,9 @@ fn corrupt_or_mismatched_checkpoints_are_refused() {
         Some(1),
         "the previous checkpoint is kept"
     );
+    // Without a good previous checkpoint to fall back to (resume would use
+    // it, loudly: tests/tests/bad_input.rs), a bad current one is refused.
+    std::fs::remove_file(dir.join("checkpoint.prev.bin")).unwrap();
 
     let try_resume = |bytes: &[u8]| {
         std::fs::write(dir.join("checkpoint.bin"), bytes).unwrap();
