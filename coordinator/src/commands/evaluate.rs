@@ -56,6 +56,9 @@ pub(crate) struct EvaluateReport {
 
 pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     let motion = Motion::load(&args.motion).input()?;
+    if let Some(dir) = &args.trace {
+        super::writable_dir(dir, "--trace")?;
+    }
     let record = args.trace.is_some();
     let ball = match (args.task, args.ball) {
         (MotionTask::Kick, ball) => Some(ball.unwrap_or_default()),
