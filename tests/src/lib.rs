@@ -4,6 +4,7 @@
 //! scratch directories, and reading /proc and /dev/shm to find a run's
 //! evaluator processes and iceoryx2 files.
 
+pub mod browser;
 pub mod design;
 
 use std::path::{Path, PathBuf};

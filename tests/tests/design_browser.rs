@@ -8,28 +8,17 @@
 //! short kick `run` that completes. Screenshots go to target/design-screenshots/.
 
 use std::ffi::OsStr;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use headless_chrome::protocol::cdp::Input;
 use headless_chrome::protocol::cdp::Page::CaptureScreenshotFormatOption;
 use headless_chrome::{Browser, LaunchOptions, Tab};
+use hoap_tests::browser::{chromium, js, poll_state};
 use hoap_tests::design::{DesignServer, candidate_genes, first_difference};
 use hoap_tests::{bin_dir, describe, hoap_evo, output, scratch_dir};
 use serde_json::Value;
-
-fn chromium() -> PathBuf {
-    for p in ["/usr/bin/chromium", "/usr/bin/chromium-browser"] {
-        if Path::new(p).exists() {
-            return PathBuf::from(p);
-        }
-    }
-    panic!(
-        "chromium not found (/usr/bin/chromium): the design page's browser test needs it. \
-         Install it with `apt-get update && apt-get install -y chromium` (.ci/run does)."
-    );
-}
 
 fn browser() -> Browser {
     let profile = scratch_dir("chromium-design");
@@ -41,7 +30,7 @@ fn browser() -> Browser {
     ];
     let args: Vec<&OsStr> = flags.iter().map(OsStr::new).collect();
     let options = LaunchOptions::default_builder()
-        .path(Some(chromium()))
+        .path(Some(chromium("the design page's browser test")))
         .headless(true)
         .sandbox(false)
         .enable_gpu(false)
@@ -70,39 +59,16 @@ fn screenshot(tab: &Tab, name: &str) {
     eprintln!("wrote {}", dir.join(name).display());
 }
 
-fn js(tab: &Tab, expr: &str) -> Value {
-    let wrapped = format!("(async () => JSON.stringify(await ({expr})))()");
-    let r = tab
-        .evaluate(&wrapped, true)
-        .unwrap_or_else(|e| panic!("{expr}: {e}"));
-    let text = r
-        .value
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_else(|| "null".into());
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{expr}: {e}: {text}"))
-}
+/// The page's state, as its test hook reports it.
+const STATE: &str =
+    "window.hoapDesign ? window.hoapDesign.state() : {loading_page: true, error: null}";
 
 fn state(tab: &Tab) -> Value {
-    js(
-        tab,
-        "window.hoapDesign ? window.hoapDesign.state() : {loading_page: true, error: null}",
-    )
+    js(tab, STATE)
 }
 
 fn wait_for(tab: &Tab, secs: u64, what: &str, ok: impl Fn(&Value) -> bool) -> Value {
-    let start = Instant::now();
-    loop {
-        let s = state(tab);
-        assert!(s["error"].is_null(), "the page reports an error: {s}");
-        if ok(&s) {
-            return s;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(secs),
-            "timed out after {secs} s waiting for {what}; last state {s}"
-        );
-        std::thread::sleep(Duration::from_millis(200));
-    }
+    poll_state(tab, STATE, secs, what, ok, |s: &Value| s.to_string())
 }
 
 fn open(browser: &Browser, url: &str) -> Arc<Tab> {

@@ -21,23 +21,11 @@ use std::time::{Duration, Instant};
 
 use headless_chrome::protocol::cdp::Page::CaptureScreenshotFormatOption;
 use headless_chrome::{Browser, LaunchOptions, Tab};
+use hoap_tests::browser::{chromium, js, poll_state};
 use hoap_tests::{bin_dir, describe, hoap_evo, output, repo_root, scratch_dir};
 use serde_json::Value;
 
 const TOL: f64 = 1e-6;
-
-/// Debian's chromium, or a loud failure: this test is never skipped.
-fn chromium() -> PathBuf {
-    for p in ["/usr/bin/chromium", "/usr/bin/chromium-browser"] {
-        if Path::new(p).exists() {
-            return PathBuf::from(p);
-        }
-    }
-    panic!(
-        "chromium not found (/usr/bin/chromium): the viewer's browser test needs it. \
-         Install it with `apt-get update && apt-get install -y chromium` (.ci/run does)."
-    );
-}
 
 fn browser(tag: &str, offline: bool) -> Browser {
     let profile = scratch_dir(&format!("chromium-{tag}"));
@@ -49,7 +37,7 @@ fn browser(tag: &str, offline: bool) -> Browser {
     ];
     let args: Vec<&OsStr> = flags.iter().map(OsStr::new).collect();
     let options = LaunchOptions::default_builder()
-        .path(Some(chromium()))
+        .path(Some(chromium("the viewer's browser test")))
         .headless(true)
         .sandbox(false)
         .enable_gpu(false)
@@ -91,42 +79,17 @@ fn screenshot(tab: &Tab, name: &str) {
     eprintln!("wrote {}", path.display());
 }
 
-/// Evaluates `expr` (JSON-stringified in the page) and parses it.
-fn js(tab: &Tab, expr: &str) -> Value {
-    let wrapped = format!("(async () => JSON.stringify(await ({expr})))()");
-    let r = tab
-        .evaluate(&wrapped, true)
-        .unwrap_or_else(|e| panic!("{expr}: {e}"));
-    let text = r
-        .value
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_else(|| "null".into());
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{expr}: {e}: {text}"))
-}
+/// The page's state, as its test hook reports it.
+const STATE: &str =
+    "window.hoapViewer ? window.hoapViewer.state() : {error: null, loading_page: true}";
 
 fn state(tab: &Tab) -> Value {
-    js(
-        tab,
-        "window.hoapViewer ? window.hoapViewer.state() : {error: null, loading_page: true}",
-    )
+    js(tab, STATE)
 }
 
 /// Polls the page's state until `ok` holds, failing after `secs` with the last state.
 fn wait_for(tab: &Tab, secs: u64, what: &str, ok: impl Fn(&Value) -> bool) -> Value {
-    let start = Instant::now();
-    loop {
-        let s = state(tab);
-        assert!(s["error"].is_null(), "the page reports an error: {s}");
-        if ok(&s) {
-            return s;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(secs),
-            "timed out after {secs} s waiting for {what}; last state {}",
-            brief(&s)
-        );
-        std::thread::sleep(Duration::from_millis(200));
-    }
+    poll_state(tab, STATE, secs, what, ok, brief)
 }
 
 fn brief(s: &Value) -> String {
