@@ -64,3 +64,36 @@ pub fn poll_state(
         std::thread::sleep(Duration::from_millis(200));
     }
 }
+
+/// Headless chromium as the browser tests run it: software WebGL, no sandbox
+/// (containers), a fresh profile under the scratch directory `chromium-{tag}`,
+/// a window of `window` pixels, closed after `idle` without a command, and,
+/// `offline`, every network request sent to a closed port.
+pub fn launch(
+    who: &str,
+    tag: &str,
+    window: (u32, u32),
+    idle: Duration,
+    offline: bool,
+) -> headless_chrome::Browser {
+    let flags = [
+        "--disable-quic",
+        "--disable-component-update",
+        "--enable-unsafe-swiftshader",
+        "--use-angle=swiftshader",
+    ];
+    let args: Vec<&std::ffi::OsStr> = flags.iter().map(std::ffi::OsStr::new).collect();
+    let options = headless_chrome::LaunchOptions::default_builder()
+        .path(Some(chromium(who)))
+        .headless(true)
+        .sandbox(false)
+        .enable_gpu(false)
+        .window_size(Some(window))
+        .user_data_dir(Some(crate::scratch_dir(&format!("chromium-{tag}"))))
+        .idle_browser_timeout(idle)
+        .proxy_server(offline.then_some("http://127.0.0.1:9"))
+        .args(args)
+        .build()
+        .expect("launch options");
+    headless_chrome::Browser::new(options).expect("chromium starts")
+}

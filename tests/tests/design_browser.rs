@@ -7,41 +7,26 @@
 //! motion passes `export` and `evaluate` without a fall and is the base of a
 //! short kick `run` that completes. Screenshots go to target/design-screenshots/.
 
-use std::ffi::OsStr;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use headless_chrome::protocol::cdp::Input;
 use headless_chrome::protocol::cdp::Page::CaptureScreenshotFormatOption;
-use headless_chrome::{Browser, LaunchOptions, Tab};
-use hoap_tests::browser::{chromium, js, poll_state};
+use headless_chrome::{Browser, Tab};
+use hoap_tests::browser::{js, launch, poll_state};
 use hoap_tests::design::{DesignServer, candidate_genes, first_difference};
 use hoap_tests::{bin_dir, describe, hoap_evo, output, scratch_dir};
 use serde_json::Value;
 
 fn browser() -> Browser {
-    let profile = scratch_dir("chromium-design");
-    let flags = [
-        "--disable-quic",
-        "--disable-component-update",
-        "--enable-unsafe-swiftshader",
-        "--use-angle=swiftshader",
-    ];
-    let args: Vec<&OsStr> = flags.iter().map(OsStr::new).collect();
-    let options = LaunchOptions::default_builder()
-        .path(Some(chromium("the design page's browser test")))
-        .headless(true)
-        .sandbox(false)
-        .enable_gpu(false)
-        .window_size(Some((1400, 900)))
-        .user_data_dir(Some(profile))
-        .idle_browser_timeout(Duration::from_secs(900))
-        .proxy_server(Some("http://127.0.0.1:9"))
-        .args(args)
-        .build()
-        .expect("launch options");
-    Browser::new(options).expect("chromium starts")
+    launch(
+        "the design page's browser test",
+        "design",
+        (1400, 900),
+        Duration::from_secs(900),
+        true,
+    )
 }
 
 fn screenshot(tab: &Tab, name: &str) {

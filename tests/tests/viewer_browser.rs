@@ -11,7 +11,6 @@
 //! and builds without its download feature.
 
 use std::collections::HashMap;
-use std::ffi::OsStr;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
 use std::path::{Path, PathBuf};
@@ -20,40 +19,21 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use headless_chrome::protocol::cdp::Page::CaptureScreenshotFormatOption;
-use headless_chrome::{Browser, LaunchOptions, Tab};
-use hoap_tests::browser::{chromium, js, poll_state};
+use headless_chrome::{Browser, Tab};
+use hoap_tests::browser::{js, launch, poll_state};
 use hoap_tests::{bin_dir, describe, hoap_evo, output, repo_root, scratch_dir};
 use serde_json::Value;
 
 const TOL: f64 = 1e-6;
 
 fn browser(tag: &str, offline: bool) -> Browser {
-    let profile = scratch_dir(&format!("chromium-{tag}"));
-    let flags = [
-        "--disable-quic",
-        "--disable-component-update",
-        "--enable-unsafe-swiftshader",
-        "--use-angle=swiftshader",
-    ];
-    let args: Vec<&OsStr> = flags.iter().map(OsStr::new).collect();
-    let options = LaunchOptions::default_builder()
-        .path(Some(chromium("the viewer's browser test")))
-        .headless(true)
-        .sandbox(false)
-        .enable_gpu(false)
-        .window_size(Some((1400, 860)))
-        .user_data_dir(Some(profile))
-        .idle_browser_timeout(Duration::from_secs(600))
-        // No network: every request goes to a closed port.
-        .proxy_server(if offline {
-            Some("http://127.0.0.1:9")
-        } else {
-            None
-        })
-        .args(args)
-        .build()
-        .expect("launch options");
-    Browser::new(options).expect("chromium starts")
+    launch(
+        "the viewer's browser test",
+        tag,
+        (1400, 860),
+        Duration::from_secs(600),
+        offline,
+    )
 }
 
 fn screenshot_dir() -> PathBuf {
