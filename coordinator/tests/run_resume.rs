@@ -86,6 +86,7 @@ fn resumed_run_writes_the_same_front_as_a_straight_one() {
             "front.csv",
             "fitness.svg",
             "front.svg",
+            "evaluations.csv",
             "checkpoint.bin",
             "checkpoint.prev.bin",
         ] {
@@ -102,6 +103,14 @@ fn resumed_run_writes_the_same_front_as_a_straight_one() {
             assert_eq!(cp.search.generation, Some(stop));
             let (c2, _) = session::read_run_config(&resumed).unwrap();
             assert_eq!(c2, c);
+            // As if the first session had died after writing the next
+            // generation's rows but before its checkpoint: resume drops them.
+            let mut log = std::fs::OpenOptions::new()
+                .append(true)
+                .open(resumed.join("evaluations.csv"))
+                .unwrap();
+            std::io::Write::write_all(&mut log, b"99,0,9999,ok,,0.5\n").unwrap();
+            drop(log);
             assert_eq!(
                 execute(&resumed, &c2, Start::Resume, None, 3).unwrap(),
                 Outcome::Finished
@@ -111,10 +120,63 @@ fn resumed_run_writes_the_same_front_as_a_straight_one() {
                 read(resumed.join("front.json")),
                 "{algorithm:?} stop {stop}"
             );
+            assert_eq!(
+                read(straight.join("evaluations.csv")),
+                read(resumed.join("evaluations.csv")),
+                "{algorithm:?} stop {stop}: evaluations.csv"
+            );
             let _ = std::fs::remove_dir_all(&resumed);
         }
         let _ = std::fs::remove_dir_all(&straight);
     }
+}
+
+/// evaluations.csv: the header names the genes and objectives, one row per
+/// evaluation of the summary, numbered in order, every cell typed.
+#[test]
+fn evaluations_csv_has_a_row_per_evaluation() {
+    let c = config(AlgorithmKind::Nsga2);
+    let dir = temp_dir("evaluations-csv");
+    let mut backend = ThreadsBackend::new(task(), 2).unwrap();
+    let (_, summary) = session::execute(
+        &dir,
+        &c,
+        &ConfigSource::default(),
+        &task(),
+        &mut backend,
+        Start::Fresh,
+        SessionOptions {
+            stop_after: None,
+            quiet: true,
+        },
+    )
+    .unwrap();
+    let mut reader = csv::Reader::from_path(dir.join("evaluations.csv")).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    let mut expected: Vec<String> = ["generation", "island", "evaluation", "status", "reason"]
+        .map(String::from)
+        .into();
+    expected.extend((1..=30).map(|i| format!("x{i}")));
+    expected.extend(["f1".to_string(), "f2".to_string()]);
+    assert_eq!(header, expected);
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len() as u64, summary.evaluations);
+    assert_eq!(summary.evaluations, (12 * 3 * 11) as u64);
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(
+            row[2].parse::<usize>().unwrap(),
+            i,
+            "evaluation numbers in order"
+        );
+        let generation: usize = row[0].parse().unwrap();
+        assert!(generation <= 10 && row[1].parse::<usize>().unwrap() < 3);
+        assert_eq!(&row[3], "ok");
+        for cell in row.iter().skip(5) {
+            let v: f64 = cell.parse().unwrap_or_else(|_| panic!("row {i}: {cell:?}"));
+            assert!(v.is_finite());
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -1,11 +1,12 @@
 //! The driver loop of a run: step the search one generation (one batch to the
-//! backend), record it, checkpoint it, tell the observers; stop at the end,
+//! backend), record it (evaluations.csv first), checkpoint it, tell the observers; stop at the end,
 //! on Ctrl-C (`crate::interrupt`) or after a requested generation.
 
 use std::time::Instant;
 
 use super::RunError;
 use super::checkpoint::{self, Checkpoint};
+use super::evaluations::EvaluationLog;
 use super::observer::{Observer, Outcome, RunContext};
 use super::record::RunRecord;
 use crate::backend::{Backend, BackendError, BackendStats};
@@ -25,6 +26,7 @@ pub(crate) fn drive(
     search: &mut dyn Search,
     backend: &mut dyn Backend,
     record: &mut RunRecord,
+    log: &mut EvaluationLog,
     observers: &mut [&mut dyn Observer],
     stop_after: Option<usize>,
 ) -> Result<Outcome, RunError> {
@@ -48,6 +50,7 @@ pub(crate) fn drive(
         };
         let batch_s = t.elapsed().as_secs_f64();
         record.add(ctx.problem, &report, batch_s);
+        record.evaluations_log = log.append(&report, record.evaluations_log)?;
         record.wall_s = wall_before + started.elapsed().as_secs_f64();
         record.backend = add_stats(backend_before, backend.stats());
         let cp = Checkpoint {

@@ -7,6 +7,7 @@
 use hoap_tasks::Better;
 use serde::{Deserialize, Serialize};
 
+use super::evaluations::LogPosition;
 use crate::backend::BackendStats;
 use crate::search::ga;
 use crate::search::{GenerationReport, Individual, Problem};
@@ -52,6 +53,8 @@ pub struct RunRecord {
     pub wall_s: f64,
     /// Backend counters of all sessions so far.
     pub backend: BackendStats,
+    /// How far `evaluations.csv` was written.
+    pub evaluations_log: LogPosition,
 }
 
 impl RunRecord {

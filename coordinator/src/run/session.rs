@@ -12,6 +12,7 @@ use super::RunError;
 use super::checkpoint::{self, CheckpointError};
 use super::config::{ConfigError, ConfigSource, RunConfig};
 use super::driver::{Identity, drive};
+use super::evaluations::EvaluationLog;
 use super::observer::{Observer, Outcome, RunContext};
 use super::outputs::{self, RunDirectory, Summary};
 use super::progress::Progress;
@@ -97,13 +98,13 @@ pub fn execute(
             super::lock::claim(dir)?
         }
     };
-    let (mut search, mut record) = match start {
+    let (mut search, mut record, resumed) = match start {
         Start::Fresh => {
             refuse_used_dir(dir)?;
             outputs::write_config(dir, &config.to_toml())?;
             let search = search::start(search_config, problem.clone(), task.seed_genome())
                 .map_err(|e| source.search_error(e))?;
-            (search, RunRecord::default())
+            (search, RunRecord::default(), false)
         }
         // Stopped (Ctrl-C) before its first generation was done: nothing to
         // continue from but the configuration, so start from the beginning.
@@ -116,16 +117,23 @@ pub fn execute(
             );
             let search = search::start(search_config, problem.clone(), task.seed_genome())
                 .map_err(|e| source.search_error(e))?;
-            (search, RunRecord::default())
+            (search, RunRecord::default(), false)
         }
         Start::Resume => {
             let cp = checkpoint::read(dir, identity.config_hash, identity.task_hash)
                 .map_err(SessionError::Checkpoint)?;
             let search = search::resume(search_config, problem.clone(), &cp.search)
                 .map_err(|e| source.search_error(e))?;
-            (search, cp.record)
+            (search, cp.record, true)
         }
     };
+    let (mut log, position) = EvaluationLog::open(
+        dir,
+        task.describe(),
+        &problem,
+        resumed.then_some(record.evaluations_log),
+    )?;
+    record.evaluations_log = position;
     let ctx = RunContext {
         dir,
         config,
@@ -141,6 +149,7 @@ pub fn execute(
         search.as_mut(),
         backend,
         &mut record,
+        &mut log,
         &mut observers,
         options.stop_after,
     )?;

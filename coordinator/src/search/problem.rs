@@ -48,6 +48,13 @@ impl Problem {
             task: task.name.clone(),
             message: message.to_string(),
         };
+        if task.gene_names.len() != task.gene_count {
+            return Err(unsupported(&format!(
+                "it names {} genes of {}",
+                task.gene_names.len(),
+                task.gene_count
+            )));
+        }
         if task.objectives.is_empty() {
             return Err(unsupported("it declares no objectives"));
         }

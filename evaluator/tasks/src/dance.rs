@@ -79,6 +79,7 @@ impl DanceTask {
         TaskDescription {
             name: "dance".into(),
             gene_count: self.gene_count(),
+            gene_names: self.gene_names(),
             objectives: TaskDescription::objectives(OBJECTIVES, &[0.0, V_LIMIT_MPS]),
             has_hypervolume: true,
             fitness: None,
@@ -97,7 +98,28 @@ impl DanceTask {
                     Better::Smaller,
                 ),
             ],
+            metrics: TaskDescription::metrics_but(&[
+                "fitness",
+                "ball_distance_m",
+                "waist_box_distance_m",
+                "toe_speed_planned_mps",
+                "toe_speed_simulated_mps",
+            ]),
         }
+    }
+
+    /// The genes' names: `k1.r_shoulder_pitch` ... `k1.waist_pitch`, per middle keyframe.
+    fn gene_names(&self) -> Vec<String> {
+        let middle = self.base.keyframes.len().saturating_sub(2);
+        (1..=middle)
+            .flat_map(|k| {
+                ARM_JOINTS
+                    .iter()
+                    .map(|&j| hoap_models::JOINT_NAMES[j])
+                    .chain(["waist_roll", "waist_pitch"])
+                    .map(move |g| format!("k{k}.{g}"))
+            })
+            .collect()
     }
 
     /// The dance a genome stands for.

@@ -105,6 +105,8 @@ pub struct TaskDescription {
     pub name: String,
     /// Genes of a genome; every gene lies in [0, 1].
     pub gene_count: usize,
+    /// A name per gene, for every file that lists genes (`k2.ankle_x`).
+    pub gene_names: Vec<String>,
     pub objectives: Vec<ObjectiveSpec>,
     /// Whether the objectives' reference point defines a meaningful hypervolume.
     pub has_hypervolume: bool,
@@ -112,9 +114,31 @@ pub struct TaskDescription {
     pub fitness: Option<String>,
     /// What progress, generations.csv and the plots report, the first one foremost.
     pub headlines: Vec<Headline>,
+    /// The metrics ([`Metrics::NAMES`]) the task measures, in that order;
+    /// the others are always 0 for it and are left out of its records.
+    pub metrics: Vec<String>,
 }
 
 impl TaskDescription {
+    /// The metrics of [`Metrics::NAMES`] but those in `unmeasured`.
+    pub(crate) fn metrics_but(unmeasured: &[&str]) -> Vec<String> {
+        Metrics::NAMES
+            .iter()
+            .filter(|n| !unmeasured.contains(n))
+            .map(|n| n.to_string())
+            .collect()
+    }
+
+    /// The values of [`TaskDescription::metrics`] in `evaluation`, in that order.
+    pub fn measured(&self, evaluation: &Evaluation) -> Vec<f64> {
+        let values = evaluation.metrics.values();
+        self.metrics
+            .iter()
+            .filter_map(|name| Metrics::NAMES.iter().position(|n| n == name))
+            .map(|i| values[i])
+            .collect()
+    }
+
     /// A task's declared objectives with the hypervolume reference of each.
     pub(crate) fn objectives(declared: &[Objective], references: &[f64]) -> Vec<ObjectiveSpec> {
         assert_eq!(

@@ -50,6 +50,28 @@ pub(crate) const GENES_PER_KEYFRAME: usize = 8;
 /// Interior keyframes.
 pub(crate) const INTERIOR: usize = 5;
 
+/// What the genes of an interior keyframe set, in gene order.
+const KEYFRAME_GENE_NAMES: [&str; GENES_PER_KEYFRAME] = [
+    "duration",
+    "waist_pitch",
+    "waist_roll",
+    "r_shoulder_pitch",
+    "l_shoulder_pitch",
+    "ankle_x",
+    "ankle_y",
+    "ankle_z",
+];
+
+/// The genes' names: `k1.duration` ... `k5.ankle_z`, then `k6.duration`,
+/// numbered by the keyframe of the 7-keyframe motion they set.
+pub(crate) fn gene_names() -> Vec<String> {
+    let mut names: Vec<String> = (1..=INTERIOR)
+        .flat_map(|k| KEYFRAME_GENE_NAMES.iter().map(move |g| format!("k{k}.{g}")))
+        .collect();
+    names.push(format!("k{}.duration", INTERIOR + 1));
+    names
+}
+
 /// Half widths of the ranges around the base values (genes 1..8 of a keyframe).
 pub(crate) const HALF_RANGES: [f64; 7] = [0.2, 0.1, 1.2, 1.2, 0.08, 0.04, 0.04];
 /// Duration ranges as multiples of the base duration.

@@ -136,6 +136,7 @@ impl KickTask {
         TaskDescription {
             name: "kick".into(),
             gene_count: self.gene_count(),
+            gene_names: genome::gene_names(),
             objectives: TaskDescription::objectives(OBJECTIVES, &[0.0, self.v_limit_mps]),
             has_hypervolume: true,
             fitness: Some("eq. 3: exp(-V_max) + 1 - exp(-r), 0 for a fall".into()),
@@ -153,6 +154,7 @@ impl KickTask {
                     Better::Smaller,
                 ),
             ],
+            metrics: TaskDescription::metrics_but(&["waist_box_distance_m"]),
         }
     }
 

@@ -28,10 +28,12 @@ impl NullTask {
         TaskDescription {
             name: "null".into(),
             gene_count: self.genes,
+            gene_names: (1..=self.genes).map(|i| format!("g{i}")).collect(),
             objectives: TaskDescription::objectives(OBJECTIVES, &[0.0]),
             has_hypervolume: false,
             fitness: None,
             headlines: Vec::new(),
+            metrics: Vec::new(),
         }
     }
 

@@ -51,6 +51,18 @@ pub(crate) const GENE_COUNT: usize = 8;
 const RIGHT: [usize; 3] = [2, 3, 4];
 const LEFT: [usize; 3] = [12, 13, 14];
 
+/// The genes' names, in gene order.
+const GENE_NAMES: [&str; GENE_COUNT] = [
+    "middle.hip_pitch",
+    "middle.knee",
+    "middle.ankle_pitch",
+    "final.hip_pitch",
+    "final.knee",
+    "final.ankle_pitch",
+    "middle.time",
+    "final.after_middle",
+];
+
 /// Gene ranges: hip pitch (negative = thigh forward), knee (positive = bent),
 /// ankle pitch [rad], inside HOAP-1's limits and covering the paper's final
 /// pose (hip and knee at 90°); intermediate time, and final minus intermediate
@@ -145,6 +157,7 @@ impl SitTask {
         TaskDescription {
             name: "sit".into(),
             gene_count: GENE_COUNT,
+            gene_names: GENE_NAMES.iter().map(|n| n.to_string()).collect(),
             objectives: TaskDescription::objectives(OBJECTIVES, &[0.0; 3]),
             has_hypervolume: false,
             fitness: Some("eq. 2: exp(-sin θmax) + exp(-V_max) + 2 exp(-r), 0 for a fall".into()),
@@ -154,6 +167,12 @@ impl SitTask {
                 "waist to box r [m]",
                 Better::Smaller,
             )],
+            metrics: TaskDescription::metrics_but(&[
+                "ball_distance_m",
+                "max_zmp_error_m",
+                "toe_speed_planned_mps",
+                "toe_speed_simulated_mps",
+            ]),
         }
     }
 

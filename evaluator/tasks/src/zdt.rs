@@ -50,10 +50,12 @@ impl ZdtTask {
         TaskDescription {
             name: self.name().into(),
             gene_count: self.genes,
+            gene_names: (1..=self.genes).map(|i| format!("x{i}")).collect(),
             objectives: TaskDescription::objectives(OBJECTIVES, &[1.0, 1.0]),
             has_hypervolume: true,
             fitness: None,
             headlines: Vec::new(),
+            metrics: Vec::new(),
         }
     }
 
