@@ -39,6 +39,8 @@ pub enum Command {
     View(ViewArgs),
     /// Design a motion in the browser by rating candidate poses (interactive evolution).
     Design(DesignArgs),
+    /// Draw the paper's figures of a kick run (Figs. 17-20) from its directory.
+    Figures(FiguresArgs),
 }
 
 #[derive(Debug, Args)]
@@ -178,6 +180,16 @@ pub struct ResumeArgs {
     /// Run directory holding a checkpoint.
     #[arg(value_name = "DIR")]
     pub dir: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct FiguresArgs {
+    /// Run directory (with config.toml and evaluations.csv).
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Directory to write the figures into [default: DIR/figures].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

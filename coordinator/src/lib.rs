@@ -2,13 +2,14 @@
 //! islands), the evaluation backends (`backend`: iceoryx2 process pool, rayon
 //! threads), runs (`run`: configuration, checkpoints, outputs, plots,
 //! progress), the interactive design of a motion (`design`, the paper's phase
-//! 1) and the `hoap-evo` command line (`cli`, `commands`).
+//! 1), the paper's figures of a run (`figures`) and the `hoap-evo` command line (`cli`, `commands`).
 
 pub mod backend;
 pub mod cli;
 pub(crate) mod commands;
 mod design;
 pub(crate) mod error;
+pub mod figures;
 pub mod interrupt;
 pub(crate) mod logging;
 pub mod run;
