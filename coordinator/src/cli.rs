@@ -41,6 +41,8 @@ pub enum Command {
     Design(DesignArgs),
     /// Draw the paper's figures of a kick run (Figs. 17-20) from its directory.
     Figures(FiguresArgs),
+    /// Write a front member (or the best individual) of a run as a motion file.
+    Extract(ExtractArgs),
 }
 
 #[derive(Debug, Args)]
@@ -180,6 +182,23 @@ pub struct ResumeArgs {
     /// Run directory holding a checkpoint.
     #[arg(value_name = "DIR")]
     pub dir: PathBuf,
+}
+
+#[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("which").required(true).args(["member", "best"])))]
+pub struct ExtractArgs {
+    /// Run directory.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Front member K of DIR/front.json (0-based, in its order).
+    #[arg(long, value_name = "K")]
+    pub member: Option<usize>,
+    /// The best individual by fitness of DIR/evaluations.csv.
+    #[arg(long)]
+    pub best: bool,
+    /// Motion file to write (TOML).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
 }
 
 #[derive(Debug, Args)]

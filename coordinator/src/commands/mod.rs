@@ -3,6 +3,7 @@
 pub(crate) mod design;
 pub(crate) mod evaluate;
 pub(crate) mod export;
+pub(crate) mod extract;
 pub(crate) mod figures;
 pub(crate) mod model;
 pub(crate) mod resume;
@@ -33,6 +34,7 @@ pub fn dispatch(cli: &Cli) -> Result<(), Failure> {
         Command::View(args) => view::run(args, ctx),
         Command::Design(args) => design::run(args, ctx),
         Command::Figures(args) => figures::run(args, ctx),
+        Command::Extract(args) => extract::run(args, ctx),
     }
 }
 

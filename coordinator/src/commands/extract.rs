@@ -1,0 +1,86 @@
+//! `hoap-evo extract DIR (--member K | --best) --out FILE`: a front member of
+//! a run (from front.json) or its best individual (from evaluations.csv) as a
+//! motion file that `evaluate`, `export`, `view` and a run's base motion take.
+
+use anyhow::anyhow;
+
+use super::run::build_task;
+use super::{Context, print_json};
+use crate::cli::ExtractArgs;
+use crate::error::{Failure, ResultExt};
+use crate::figures::{best_per_generation, read_evaluations};
+use crate::run::session;
+
+pub(crate) fn run(args: &ExtractArgs, ctx: Context) -> Result<(), Failure> {
+    let (config, _) = session::read_run_config(&args.dir).input()?;
+    let task = build_task(&config)?;
+    let (genes, which) = match args.member {
+        Some(k) => (member_genes(args, k)?, format!("front member {k}")),
+        None => {
+            let path = args.dir.join("evaluations.csv");
+            let rows = read_evaluations(&path, &task.describe())
+                .map_err(|e| Failure::Input(anyhow!(e)))?;
+            let Some(&(_, best)) = best_per_generation(&rows).last() else {
+                return Err(Failure::Input(anyhow!(
+                    "{}: no individual of the run stood",
+                    path.display()
+                )));
+            };
+            let which = format!("the best individual (evaluation {})", rows[best].evaluation);
+            (rows[best].genes.clone(), which)
+        }
+    };
+    let motion = task
+        .motion_of(&genes)
+        .ok_or_else(|| {
+            Failure::Input(anyhow!(
+                "{}: a {} run; its genomes are not keyframe motions",
+                args.dir.display(),
+                task.describe().name
+            ))
+        })?
+        .map_err(|r| Failure::Input(anyhow!("{which}: its genes do not decode ({r:?})")))?;
+    std::fs::write(&args.out, motion.to_toml_string())
+        .map_err(|e| Failure::Input(anyhow!("--out {}: {e}", args.out.display())))?;
+    if ctx.json {
+        return print_json(&serde_json::json!({
+            "run_dir": args.dir.display().to_string(),
+            "extracted": which,
+            "out": args.out.display().to_string(),
+        }));
+    }
+    println!(
+        "wrote {which} of {} to {}",
+        args.dir.display(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// The genes of front member `k` of the run's front.json.
+fn member_genes(args: &ExtractArgs, k: usize) -> Result<Vec<f64>, Failure> {
+    let path = args.dir.join("front.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        Failure::Input(anyhow!(
+            "{}: {e} (is the run finished? front.json is written at its end)",
+            path.display()
+        ))
+    })?;
+    let file: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| Failure::Input(anyhow!("{}: {e}", path.display())))?;
+    let front = file["front"]
+        .as_array()
+        .ok_or_else(|| Failure::Input(anyhow!("{}: no front", path.display())))?;
+    let member = front.get(k).ok_or_else(|| {
+        Failure::Input(anyhow!(
+            "--member {k}: the front of {} has {} members (0 to {})",
+            path.display(),
+            front.len(),
+            front.len().saturating_sub(1)
+        ))
+    })?;
+    member["genes"]
+        .as_array()
+        .and_then(|g| g.iter().map(|v| v.as_f64()).collect::<Option<Vec<f64>>>())
+        .ok_or_else(|| Failure::Input(anyhow!("{}: member {k} has no genes", path.display())))
+}

@@ -1,0 +1,93 @@
+//! `hoap-evo extract` on a real (tiny) kick run: the motion written for the
+//! best individual and for a front member scores what the run recorded for
+//! them when `evaluate` simulates it; bad requests are exit 2.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hoap-evo-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn hoap_evo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
+        .args(args)
+        .output()
+        .expect("hoap-evo runs")
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// `evaluate FILE --json`'s ball distance.
+fn evaluated_distance(file: &str) -> f64 {
+    json(&hoap_evo(&["--json", "evaluate", file]))["ball_distance_m"]
+        .as_f64()
+        .unwrap()
+}
+
+#[test]
+fn extracted_motions_score_what_the_run_recorded() {
+    let dir = temp_dir("extract");
+    let d = dir.to_str().unwrap();
+    let summary = json(&hoap_evo(&[
+        "--json",
+        "run",
+        "--task",
+        "kick",
+        "--algorithm",
+        "ga",
+        "--backend",
+        "threads",
+        "--islands",
+        "1",
+        "--population",
+        "4",
+        "--generations",
+        "1",
+        "--seed",
+        "2",
+        "--out",
+        d,
+    ]));
+    let best = dir.join("best-extracted.toml");
+    let best_s = best.to_str().unwrap();
+    json(&hoap_evo(&[
+        "--json", "extract", d, "--best", "--out", best_s,
+    ]));
+    assert_eq!(
+        evaluated_distance(best_s),
+        summary["best"]["ball_distance_m"].as_f64().unwrap()
+    );
+    // The same motion as the run's own best.motion.toml.
+    assert_eq!(
+        std::fs::read_to_string(&best).unwrap(),
+        std::fs::read_to_string(dir.join("best.motion.toml")).unwrap()
+    );
+    let front: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("front.json")).unwrap()).unwrap();
+    let member = dir.join("member0.toml");
+    let member_s = member.to_str().unwrap();
+    json(&hoap_evo(&[
+        "--json", "extract", d, "--member", "0", "--out", member_s,
+    ]));
+    assert_eq!(
+        evaluated_distance(member_s),
+        front["front"][0]["objectives"][0].as_f64().unwrap()
+    );
+    let members = front["front"].as_array().unwrap().len().to_string();
+    let out = hoap_evo(&["extract", d, "--member", &members, "--out", member_s]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("members"));
+    let out = hoap_evo(&["extract", d, "--out", member_s]);
+    assert_eq!(out.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
