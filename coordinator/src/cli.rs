@@ -182,6 +182,11 @@ pub struct ResumeArgs {
     /// Run directory holding a checkpoint.
     #[arg(value_name = "DIR")]
     pub dir: PathBuf,
+    /// Run to this many generations instead of the configured number: extends
+    /// a finished or stopped run (the result is that of a run configured so
+    /// from the start); written to DIR/config.toml.
+    #[arg(long)]
+    pub generations: Option<usize>,
 }
 
 #[derive(Debug, Args)]

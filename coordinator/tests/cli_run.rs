@@ -19,6 +19,10 @@ fn hoap_evo(args: &[&str]) -> Output {
 }
 
 fn run_args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    run_args_for(out, "7", extra)
+}
+
+fn run_args_for<'a>(out: &'a str, generations: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     let mut v = vec![
         "run",
         "--task",
@@ -32,7 +36,7 @@ fn run_args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
         "--population",
         "10",
         "--generations",
-        "7",
+        generations,
         "--seed",
         "9",
         "--out",
@@ -89,6 +93,46 @@ fn stop_and_resume_on_the_command_line_matches_a_straight_run() {
     let o = hoap_evo(&run_args(s, &[]));
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("resume"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// A finished run of 4 generations extended by `resume --generations 7` is the
+/// straight run of 7: the same front.json and evaluations.csv.
+#[test]
+fn resume_generations_extends_a_finished_run() {
+    let base = temp_dir("extend");
+    let straight = base.join("straight");
+    let extended = base.join("extended");
+    let (s, t) = (straight.to_str().unwrap(), extended.to_str().unwrap());
+    let o = hoap_evo(&run_args(s, &[]));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = hoap_evo(&run_args_for(t, "4", &[]));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = hoap_evo(&["--json", "resume", t, "--generations", "7"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(summary["generations"], 7);
+    for file in ["front.json", "evaluations.csv"] {
+        assert_eq!(
+            std::fs::read(straight.join(file)).unwrap(),
+            std::fs::read(extended.join(file)).unwrap(),
+            "{file}"
+        );
+    }
+    let config = std::fs::read_to_string(extended.join("config.toml")).unwrap();
+    assert!(config.contains("generations = 7"), "{config}");
+    // Shortening is refused, naming the flag, and changes nothing.
+    let o = hoap_evo(&["resume", t, "--generations", "5"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--generations") && stderr(&o).contains("7 generations done"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(extended.join("config.toml")).unwrap(),
+        config
+    );
     let _ = std::fs::remove_dir_all(&base);
 }
 

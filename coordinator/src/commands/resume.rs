@@ -9,7 +9,12 @@ use crate::run::session::{self, SessionOptions, Start};
 
 pub(crate) fn run(args: &ResumeArgs, ctx: Context) -> Result<(), Failure> {
     crate::interrupt::install_handler();
-    let (config, source) = session::read_run_config(&args.dir).input()?;
+    let (mut config, mut source) = session::read_run_config(&args.dir).input()?;
+    if let Some(g) = args.generations {
+        config.generations = g;
+        source.flags.push("generations");
+        config.validate(&source).input()?;
+    }
     let task = build_task(&config)?;
     let mut backend = make_backend(&config, &task)?;
     let options = SessionOptions {

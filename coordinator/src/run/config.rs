@@ -407,11 +407,14 @@ impl RunConfig {
     }
 
     /// Hash of everything that decides a run's results: all fields but where
-    /// evaluations run (`backend`, `evaluators`), which must not change them.
+    /// evaluations run (`backend`, `evaluators`), which must not change them,
+    /// and how many generations, which decides where the run stops but not
+    /// what any generation holds (so `resume --generations` can extend a run).
     pub fn result_hash(&self) -> u64 {
         let mut c = self.clone();
         c.backend = BackendKind::Threads;
         c.evaluators = None;
+        c.generations = 0;
         hoap_tasks::fnv1a(c.to_toml().as_bytes())
     }
 }

@@ -124,6 +124,19 @@ pub fn execute(
                 .map_err(SessionError::Checkpoint)?;
             let search = search::resume(search_config, problem.clone(), &cp.search)
                 .map_err(|e| source.search_error(e))?;
+            let done = search.generation().unwrap_or(0);
+            if config.generations < done {
+                return Err(source
+                    .invalid(
+                        "generations",
+                        format!("the run has {done} generations done; it can only be extended"),
+                    )
+                    .into());
+            }
+            // `resume --generations` changed the run's length: config.toml says so.
+            if source.flags.contains(&"generations") {
+                outputs::write_config(dir, &config.to_toml())?;
+            }
             (search, cp.record, true)
         }
     };
