@@ -151,13 +151,13 @@ pub struct RunArgs {
     /// Search algorithm [default: moga].
     #[arg(long, value_enum)]
     pub algorithm: Option<AlgorithmName>,
-    /// Number of islands.
+    /// Number of islands [default: 2].
     #[arg(long)]
     pub islands: Option<usize>,
-    /// Individuals per island.
+    /// Individuals per island [default: 8].
     #[arg(long)]
     pub population: Option<usize>,
-    /// Generations after the initial one.
+    /// Generations after the initial one [default: 8].
     #[arg(long)]
     pub generations: Option<usize>,
     /// Evaluator processes (default: the available cores).
@@ -166,7 +166,7 @@ pub struct RunArgs {
     /// Where evaluations run [default: processes].
     #[arg(long, value_enum)]
     pub backend: Option<BackendName>,
-    /// Seed of all the run's randomness.
+    /// Seed of all the run's randomness [default: 1].
     #[arg(long)]
     pub seed: Option<u64>,
     /// Run directory (default: runs/<task>-<algorithm>-<timestamp>).

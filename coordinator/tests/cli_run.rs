@@ -136,6 +136,28 @@ fn resume_generations_extends_a_finished_run() {
     let _ = std::fs::remove_dir_all(&base);
 }
 
+/// `run --help` states the defaults a run without a configuration uses.
+#[test]
+fn run_help_shows_the_defaults() {
+    let o = hoap_evo(&["run", "--help"]);
+    let help = String::from_utf8_lossy(&o.stdout).into_owned();
+    let d = hoap_coordinator::run::RunConfig::default();
+    for (flag, value) in [
+        ("--task", d.task.name().to_string()),
+        ("--algorithm", d.algorithm.name().to_string()),
+        ("--islands", d.islands.to_string()),
+        ("--population", d.population.to_string()),
+        ("--generations", d.generations.to_string()),
+        ("--seed", d.seed.to_string()),
+    ] {
+        let line = help
+            .lines()
+            .find(|l| l.trim_start().starts_with(flag))
+            .unwrap_or_else(|| panic!("no {flag} in {help}"));
+        assert!(line.contains(&format!("[default: {value}]")), "{line}");
+    }
+}
+
 #[test]
 fn bad_input_exits_2_naming_the_place() {
     let base = temp_dir("bad");

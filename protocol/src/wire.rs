@@ -158,7 +158,7 @@ const TASK_FILE_MAGIC: &[u8; 8] = b"HOAPTASK";
 /// Why a task file could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum TaskFileError {
-    #[error("cannot read task file {path}: {source}")]
+    #[error("cannot read task file {path}")]
     Io {
         path: String,
         source: std::io::Error,

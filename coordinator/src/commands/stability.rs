@@ -3,8 +3,12 @@
 //! `zmp`: random pose genes through the pipeline), simulated in parallel
 //! (rayon); the zmp trials are split by the middle pose's support type.
 
+use std::io::IsTerminal;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use hoap_pipeline::GENE_COUNT;
 use hoap_tasks::stability::{self, Row};
+use indicatif::{ProgressBar, ProgressStyle};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -13,6 +17,49 @@ use serde::Serialize;
 use super::Context;
 use crate::cli::StabilityArgs;
 use crate::error::{Failure, ResultExt};
+
+/// Trials done: a bar on a terminal, else a log line every 10 %.
+struct Progress {
+    bar: Option<ProgressBar>,
+    total: usize,
+    done: AtomicUsize,
+}
+
+impl Progress {
+    fn new(total: usize) -> Progress {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = ProgressBar::new(total as u64);
+            bar.set_style(
+                ProgressStyle::with_template("stability [{bar:30}] {pos}/{len} trials, eta {eta}")
+                    .expect("a valid template")
+                    .progress_chars("=> "),
+            );
+            bar
+        });
+        Progress {
+            bar,
+            total,
+            done: AtomicUsize::new(0),
+        }
+    }
+
+    fn tick(&self) {
+        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        match &self.bar {
+            Some(bar) => bar.inc(1),
+            None if done % (self.total / 10).max(1) == 0 => {
+                tracing::info!("stability: {done}/{} trials simulated", self.total);
+            }
+            None => {}
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
 
 #[derive(Debug, Serialize)]
 struct StabilityReport {
@@ -50,18 +97,26 @@ pub(crate) fn run(args: &StabilityArgs, ctx: Context) -> Result<(), Failure> {
             )
         })
         .internal()?;
+    let progress = Progress::new(2 * args.trials);
     let cg3d: Vec<_> = (0..args.trials)
         .into_par_iter()
         .map(|i| {
             let u = draws(args.seed, 1, i, 20);
             let u: [f64; 20] = std::array::from_fn(|j| u[j]);
-            stability::cg3d_trial(&u, &upright)
+            let outcome = stability::cg3d_trial(&u, &upright);
+            progress.tick();
+            outcome
         })
         .collect();
     let zmp: Vec<_> = (0..args.trials)
         .into_par_iter()
-        .map(|i| stability::zmp_trial(&draws(args.seed, 2, i, GENE_COUNT)))
+        .map(|i| {
+            let outcome = stability::zmp_trial(&draws(args.seed, 2, i, GENE_COUNT));
+            progress.tick();
+            outcome
+        })
         .collect();
+    progress.finish();
     let rows = stability::table(&cg3d, &zmp);
     let report = StabilityReport {
         trials: args.trials,

@@ -61,7 +61,7 @@ pub struct Motion {
 /// A motion file that could not be read, parsed or validated.
 #[derive(Debug, thiserror::Error)]
 pub enum MotionError {
-    #[error("{file}: cannot read: {source}")]
+    #[error("{file}: cannot read")]
     Io {
         file: String,
         #[source]
