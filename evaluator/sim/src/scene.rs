@@ -53,6 +53,14 @@ pub struct StepParams {
     /// Solve friction in the bias pass too: without it the standing feet creep
     /// about 0.8 mm/s.
     pub friction_in_bias_pass: bool,
+    /// Rapier's contact recycling (on by default in rapier 0.36): a contact
+    /// pair whose relative pose moved less than 0.05 m since its last full
+    /// update keeps its old contact points. Off: 0.05 m is a fifth of
+    /// HOAP-1's leg, and measured here a waist lowered onto the sit task's
+    /// box kept the contact points of its first touch (their `dist` frozen at
+    /// 16 mm for over a second) and ended held 7.7 mm above the box by them,
+    /// its centre of mass behind its heels: a phantom seat.
+    pub contact_recycling: bool,
 }
 
 impl Default for StepParams {
@@ -62,6 +70,7 @@ impl Default for StepParams {
             solver_iterations: 1,
             pgs_iterations: 4,
             friction_in_bias_pass: true,
+            contact_recycling: false,
         }
     }
 }
@@ -74,6 +83,7 @@ impl StepParams {
             num_solver_iterations: self.solver_iterations,
             num_internal_pgs_iterations: self.pgs_iterations,
             friction_in_bias_pass: self.friction_in_bias_pass,
+            contact_recycling: self.contact_recycling,
             ..IntegrationParameters::default()
         }
     }
@@ -246,13 +256,21 @@ pub(crate) fn apply_rolling_resistance(
     }
 }
 
-/// The sit task's box, behind the robot, centred on y = 0.
+/// The sit task's box, behind the robot, centred on y = 0, placed for the
+/// paper's final pose (Fig. 14: hip and knee pitch at 90°, ankle at 0, waist
+/// upright): there the shanks stand vertical, the hip pitch axes are
+/// 0.100 + 0.040 = 0.140 m up (shank plus ankle-to-sole) and 0.097 m (a
+/// thigh) behind the ankle axes, and the waist link's lowest collider (its
+/// pelvis box, 0.010 m above the hip axes) is 0.150 m up, between the
+/// horizontal thighs' underside (0.115 m) and top (0.165 m).
 ///
-/// Its top is 0.10 m high and its front face 0.06 m behind the ankle axes (0.024
-/// m behind the heels): with hips and knees at 90° (the paper's final pose) the
-/// thighs are horizontal 0.14 m up and the waist sits right above the box, and
-/// the deep squat of `sit.toml` keeps the waist's lowest collider about 0.06 m
-/// above it, so the search has to lower the waist backwards onto it.
+/// So the top is 0.150 m high, where the waist of that pose rests on it,
+/// and the front face 0.097 m behind the ankle axes, under the hip axes: the
+/// back half of the pelvis box (0.045 m of its 0.08 m depth, with the
+/// waist's centre of mass 0.027 m behind the hip axes) rests on the box, and
+/// the thighs, whose colliders start 0.015 m ahead of the hip axes, clear its
+/// front edge. `waist_on_box_in_the_papers_final_pose` checks these numbers
+/// against the model.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BoxParams {
     /// Half extents in x (depth) and y (width) [m]; the box stands on the floor.
@@ -269,8 +287,8 @@ impl Default for BoxParams {
     fn default() -> Self {
         BoxParams {
             half_extents_m: [0.1, 0.15],
-            top_height_m: 0.10,
-            behind_ankles_m: 0.06,
+            top_height_m: 0.150,
+            behind_ankles_m: 0.097,
             friction: 0.8,
         }
     }
@@ -404,5 +422,76 @@ pub(crate) fn new_world(step: &StepParams) -> PhysicsWorld {
         gravity: Vector::new(0.0, 0.0, -GRAVITY as Real),
         integration_parameters: step.integration_parameters(),
         ..PhysicsWorld::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Isometry3;
+
+    /// The box of `BoxParams::default()` is where the paper's final pose
+    /// (hip and knee pitch at 90°, ankle 0, feet flat) rests the waist: the
+    /// pelvis box's underside at the box's top, the hip axes over its front
+    /// face, and the thighs clear of it.
+    #[test]
+    fn waist_on_box_in_the_papers_final_pose() {
+        let (_, plan) = crate::hoap1();
+        let mut q = vec![0.0; plan.joints.len()];
+        for leg in [[2, 3, 4], [12, 13, 14]] {
+            q[leg[0]] = -std::f64::consts::FRAC_PI_2;
+            q[leg[1]] = std::f64::consts::FRAC_PI_2;
+            q[leg[2]] = 0.0;
+        }
+        let lift = -plan.lowest_sole_z(&Isometry3::identity(), &q);
+        let root = Isometry3::translation(0.0, 0.0, lift);
+        let poses = plan.link_poses(&root, &q);
+        let b = BoxParams::default();
+        let ankle_x = plan
+            .feet
+            .iter()
+            .map(|&f| poses[f].translation.x)
+            .fold(f64::INFINITY, f64::min);
+        let front = ankle_x - b.behind_ankles_m;
+        let pelvis = plan.box_corners(plan.root, &poses[plan.root]);
+        let pelvis_bottom = pelvis.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+        assert!(
+            (pelvis_bottom - b.top_height_m).abs() < 1e-3,
+            "pelvis underside {pelvis_bottom} m, box top {} m",
+            b.top_height_m
+        );
+        assert!(
+            (root.translation.x - front).abs() < 1e-3,
+            "hip axes at x {}, box front at {front}",
+            root.translation.x
+        );
+        let pelvis_back = pelvis.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
+        assert!(
+            front - pelvis_back > 0.04,
+            "pelvis over the box by {}",
+            front - pelvis_back
+        );
+        for j in [2, 12] {
+            let thigh = plan.joints[j].child;
+            let back = plan
+                .box_corners(thigh, &poses[thigh])
+                .iter()
+                .map(|p| p.x)
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                back > front + 0.01,
+                "thigh reaches back to {back}, box front {front}"
+            );
+        }
+    }
+
+    #[test]
+    fn contact_recycling_is_off() {
+        assert!(!StepParams::default().contact_recycling);
+        assert!(
+            !StepParams::default()
+                .integration_parameters()
+                .contact_recycling
+        );
     }
 }
