@@ -68,6 +68,8 @@ pub fn simulate(
                 max_tracking_error_rad: 0.0,
                 ball_contact: None,
                 final_root: Isometry3::identity(),
+                box_first_contact_s: None,
+                seated_s: 0.0,
                 trace: Vec::new(),
             },
             ball_distance_m: 0.0,

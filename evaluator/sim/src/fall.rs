@@ -8,7 +8,7 @@
 //!   polygon the feet can make; no shipped motion leans more than about 0.3 rad.
 //! - `min_waist_height_m` 0.08 m: the waist origin stands 0.237 m high, about
 //!   0.14 m in a deep squat with thighs horizontal, and sits on the sit task's box
-//!   at about 0.12 m; below 0.08 m the robot is on the floor.
+//!   at about 0.14 m; below 0.08 m the robot is on the floor.
 //! - any non-foot link carrying contact force from the floor (hands, knees,
 //!   waist, head).
 

@@ -18,6 +18,7 @@ pub use robot::{BodyError, BodyModel};
 pub use scene::{BallParams, BallProfile, BoxParams, FloorParams, Props, SceneParams, StepParams};
 pub use servo::{ServoParams, ServoProfile};
 pub use simulation::{
-    BALL_MOVING_MPS, BallContact, BallEnd, RollParams, SimOutcome, SimSettings, Simulation,
-    TraceRow, roll_to_rest, run,
+    BALL_MOVING_MPS, BallContact, BallEnd, RollParams, SEATED_HOLD_S, SEATED_MAX_SPEED_MPS,
+    SEATED_MAX_TILT_RAD, SEATED_MIN_WEIGHT_SHARE, SimOutcome, SimSettings, Simulation, TraceRow,
+    roll_to_rest, run, seated,
 };

@@ -1,7 +1,8 @@
 //! What the simulation measures every step: the chest link's velocity and tilt,
 //! the measured ZMP (the centre of pressure of the floor contact forces under
 //! the feet), the support polygon of the feet in contact and the ZMP's margin
-//! inside it, the contacts of other links with the floor, and the ball's state.
+//! inside it, the contacts of other links with the floor, the ball's state, and
+//! the force of the sit task's box on the waist.
 
 use nalgebra::{Point2, Point3, Vector3};
 use rapier3d::prelude::*;
@@ -33,11 +34,14 @@ pub struct Reading {
     pub non_sole_floor_contact: bool,
     /// Ball centre and velocity, in the kick scene.
     pub ball: Option<(Point3<f64>, Vector3<f64>)>,
+    /// Total normal force of the box on the waist (root) link's colliders, in
+    /// the sit scene [N]: positive while the waist touches the box.
+    pub box_force_n: f64,
 }
 
 /// The floor contact points and normal forces of the collider pairs (floor, c)
-/// for every `c` in `colliders`. A point carries force when the solver's
-/// impulse on it is positive.
+/// for every `c` in `colliders` (`floor` may be any collider: the sit task's
+/// box too). A point carries force when the solver's impulse on it is positive.
 pub(crate) fn floor_contacts(
     world: &PhysicsWorld,
     floor: ColliderHandle,

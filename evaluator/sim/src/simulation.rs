@@ -181,6 +181,16 @@ impl Simulation {
         });
         let non_sole_floor_contact =
             sensors::touches_floor(&self.world, self.floor, &self.other_colliders);
+        let box_force_n = self.box_collider.map_or(0.0, |b| {
+            self.contacts.clear();
+            sensors::floor_contacts(
+                &self.world,
+                b,
+                &self.robot.colliders[self.plan.root],
+                &mut self.contacts,
+            );
+            self.contacts.iter().map(|(_, f)| f).sum()
+        });
         let ball = self.ball.map(|(b, _)| {
             let body = &self.world.bodies[b];
             (
@@ -200,6 +210,7 @@ impl Simulation {
             zmp_margin_m,
             non_sole_floor_contact,
             ball,
+            box_force_n,
         }
     }
 }
@@ -277,6 +288,13 @@ pub struct SimOutcome {
     pub ball_contact: Option<BallContact>,
     /// Pose of the root link at the end.
     pub final_root: Isometry3<f64>,
+    /// The first step with the box pressing on the waist (sit scene): the
+    /// moment the weight starts moving from the feet onto the box [s].
+    pub box_first_contact_s: Option<f64>,
+    /// How long the robot sat at the end (sit scene) [s]: the length of the
+    /// last unbroken stretch of steps, ending with the run, in which it was
+    /// [`seated`]. 0 if the last step was not.
+    pub seated_s: f64,
     /// Recorded steps, if asked for.
     pub trace: Vec<TraceRow>,
 }
@@ -294,6 +312,27 @@ pub struct BallContact {
 
 /// The ball counts as set moving above this speed [m/s].
 pub const BALL_MOVING_MPS: f64 = 0.01;
+
+/// Seated (sit scene): the box carries at least this share of the robot's
+/// weight through the waist link...
+pub const SEATED_MIN_WEIGHT_SHARE: f64 = 0.25;
+/// ...the chest (waist) link leans less than this from vertical [rad]
+/// (20°: upright, not lying back on the box)...
+pub const SEATED_MAX_TILT_RAD: f64 = 0.35;
+/// ...and its centre of mass moves slower than this [m/s] (still).
+pub const SEATED_MAX_SPEED_MPS: f64 = 0.02;
+/// The robot really sits when it was seated for this long at the end [s].
+pub const SEATED_HOLD_S: f64 = 1.0;
+
+/// Whether one step's reading is seated on the box: the box carries at
+/// least [`SEATED_MIN_WEIGHT_SHARE`] of `weight_n` through the waist, the
+/// chest leans less than [`SEATED_MAX_TILT_RAD`] and moves slower than
+/// [`SEATED_MAX_SPEED_MPS`].
+pub fn seated(r: &Reading, weight_n: f64) -> bool {
+    r.box_force_n >= SEATED_MIN_WEIGHT_SHARE * weight_n
+        && r.tilt_rad < SEATED_MAX_TILT_RAD
+        && r.chest_velocity.norm() < SEATED_MAX_SPEED_MPS
+}
 
 /// The ball at the start and at the end of the robot's motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -325,8 +364,12 @@ pub fn run<'a>(
         max_tracking_error_rad: 0.0,
         ball_contact: None,
         final_root: Isometry3::identity(),
+        box_first_contact_s: None,
+        seated_s: 0.0,
         trace: Vec::new(),
     };
+    let weight_n = sim.robot.masses.iter().sum::<f64>() * scene::GRAVITY;
+    let mut seated_steps = 0u64;
     let hold_steps = (sim.settings.hold_s / sim.settings.scene.step.dt).round() as usize;
     let mut last: Vec<f64> = sim.robot.command.clone();
     let mut frames = frames.into_iter();
@@ -376,6 +419,14 @@ pub fn run<'a>(
                 }
                 toe_speed_mps = (toe_now - prev_toe).norm() / dt;
                 prev_toe = toe_now;
+                if r.box_force_n > 0.0 && out.box_first_contact_s.is_none() {
+                    out.box_first_contact_s = Some(r.time_s);
+                }
+                seated_steps = if seated(&r, weight_n) {
+                    seated_steps + 1
+                } else {
+                    0
+                };
                 if record {
                     out.trace.push(TraceRow {
                         reading: r,
@@ -397,6 +448,7 @@ pub fn run<'a>(
         }
     }
     out.steps = sim.steps;
+    out.seated_s = seated_steps as f64 * dt;
     if !out.min_zmp_margin_m.is_finite() {
         out.min_zmp_margin_m = 0.0;
     }
@@ -501,6 +553,34 @@ pub fn roll_to_rest(
 mod tests {
     use super::*;
     use crate::scene::FloorParams;
+
+    /// Seated: the box carries a quarter of the weight through the waist,
+    /// the chest is upright and still; any one missing is not seated.
+    #[test]
+    fn seated_needs_weight_on_the_box_upright_and_still() {
+        let weight = 57.8;
+        let sitting = Reading {
+            box_force_n: 0.3 * weight,
+            tilt_rad: 0.1,
+            ..Reading::default()
+        };
+        assert!(seated(&sitting, weight));
+        let hovering = Reading {
+            box_force_n: 0.2 * weight,
+            ..sitting
+        };
+        assert!(!seated(&hovering, weight));
+        let lying_back = Reading {
+            tilt_rad: 0.5,
+            ..sitting
+        };
+        assert!(!seated(&lying_back, weight));
+        let sliding = Reading {
+            chest_velocity: Vector3::new(-0.03, 0.0, 0.0),
+            ..sitting
+        };
+        assert!(!seated(&sliding, weight));
+    }
 
     /// The calibration of `BallParams::rolling_damping`: a ball launched
     /// rolling at 1.83 m/s stops after about 3.0 m ("stimp 10" carpet).
