@@ -28,7 +28,7 @@ pub use hoap_sim::{BallProfile, ServoProfile};
 pub use kick::{KickTask, MotionReport};
 pub use null::NullTask;
 pub use simulate::{plan_motion, simulation_inputs};
-pub use sit::SitTask;
+pub use sit::{Interpolation, SitGenome, SitTask};
 pub use zdt::{Zdt, ZdtTask};
 
 use serde::{Deserialize, Serialize};

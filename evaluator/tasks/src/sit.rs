@@ -12,8 +12,13 @@
 //! 0 for a fall.
 //!
 //! The base motion (`models/motions/sit.toml`, standing to a deep squat) gives
-//! the starting posture (its first frame) and the seed genome (its frame at
-//! half time and its last frame, at those times).
+//! the starting posture (its first frame) and the seed's intermediate pose
+//! (its frame at half time); the seed's final pose is the paper's
+//! ([`PAPER_FINAL_POSE`], hip and knee at 90°), and the final-pose genes stay
+//! within [`FINAL_POSE_SPAN_RAD`] of it. The box (`hoap_sim::BoxParams`)
+//! stands where the waist of that pose rests on it. A sitting robot is
+//! measured by `hoap_sim::SimOutcome::seated_s`; `SitTask::simulate` also
+//! plays a genome with linear interpolation (the paper's Fig. 16 baseline).
 
 use std::path::Path;
 
@@ -63,12 +68,52 @@ const GENE_NAMES: [&str; GENE_COUNT] = [
     "final.after_middle",
 ];
 
-/// Gene ranges: hip pitch (negative = thigh forward), knee (positive = bent),
-/// ankle pitch [rad], inside HOAP-1's limits and covering the paper's final
-/// pose (hip and knee at 90°); intermediate time, and final minus intermediate
-/// time [s].
+/// Gene ranges of the intermediate pose: hip pitch (negative = thigh
+/// forward), knee (positive = bent), ankle pitch [rad], inside HOAP-1's
+/// limits: the search is free to find how the weight moves back.
 pub(crate) const ANGLE_RANGES: [(f64, f64); 3] = [(-1.8, 0.0), (0.0, 2.0), (-0.6, 0.6)];
+
+/// The paper's final pose (its Fig. 14, designed by IEC): hip and knee pitch
+/// at 90°, ankle at 0, so with the feet flat the waist stands upright over
+/// horizontal thighs, and its pelvis rests on the box (`hoap_sim::BoxParams`).
+pub(crate) const PAPER_FINAL_POSE: [f64; 3] = [
+    -std::f64::consts::FRAC_PI_2,
+    std::f64::consts::FRAC_PI_2,
+    0.0,
+];
+
+/// How far the search may move each angle of the final pose from the
+/// paper's [rad] (15°). The GA refines the IEC pose, as in the paper; it does
+/// not replace it: over the full joint ranges it found deep forward-leaning
+/// squats that balance on the feet with the waist a few mm above the box,
+/// which eq. 2 scores as well as sitting (2 exp(-r) is 1.99 at r = 3 mm) and
+/// whose chest never jolts. Within 15° the robot's centre of mass is behind
+/// its heels for almost every final pose (4 cm at the paper's), so it can
+/// only end still by sitting; the few that balance lean forward 0.35 rad or
+/// more with the waist 2 cm or more above the box.
+pub(crate) const FINAL_POSE_SPAN_RAD: f64 = 15.0 * std::f64::consts::PI / 180.0;
+
+/// Gene ranges of the final pose: the paper's ± [`FINAL_POSE_SPAN_RAD`].
+pub(crate) const FINAL_RANGES: [(f64, f64); 3] = [
+    (
+        -std::f64::consts::FRAC_PI_2 - FINAL_POSE_SPAN_RAD,
+        -std::f64::consts::FRAC_PI_2 + FINAL_POSE_SPAN_RAD,
+    ),
+    (
+        std::f64::consts::FRAC_PI_2 - FINAL_POSE_SPAN_RAD,
+        std::f64::consts::FRAC_PI_2 + FINAL_POSE_SPAN_RAD,
+    ),
+    (-FINAL_POSE_SPAN_RAD, FINAL_POSE_SPAN_RAD),
+];
+
+/// Intermediate time, and final minus intermediate time [s].
 pub(crate) const TIME_RANGE: (f64, f64) = (0.5, 3.0);
+
+/// How long the final pose is held after the motion [s]: the robot must be
+/// seated for [`hoap_sim::SEATED_HOLD_S`] (1 s) at the end, and r is measured
+/// at the end, so a robot still tipping back onto the box or off it after
+/// the motion (contacts settle within about 0.1 s) is caught.
+pub(crate) const HOLD_S: f64 = 1.5;
 
 /// The built-in base motion.
 const SIT_TOML: &str = include_str!("../../../models/motions/sit.toml");
@@ -133,12 +178,12 @@ impl SitTask {
         let t_last = last.time_s.clamp(2.0 * TIME_RANGE.0, 2.0 * TIME_RANGE.1);
         let g = SitGenome {
             middle: legs(&mid.q),
-            last: legs(&last.q),
+            last: PAPER_FINAL_POSE,
             t_middle: t_last / 2.0,
             t_last,
         };
         let mut settings = SimSettings::new(SceneParams::sit());
-        settings.hold_s = 1.0;
+        settings.hold_s = HOLD_S;
         Ok(SitTask {
             source: source.into(),
             q_start: first.q,
@@ -185,21 +230,30 @@ impl SitTask {
         let t_middle = gene_to(genes[6], TIME_RANGE);
         SitGenome {
             middle: std::array::from_fn(|i| gene_to(genes[i], ANGLE_RANGES[i])),
-            last: std::array::from_fn(|i| gene_to(genes[3 + i], ANGLE_RANGES[i])),
+            last: std::array::from_fn(|i| gene_to(genes[3 + i], FINAL_RANGES[i])),
             t_middle,
             t_last: t_middle + gene_to(genes[7], TIME_RANGE),
         }
     }
 
-    /// The joint trajectory of a decoded genome, one frame per step after time 0.
+    /// The joint trajectory of a decoded genome, one frame per step after
+    /// time 0, the keyframes joined by cubic splines (the task's motion).
     pub fn frames(&self, g: &SitGenome) -> Vec<JointVector> {
+        self.frames_with(g, Interpolation::Spline)
+    }
+
+    /// The joint trajectory of a decoded genome with the keyframes joined by
+    /// `interpolation`, one frame per step after time 0.
+    pub fn frames_with(&self, g: &SitGenome, interpolation: Interpolation) -> Vec<JointVector> {
         let dt = self.settings.scene.step.dt;
         let times = [0.0, g.t_middle, g.t_last];
-        let splines: Vec<CubicSpline> = (0..3)
-            .map(|i| {
-                let start = 0.5 * (self.q_start[RIGHT[i]] + self.q_start[LEFT[i]]);
-                CubicSpline::clamped(&times, &[start, g.middle[i], g.last[i]], 0.0, 0.0)
-            })
+        let keys: [[f64; 3]; 3] = std::array::from_fn(|i| {
+            let start = 0.5 * (self.q_start[RIGHT[i]] + self.q_start[LEFT[i]]);
+            [start, g.middle[i], g.last[i]]
+        });
+        let splines: Vec<CubicSpline> = keys
+            .iter()
+            .map(|k| CubicSpline::clamped(&times, k, 0.0, 0.0))
             .collect();
         let n = (g.t_last / dt).round() as usize;
         (1..=n)
@@ -207,13 +261,44 @@ impl SitTask {
                 let t = k as f64 * dt;
                 let mut q = self.q_start;
                 for i in 0..3 {
-                    let a = splines[i].eval(t);
+                    let a = match interpolation {
+                        Interpolation::Spline => splines[i].eval(t),
+                        Interpolation::Linear => linear(&times, &keys[i], t),
+                    };
                     q[RIGHT[i]] = a;
                     q[LEFT[i]] = a;
                 }
                 q
             })
             .collect()
+    }
+
+    /// Simulates a genome (which must pass [`SitTask::genes_ok`]) with its
+    /// keyframes joined by `interpolation`; `record` keeps every step.
+    pub fn simulate(
+        &self,
+        genes: &[f64],
+        interpolation: Interpolation,
+        record: bool,
+    ) -> Result<hoap_sim::Simulated, hoap_sim::BodyError> {
+        let frames = self.frames_with(&self.decode(genes), interpolation);
+        hoap_sim::simulate(
+            &self.settings,
+            &self.waist_start,
+            &self.q_start,
+            &frames,
+            record,
+        )
+    }
+
+    /// Whether `genes` is a sit genome: 8 finite genes in [0, 1].
+    pub fn genes_ok(genes: &[f64]) -> bool {
+        genome_ok(genes, GENE_COUNT)
+    }
+
+    /// The genes of a decoded genome (values outside the ranges are clamped).
+    pub fn encode(g: &SitGenome) -> Vec<f64> {
+        encode(g)
     }
 
     /// The task with other servos.
@@ -229,14 +314,7 @@ impl SitTask {
             return Evaluation::rejected(Status::Lethal(LethalReason::BadGenome), OBJECTIVES.len());
         }
         let g = self.decode(genes);
-        let frames = self.frames(&g);
-        let sim = match hoap_sim::simulate(
-            &self.settings,
-            &self.waist_start,
-            &self.q_start,
-            &frames,
-            false,
-        ) {
+        let sim = match self.simulate(genes, Interpolation::Spline, false) {
             Ok(s) => s,
             Err(_) => {
                 return Evaluation::rejected(
@@ -274,12 +352,42 @@ impl SitTask {
     }
 }
 
+/// How the three joint keyframes (start, intermediate, final) are joined.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Cubic splines with zero end slopes: the task's motion.
+    Spline,
+    /// Straight lines in joint space: the baseline of the paper's Fig. 16
+    /// (as Sony's SDR-4X interpolates poses).
+    Linear,
+}
+
+/// The piecewise-linear interpolation of `values` at `times` (increasing),
+/// evaluated at `t` (held flat outside).
+fn linear(times: &[f64; 3], values: &[f64; 3], t: f64) -> f64 {
+    if t <= times[0] {
+        return values[0];
+    }
+    for k in 1..3 {
+        if t <= times[k] {
+            let span = times[k] - times[k - 1];
+            let u = if span > 0.0 {
+                (t - times[k - 1]) / span
+            } else {
+                1.0
+            };
+            return values[k - 1] + u * (values[k] - values[k - 1]);
+        }
+    }
+    values[2]
+}
+
 /// Genes of a decoded genome (values outside the ranges are clamped).
 pub(crate) fn encode(g: &SitGenome) -> Vec<f64> {
     let mut genes: Vec<f64> = (0..3)
         .map(|i| to_gene(g.middle[i], ANGLE_RANGES[i]))
         .collect();
-    genes.extend((0..3).map(|i| to_gene(g.last[i], ANGLE_RANGES[i])));
+    genes.extend((0..3).map(|i| to_gene(g.last[i], FINAL_RANGES[i])));
     genes.push(to_gene(g.t_middle, TIME_RANGE));
     genes.push(to_gene(g.t_last - g.t_middle, TIME_RANGE));
     genes
@@ -303,5 +411,59 @@ impl SitTask {
             OBJECTIVES.len(),
             score_sit,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_seed_ends_in_the_papers_final_pose() {
+        let task = SitTask::builtin();
+        let g = task.decode(&task.seed);
+        for (got, want) in g.last.iter().zip(PAPER_FINAL_POSE) {
+            assert!((got - want).abs() < 1e-12, "{:?}", g.last);
+        }
+        assert!(g.t_middle < g.t_last);
+        // Decoding the encoded genome gives it back.
+        let again = task.decode(&SitTask::encode(&g));
+        assert!((again.t_last - g.t_last).abs() < 1e-12);
+        for i in 0..3 {
+            assert!((again.middle[i] - g.middle[i]).abs() < 1e-12);
+            assert!((again.last[i] - g.last[i]).abs() < 1e-12);
+        }
+        // The final-pose genes reach only the paper's pose ± 15°.
+        let far = task.decode(&[1.0; GENE_COUNT]);
+        assert!((far.last[1] - (PAPER_FINAL_POSE[1] + FINAL_POSE_SPAN_RAD)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn linear_interpolation_joins_the_keyframes_by_straight_lines() {
+        let times = [0.0, 1.0, 3.0];
+        let values = [0.0, 1.0, -1.0];
+        assert_eq!(linear(&times, &values, -1.0), 0.0);
+        assert!((linear(&times, &values, 0.5) - 0.5).abs() < 1e-12);
+        assert!((linear(&times, &values, 1.0) - 1.0).abs() < 1e-12);
+        assert!((linear(&times, &values, 2.0) - 0.0).abs() < 1e-12);
+        assert_eq!(linear(&times, &values, 4.0), -1.0);
+        // Both trajectories pass through the keyframes at their times.
+        let task = SitTask::builtin();
+        let g = task.decode(&task.seed);
+        let dt = task.settings.scene.step.dt;
+        let k = (g.t_middle / dt).round() as usize;
+        for interpolation in [Interpolation::Spline, Interpolation::Linear] {
+            let frames = task.frames_with(&g, interpolation);
+            assert_eq!(frames.len(), (g.t_last / dt).round() as usize);
+            let at = |q: &JointVector| [q[RIGHT[0]], q[RIGHT[1]], q[RIGHT[2]]];
+            for i in 0..3 {
+                assert!(
+                    (at(&frames[k - 1])[i] - g.middle[i]).abs() < 1e-6,
+                    "{interpolation:?}"
+                );
+                assert!((at(frames.last().unwrap())[i] - g.last[i]).abs() < 1e-9);
+                assert_eq!(frames[k - 1][RIGHT[i]], frames[k - 1][LEFT[i]]);
+            }
+        }
     }
 }

@@ -117,25 +117,22 @@ fn sit_and_dance_do_not_fall() {
 
 #[test]
 fn sit_seed_genome_is_scored_by_eq_2() {
-    // The seed genome (sit.toml's squat) stands, ends 5.9 cm in front of
-    // the box without touching it, and scores eq. 2 on its three objectives.
+    // The seed genome (sit.toml's half-way squat, then the paper's final pose
+    // with hip and knee at 90°) stands, ends with its waist on the box
+    // (r = 0), and scores eq. 2 on its three objectives.
     let sit = SitTask::builtin();
     let seed = sit.seed_genome().unwrap();
     assert_eq!(seed.len(), 8);
     let e = TaskSpec::Sit(sit).evaluate(&seed);
     assert_eq!(e.status, Status::Ok, "{e:?}");
-    let want = [
-        0.228687635769223,
-        0.042927929785697094,
-        0.059189390391111374,
-    ];
+    let want = [0.1665030920858513, 0.4817591046803109, 0.0];
     for (got, want) in e.objectives.iter().zip(want) {
         assert!((got - want).abs() < 1e-9, "objectives {:?}", e.objectives);
     }
     assert_eq!(e.metrics.waist_box_distance_m, e.objectives[2]);
-    // exp(-sin 0.2287) + exp(-0.0429) + 2 exp(-0.0592), worked by hand.
+    // exp(-sin 0.16650) + exp(-0.48176) + 2 exp(-0), worked by hand.
     assert!(
-        (e.metrics.fitness - 3.64022).abs() < 1e-4,
+        (e.metrics.fitness - 3.46497).abs() < 1e-4,
         "fitness {}",
         e.metrics.fitness
     );
