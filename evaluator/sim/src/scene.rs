@@ -55,11 +55,15 @@ pub struct StepParams {
     pub friction_in_bias_pass: bool,
     /// Rapier's contact recycling (on by default in rapier 0.36): a contact
     /// pair whose relative pose moved less than 0.05 m since its last full
-    /// update keeps its old contact points. Off: 0.05 m is a fifth of
-    /// HOAP-1's leg, and measured here a waist lowered onto the sit task's
-    /// box kept the contact points of its first touch (their `dist` frozen at
-    /// 16 mm for over a second) and ended held 7.7 mm above the box by them,
-    /// its centre of mass behind its heels: a phantom seat.
+    /// update keeps its old contact points. 0.05 m is a fifth of HOAP-1's
+    /// leg: measured here, a waist lowered onto the sit task's box kept the
+    /// contact points of its first touch (their `dist` frozen at 16 mm for
+    /// over a second) and ended held 7.7 mm above the box by them, its centre
+    /// of mass behind its heels: a phantom seat. So the sit scene turns it
+    /// off ([`SceneParams::sit`]). The other scenes keep rapier's default for
+    /// now: without it kick.toml with the golf ball falls at 2.93 s instead of
+    /// sending the ball 0.07 m (the toy ball's 0.44 m is unchanged), so the
+    /// kick results would move; that is for the kick's owner to decide.
     pub contact_recycling: bool,
 }
 
@@ -70,7 +74,7 @@ impl Default for StepParams {
             solver_iterations: 1,
             pgs_iterations: 4,
             friction_in_bias_pass: true,
-            contact_recycling: false,
+            contact_recycling: true,
         }
     }
 }
@@ -331,9 +335,14 @@ impl SceneParams {
         }
     }
 
-    /// The sit scene with the default box.
+    /// The sit scene with the default box, without contact recycling (see
+    /// [`StepParams::contact_recycling`]).
     pub fn sit() -> Self {
         SceneParams {
+            step: StepParams {
+                contact_recycling: false,
+                ..StepParams::default()
+            },
             props: Props::Box(BoxParams::default()),
             ..Self::plain()
         }
@@ -486,12 +495,11 @@ mod tests {
     }
 
     #[test]
-    fn contact_recycling_is_off() {
-        assert!(!StepParams::default().contact_recycling);
-        assert!(
-            !StepParams::default()
-                .integration_parameters()
-                .contact_recycling
-        );
+    fn the_sit_scene_has_contact_recycling_off() {
+        let sit = SceneParams::sit().step;
+        assert!(!sit.contact_recycling);
+        assert!(!sit.integration_parameters().contact_recycling);
+        // The others keep rapier's default (for now: see the field).
+        assert!(SceneParams::kick().step.contact_recycling);
     }
 }
