@@ -43,6 +43,23 @@ pub enum Command {
     Figures(FiguresArgs),
     /// Write a front member (or the best individual) of a run as a motion file.
     Extract(ExtractArgs),
+    /// The paper's sitting figures for a sit genome: its waist path against
+    /// linear interpolation (Fig. 16) and snapshots (Fig. 15).
+    SitFigures(SitFiguresArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct SitFiguresArgs {
+    /// A sit genome file (`NAME.genes.toml`, as a sit run's `best.genes.toml`).
+    #[arg(value_name = "GENES.toml")]
+    pub genes: PathBuf,
+    /// Directory to write sit_path.svg, sit_snapshots.svg, sit_paths.csv and
+    /// sit_report.json into.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Snapshots in sit_snapshots.svg (1 to 12).
+    #[arg(long, default_value_t = 6, value_parser = clap::value_parser!(u8).range(1..=12))]
+    pub snapshots: u8,
 }
 
 #[derive(Debug, Args)]
@@ -70,7 +87,8 @@ pub enum MotionTask {
 
 #[derive(Debug, Args)]
 pub struct EvaluateArgs {
-    /// Motion file (TOML).
+    /// Motion file (TOML), or with `--task sit` a sit genome file
+    /// (`NAME.genes.toml`, as a sit run's `best.genes.toml`).
     #[arg(value_name = "MOTION.toml")]
     pub motion: PathBuf,
     /// Scene and scoring to use.
@@ -80,9 +98,10 @@ pub struct EvaluateArgs {
     #[arg(long, value_name = "DIR")]
     pub trace: Option<PathBuf>,
     /// Joint servos: hoap1 (the real robot's limits) or paper (no torque or
-    /// speed limit, as the paper's simulation).
-    #[arg(long, value_parser = servo_profile, default_value = "hoap1")]
-    pub servo: ServoProfile,
+    /// speed limit, as the paper's simulation) [default: hoap1; a genes
+    /// file's own servos].
+    #[arg(long, value_parser = servo_profile)]
+    pub servo: Option<ServoProfile>,
     /// The kick's ball: toy or golf (a golf ball on a stimp-10 green)
     /// [default: toy].
     #[arg(long, value_parser = ball_profile)]

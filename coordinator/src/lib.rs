@@ -2,7 +2,9 @@
 //! islands), the evaluation backends (`backend`: iceoryx2 process pool, rayon
 //! threads), runs (`run`: configuration, checkpoints, outputs, plots,
 //! progress), the interactive design of a motion (`design`, the paper's phase
-//! 1), the paper's figures of a run (`figures`) and the `hoap-evo` command line (`cli`, `commands`).
+//! 1), the paper's figures of a run (`figures`), the paper's sitting
+//! experiment measured and drawn (`sit`) and the `hoap-evo` command line
+//! (`cli`, `commands`).
 
 pub mod backend;
 pub mod cli;
@@ -14,6 +16,7 @@ pub mod interrupt;
 pub(crate) mod logging;
 pub mod run;
 pub mod search;
+pub(crate) mod sit;
 
 pub use commands::dispatch;
 pub use error::Failure;

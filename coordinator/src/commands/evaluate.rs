@@ -1,6 +1,8 @@
 //! `hoap-evo evaluate MOTION.toml [--task kick|sit] [--servo P] [--ball B] [--trace DIR]`: convert one
 //! motion with the pipeline, simulate it in the task's scene and report its
-//! metrics; `--trace` writes the simulated joints, root pose, ball, the
+//! metrics (with `--task sit` also whether it sits: `seated_s`, the first
+//! waist-box contact; and a sit genome file `NAME.genes.toml` instead of a
+//! motion is simulated as the sit task does); `--trace` writes the simulated joints, root pose, ball, the
 //! measured and planned ZMP and the centre of mass as CSV, with the motion
 //! (`motion.toml`) and the task (`trace.toml`), so `hoap-evo view DIR` can
 //! show it.
@@ -52,14 +54,47 @@ pub(crate) struct EvaluateReport {
     pub objectives: Vec<f64>,
     pub sim_steps: u64,
     pub cpu_s: f64,
+    /// Sit: how long it sat on the box at the end (upright, still) [s].
+    pub seated_s: Option<f64>,
+    /// Sit: seated for `hoap_sim::SEATED_HOLD_S` at the end.
+    pub seated: Option<bool>,
+    /// Sit: the first waist-box contact [s].
+    pub box_first_contact_s: Option<f64>,
+}
+
+/// Whether a sit run sat: `seated_s` of the trace and the first waist-box
+/// contact, as `hoap_sim::run` measures them.
+fn seated_of(trace: &[TraceRow], fell: bool) -> (f64, bool, Option<f64>) {
+    let (_, body) = hoap_sim::hoap1();
+    let weight = body.total_mass() * 9.81;
+    let dt = hoap_sim::StepParams::default().dt;
+    let stretch = trace
+        .iter()
+        .rev()
+        .take_while(|r| hoap_sim::seated(&r.reading, weight))
+        .count();
+    let seated_s = stretch as f64 * dt;
+    let first = trace
+        .iter()
+        .find(|r| r.reading.box_force_n > 0.0)
+        .map(|r| r.reading.time_s);
+    (
+        seated_s,
+        !fell && seated_s >= hoap_sim::SEATED_HOLD_S - 1e-9,
+        first,
+    )
 }
 
 pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
+    if crate::sit::is_genes_file(&args.motion) {
+        return run_genes(args, ctx);
+    }
+    let servo = args.servo.unwrap_or_default();
     let motion = Motion::load(&args.motion).input()?;
     if let Some(dir) = &args.trace {
         super::writable_dir(dir, "--trace")?;
     }
-    let record = args.trace.is_some();
+    let record = args.trace.is_some() || args.task == MotionTask::Sit;
     let ball = match (args.task, args.ball) {
         (MotionTask::Kick, ball) => Some(ball.unwrap_or_default()),
         (MotionTask::Sit, None) => None,
@@ -73,21 +108,23 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         (MotionTask::Kick, ball) => (
             "kick",
             KickTask::builtin()
-                .with_models(args.servo, ball.unwrap_or_default())
+                .with_models(servo, ball.unwrap_or_default())
                 .evaluate_motion(&motion, record),
         ),
         (MotionTask::Sit, _) => (
             "sit",
             SitTask::builtin()
-                .with_servo(args.servo)
+                .with_servo(servo)
                 .evaluate_motion(&motion, record),
         ),
     };
     if let Some(dir) = &args.trace {
         write_trace(dir, &report).internal()?;
-        write_trace_source(dir, task, args.servo, ball, &motion).internal()?;
+        write_trace_source(dir, task, servo, ball, &motion).internal()?;
     }
     let e = &report.evaluation;
+    let sit =
+        (task == "sit").then(|| seated_of(&report.trace, matches!(e.status, Status::Fell { .. })));
     let (status, detail) = match e.status {
         Status::Ok => ("ok", String::new()),
         Status::Lethal(r) => ("lethal", format!("{r:?}")),
@@ -108,7 +145,7 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         waist_box_distance_m: e.metrics.waist_box_distance_m,
         max_zmp_error_m: e.metrics.max_zmp_error_m,
         duration_s: e.metrics.duration_s,
-        servo: args.servo.name(),
+        servo: servo.name(),
         ball: ball.map(BallProfile::name),
         max_tracking_error_rad: e.metrics.max_tracking_error_rad,
         toe_speed_planned_mps: e.metrics.toe_speed_planned_mps,
@@ -116,9 +153,76 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         objectives: e.objectives.clone(),
         sim_steps: e.sim_steps,
         cpu_s: e.cpu_s,
+        seated_s: sit.map(|s| s.0),
+        seated: sit.map(|s| s.1),
+        box_first_contact_s: sit.and_then(|s| s.2),
     };
+    print_report(&out, ctx)
+}
+
+/// `evaluate --task sit NAME.genes.toml`: the genome simulated as the sit
+/// task scores it.
+fn run_genes(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
+    let what = args.motion.display();
+    if args.task != MotionTask::Sit {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "{what}: a genes file is a sit genome: use --task sit"
+        )));
+    }
+    if args.trace.is_some() {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "--trace: not for a genes file (`hoap-evo sit-figures {what} --out DIR` writes its waist path)"
+        )));
+    }
+    if args.ball.is_some() {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "--ball: the sit task has no ball (it takes --servo only)"
+        )));
+    }
+    let file = crate::sit::load_genes(&args.motion).input()?;
+    let servo = args.servo.unwrap_or(file.servo);
+    let task = SitTask::builtin().with_servo(servo);
+    let e = task.evaluate(&file.genes);
+    let run =
+        crate::sit::run_genome(&task, &file.genes, hoap_tasks::Interpolation::Spline).internal()?;
+    let (status, detail) = match e.status {
+        Status::Ok => ("ok", String::new()),
+        Status::Lethal(r) => ("lethal", format!("{r:?}")),
+        Status::Fell { at_s } => ("fell", format!("at {at_s:.3} s")),
+        Status::Error(k) => ("error", format!("{k:?}")),
+    };
+    let out = EvaluateReport {
+        motion: what.to_string(),
+        task: "sit",
+        status,
+        detail,
+        fell: matches!(e.status, Status::Fell { .. }),
+        ball_distance_m: 0.0,
+        chest_vmax_mps: e.metrics.chest_vmax_mps,
+        fitness: e.metrics.fitness,
+        max_tilt_rad: e.metrics.max_tilt_rad,
+        min_zmp_margin_m: e.metrics.min_zmp_margin_m,
+        waist_box_distance_m: e.metrics.waist_box_distance_m,
+        max_zmp_error_m: 0.0,
+        duration_s: e.metrics.duration_s,
+        servo: servo.name(),
+        ball: None,
+        max_tracking_error_rad: e.metrics.max_tracking_error_rad,
+        toe_speed_planned_mps: 0.0,
+        toe_speed_simulated_mps: 0.0,
+        objectives: e.objectives.clone(),
+        sim_steps: e.sim_steps,
+        cpu_s: e.cpu_s,
+        seated_s: Some(run.seated_s),
+        seated: Some(run.seated),
+        box_first_contact_s: run.first_contact_s,
+    };
+    print_report(&out, ctx)
+}
+
+fn print_report(out: &EvaluateReport, ctx: Context) -> Result<(), Failure> {
     if ctx.json {
-        super::print_json(&out)
+        super::print_json(out)
     } else {
         println!("motion            {}", out.motion);
         println!("task              {}", out.task);
@@ -133,11 +237,21 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         println!("fitness           {:.4}", out.fitness);
         println!("max_tilt_rad      {:.4}", out.max_tilt_rad);
         println!("min_zmp_margin_m  {:.4}", out.min_zmp_margin_m);
-        if task == "sit" {
+        if out.task == "sit" {
             println!("waist_box_dist_m  {:.4}", out.waist_box_distance_m);
+            if let (Some(s), Some(yes)) = (out.seated_s, out.seated) {
+                println!(
+                    "seated            {} ({s:.3} s at the end)",
+                    if yes { "yes" } else { "no" }
+                );
+            }
+            match out.box_first_contact_s {
+                Some(t) => println!("box_contact_s     {t:.3} (first waist-box contact)"),
+                None => println!("box_contact_s     none"),
+            }
         }
         println!("max_tracking_rad  {:.4}", out.max_tracking_error_rad);
-        if task == "kick" {
+        if out.task == "kick" {
             println!(
                 "toe_speed_mps     {:.3} planned, {:.3} simulated",
                 out.toe_speed_planned_mps, out.toe_speed_simulated_mps

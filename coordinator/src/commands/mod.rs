@@ -8,6 +8,7 @@ pub(crate) mod figures;
 pub(crate) mod model;
 pub(crate) mod resume;
 pub(crate) mod run;
+pub(crate) mod sit_figures;
 pub(crate) mod stability;
 pub(crate) mod view;
 
@@ -35,6 +36,7 @@ pub fn dispatch(cli: &Cli) -> Result<(), Failure> {
         Command::Design(args) => design::run(args, ctx),
         Command::Figures(args) => figures::run(args, ctx),
         Command::Extract(args) => extract::run(args, ctx),
+        Command::SitFigures(args) => sit_figures::run(args, ctx),
     }
 }
 

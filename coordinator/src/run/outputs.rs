@@ -1,6 +1,7 @@
 //! The run directory's files: config.toml (as run), generations.csv (rewritten
 //! after every generation from the checkpointed record), and at the end
-//! front.json, front.csv, best.motion.toml (tasks whose genomes are motions)
+//! front.json, front.csv, best.motion.toml (tasks whose genomes are motions),
+//! best.genes.toml (the sit task, whose genome is joint keyframes: see `crate::sit`)
 //! and the plots; plus the
 //! `--json` summary. front.json is deterministic: only results (genes,
 //! objectives, status, metrics), no timings, floats in serde_json's shortest
@@ -269,6 +270,13 @@ impl Observer for RunDirectory {
         {
             let text = motion.map_err(RunError::Output)?;
             write(&ctx.dir.join("best.motion.toml"), text)?;
+        }
+        if let (Some(best), TaskSpec::Sit(sit)) = (&record.best, ctx.task) {
+            let servo = crate::sit::servo_of(sit);
+            write(
+                &ctx.dir.join("best.genes.toml"),
+                crate::sit::genes_toml(sit, servo, &best.genes),
+            )?;
         }
         plots::fitness_svg(&ctx.dir.join("fitness.svg"), ctx.problem, record)
             .map_err(RunError::Output)?;
