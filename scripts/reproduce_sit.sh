@@ -9,7 +9,8 @@
 # keyframes joined by splines and by straight lines, and draws
 # RUN_DIR/figures/sit_path.svg (Fig. 16: the waist's x-z path, a dot every
 # 0.2 s, the drop at the branching point) and sit_snapshots.svg (Fig. 15),
-# with sit_paths.csv and sit_report.json (every number printed).
+# with sit_paths.csv and sit_report.json (every number printed); the same as
+# `hoap-evo sit-figures RUN_DIR/best.genes.toml --out RUN_DIR/figures`.
 # About 8 minutes on 2 cores. CARGO_TARGET_DIR is honoured.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,5 +20,5 @@ cargo build --release -p hoap-coordinator --quiet
 bin=$target/release/hoap-evo
 start=$(date +%s)
 "$bin" run --config scripts/configs/reproduce-sit.toml --out "$dir"
-"$bin" sit-figures "$dir/best.genes.toml" --out "$dir/figures"
+"$bin" figures "$dir"
 echo "reproduce_sit: $(( $(date +%s) - start )) s for the run and the figures; results in $dir"

@@ -39,7 +39,8 @@ pub enum Command {
     View(ViewArgs),
     /// Design a motion in the browser by rating candidate poses (interactive evolution).
     Design(DesignArgs),
-    /// Draw the paper's figures of a kick run (Figs. 17-20) from its directory.
+    /// Draw the paper's figures of a kick run (Figs. 17-20) or a sit run
+    /// (Figs. 15 and 16) from its directory.
     Figures(FiguresArgs),
     /// Write a front member (or the best individual) of a run as a motion file.
     Extract(ExtractArgs),

@@ -144,3 +144,47 @@ fn bad_sit_input_is_an_input_error_that_names_it() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_sit_run_writes_its_best_genes_and_figures_draws_them() {
+    let dir = temp("run");
+    let out = hoap_evo(&[
+        "run",
+        "--task",
+        "sit",
+        "--algorithm",
+        "ga",
+        "--islands",
+        "1",
+        "--population",
+        "2",
+        "--generations",
+        "1",
+        "--backend",
+        "threads",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let genes = std::fs::read_to_string(dir.join("best.genes.toml")).unwrap();
+    assert!(
+        genes.contains("task = \"sit\"") && genes.contains("servo = \"hoap1\""),
+        "{genes}"
+    );
+    let out = hoap_evo(&["--json", "figures", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["servo"], "hoap1");
+    for f in ["sit_path.svg", "sit_snapshots.svg"] {
+        assert!(dir.join("figures").join(f).is_file(), "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

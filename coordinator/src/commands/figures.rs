@@ -1,4 +1,6 @@
-//! `hoap-evo figures DIR [--out OUT]`: the paper's figures of a kick run.
+//! `hoap-evo figures DIR [--out OUT]`: the paper's figures of a kick run
+//! (Figs. 17-20) or of a sit run (Figs. 15 and 16, from DIR/best.genes.toml:
+//! see `sit_figures`).
 
 use super::run::build_task;
 use super::{Context, print_json, writable_dir};
@@ -12,6 +14,9 @@ pub(crate) fn run(args: &FiguresArgs, ctx: Context) -> Result<(), Failure> {
     let task = build_task(&config)?;
     let out = args.out.clone().unwrap_or_else(|| args.dir.join("figures"));
     writable_dir(&out, "--out")?;
+    if let hoap_tasks::TaskSpec::Sit(_) = task {
+        return super::sit_figures::draw(&args.dir.join("best.genes.toml"), &out, 6, ctx);
+    }
     tracing::info!("simulating the two individuals shown and drawing the figures");
     let figures =
         kick_figures(&args.dir, &task, &out).map_err(|e| Failure::Input(anyhow::anyhow!(e)))?;

@@ -1,7 +1,10 @@
 //! `hoap-evo sit-figures GENES.toml --out DIR`: simulates a sit genome with
 //! its keyframes joined by splines (the task's motion) and by straight lines,
 //! reports both (eq. 2, r, θmax, Vmax, seated, the drop at the branching
-//! point) and draws the paper's Figs. 16 and 15 into DIR.
+//! point) and draws the paper's Figs. 16 and 15 into DIR. `hoap-evo figures`
+//! of a sit run draws the same from the run's `best.genes.toml`.
+
+use std::path::Path;
 
 use anyhow::Context as _;
 use hoap_tasks::{Interpolation, SitTask};
@@ -23,26 +26,37 @@ struct Report<'a> {
 }
 
 pub(crate) fn run(args: &SitFiguresArgs, ctx: Context) -> Result<(), Failure> {
-    let file = sit::load_genes(&args.genes).input()?;
-    super::writable_dir(&args.out, "--out")?;
+    draw(&args.genes, &args.out, usize::from(args.snapshots), ctx)
+}
+
+/// The sit figures of the genome in `genes` (a genes file) into `out`, with
+/// `snapshots` snapshots; also `hoap-evo figures` of a sit run.
+pub(crate) fn draw(
+    genes: &Path,
+    out: &Path,
+    snapshots: usize,
+    ctx: Context,
+) -> Result<(), Failure> {
+    let file = sit::load_genes(genes).input()?;
+    super::writable_dir(out, "--out")?;
     let task = SitTask::builtin().with_servo(file.servo);
     let best = sit::run_genome(&task, &file.genes, Interpolation::Spline).internal()?;
     let linear = sit::run_genome(&task, &file.genes, Interpolation::Linear).internal()?;
-    let path_svg = args.out.join("sit_path.svg");
-    let snapshots_svg = args.out.join("sit_snapshots.svg");
-    let csv = args.out.join("sit_paths.csv");
-    let json = args.out.join("sit_report.json");
+    let path_svg = out.join("sit_path.svg");
+    let snapshots_svg = out.join("sit_snapshots.svg");
+    let csv = out.join("sit_paths.csv");
+    let json = out.join("sit_report.json");
     sit::path_svg(&path_svg, &best, &linear)
         .map_err(|e| anyhow::anyhow!(e))
         .internal()?;
-    sit::snapshots_svg(&snapshots_svg, &task, &best, usize::from(args.snapshots))
+    sit::snapshots_svg(&snapshots_svg, &task, &best, snapshots)
         .map_err(|e| anyhow::anyhow!(e))
         .internal()?;
     std::fs::write(&csv, sit::paths_csv(&[&best, &linear]))
         .with_context(|| format!("cannot write {}", csv.display()))
         .internal()?;
     let report = Report {
-        genes_file: args.genes.display().to_string(),
+        genes_file: genes.display().to_string(),
         servo: file.servo.name(),
         genes: &file.genes,
         best: &best,
