@@ -31,9 +31,10 @@ if [ -f "$dir/front.json" ]; then
 elif [ -f "$dir/checkpoint.bin" ]; then
   "$evo" --json resume "$dir" > "$summary"
   mv "$summary" "$dir/summary.json"
+  echo "this session: $(( $(date +%s) - start )) s wall; the run's summary: $dir/summary.json"
 else
   "$evo" --json run --config "$config" --seed "$seed" --out "$dir" > "$summary"
   mv "$summary" "$dir/summary.json"
+  echo "this session: $(( $(date +%s) - start )) s wall; the run's summary: $dir/summary.json"
 fi
-echo "this session: $(( $(date +%s) - start )) s wall; the run's summary: $dir/summary.json"
 "$evo" figures "$dir"

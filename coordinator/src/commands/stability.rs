@@ -47,7 +47,7 @@ impl Progress {
         let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
         match &self.bar {
             Some(bar) => bar.inc(1),
-            None if done % (self.total / 10).max(1) == 0 => {
+            None if done.is_multiple_of((self.total / 10).max(1)) => {
                 tracing::info!("stability: {done}/{} trials simulated", self.total);
             }
             None => {}

@@ -150,6 +150,9 @@ fn located(path: &Path) -> impl Fn(Box<dyn std::error::Error + '_>) -> String + 
     move |e| format!("{}: {e}", path.display())
 }
 
+/// A panel of Fig. 17: its label, the value it draws of an individual, its colour.
+type Panel = (&'static str, fn(&EvaluationRow) -> f64, RGBColor);
+
 /// Fig. 17: three panels over generations, and the same numbers as CSV.
 fn fig17(
     svg: &Path,
@@ -175,7 +178,7 @@ fn fig17(
         Ok(())
     };
     write(&mut w).map_err(|e| format!("{}: {e}", csv_path.display()))?;
-    let panels: [(&str, fn(&EvaluationRow) -> f64, RGBColor); 3] = [
+    let panels: [Panel; 3] = [
         ("fitness (eq. 3)", |r| r.fitness, BLACK),
         ("ball distance r [m]", |r| r.objectives[0], BLUE),
         ("chest V_max [m/s]", |r| r.objectives[1], RED),

@@ -19,17 +19,28 @@ pub(crate) struct Identity {
     pub task_hash: u64,
 }
 
+/// What decides when the driver stops and what its checkpoints carry.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Control {
+    pub identity: Identity,
+    /// Stop once this generation is done, as Ctrl-C would.
+    pub stop_after: Option<usize>,
+}
+
 /// Runs `search` to its configured end (or a stop), checkpointing every generation into `ctx.dir`.
 pub(crate) fn drive(
     ctx: &RunContext,
-    identity: Identity,
+    control: Control,
     search: &mut dyn Search,
     backend: &mut dyn Backend,
     record: &mut RunRecord,
     log: &mut EvaluationLog,
     observers: &mut [&mut dyn Observer],
-    stop_after: Option<usize>,
 ) -> Result<Outcome, RunError> {
+    let Control {
+        identity,
+        stop_after,
+    } = control;
     let started = Instant::now();
     let wall_before = record.wall_s;
     let backend_before = record.backend;

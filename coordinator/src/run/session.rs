@@ -11,7 +11,7 @@ use hoap_tasks::TaskSpec;
 use super::RunError;
 use super::checkpoint::{self, CheckpointError};
 use super::config::{ConfigError, ConfigSource, RunConfig};
-use super::driver::{Identity, drive};
+use super::driver::{Control, Identity, drive};
 use super::evaluations::EvaluationLog;
 use super::observer::{Observer, Outcome, RunContext};
 use super::outputs::{self, RunDirectory, Summary};
@@ -156,15 +156,18 @@ pub fn execute(
     let mut files = RunDirectory;
     let mut progress = Progress::new(config.generations, search.generation(), options.quiet);
     let mut observers: [&mut dyn Observer; 2] = [&mut files, &mut progress];
+    let control = Control {
+        identity,
+        stop_after: options.stop_after,
+    };
     let outcome = drive(
         &ctx,
-        identity,
+        control,
         search.as_mut(),
         backend,
         &mut record,
         &mut log,
         &mut observers,
-        options.stop_after,
     )?;
     Ok((
         outcome,
