@@ -74,6 +74,24 @@ fn extracted_motions_score_what_the_run_recorded() {
     );
     let front: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("front.json")).unwrap()).unwrap();
+    // front.json names the genes, the fitness formula and the hypervolume's reference.
+    assert_eq!(front["gene_names"][13], "k2.ankle_x");
+    assert!(
+        front["fitness_formula"]
+            .as_str()
+            .unwrap()
+            .starts_with("eq. 3")
+    );
+    assert_eq!(
+        front["hypervolume_reference"],
+        serde_json::json!([0.0, 0.35])
+    );
+    assert_eq!(
+        summary["hypervolume_reference"],
+        front["hypervolume_reference"]
+    );
+    let front_csv = std::fs::read_to_string(dir.join("front.csv")).unwrap();
+    assert!(front_csv.lines().next().unwrap().ends_with(",k6.duration"));
     let member = dir.join("member0.toml");
     let member_s = member.to_str().unwrap();
     json(&hoap_evo(&[

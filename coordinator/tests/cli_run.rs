@@ -69,6 +69,8 @@ fn stop_and_resume_on_the_command_line_matches_a_straight_run() {
         "wall_s",
         "best",
         "hypervolume",
+        "hypervolume_reference",
+        "fitness_formula",
         "front",
         "lost_evaluations",
         "retried_evaluations",

@@ -54,7 +54,13 @@ pub(crate) struct FrontFile {
     pub generations: usize,
     pub evaluations: u64,
     pub objectives: Vec<String>,
-    /// Hypervolume of the front (reference: the task's reference point), if defined.
+    /// The genes' names, in gene order.
+    pub gene_names: Vec<String>,
+    /// The scalar fitness's formula, for tasks that have one.
+    pub fitness_formula: Option<String>,
+    /// The hypervolume's reference point: each objective's worst value still counted.
+    pub hypervolume_reference: Vec<f64>,
+    /// Hypervolume of the front (reference: `hypervolume_reference`), if defined.
     pub hypervolume: Option<f64>,
     pub front: Vec<FrontEntry>,
 }
@@ -74,6 +80,9 @@ pub(crate) fn front_file(ctx: &RunContext, search: &dyn Search) -> FrontFile {
             .iter()
             .map(|o| o.name.clone())
             .collect(),
+        gene_names: ctx.task.describe().gene_names,
+        fitness_formula: ctx.problem.fitness.clone(),
+        hypervolume_reference: ctx.problem.objectives.iter().map(|o| o.reference).collect(),
         hypervolume: ctx
             .problem
             .has_hypervolume
@@ -147,8 +156,8 @@ pub(crate) fn front_csv(file: &FrontFile) -> String {
     for name in Metrics::NAMES {
         let _ = write!(s, ",{name}");
     }
-    for g in 0..genes {
-        let _ = write!(s, ",g{g}");
+    for name in file.gene_names.iter().take(genes) {
+        let _ = write!(s, ",{name}");
     }
     s.push('\n');
     for e in &file.front {
@@ -192,6 +201,10 @@ pub struct Summary {
     /// each headline, by the headline's key (`ball_distance_m`).
     pub best: serde_json::Map<String, serde_json::Value>,
     pub hypervolume: Option<f64>,
+    /// The hypervolume's reference point (raw objective values).
+    pub hypervolume_reference: Vec<f64>,
+    /// The scalar fitness's formula, for tasks that have one.
+    pub fitness_formula: Option<String>,
     /// Objective vectors of the front, sorted.
     pub front: Vec<Vec<f64>>,
     pub lost_evaluations: u64,
@@ -227,6 +240,8 @@ pub(crate) fn summary(
         wall_s: record.wall_s,
         best,
         hypervolume: file.hypervolume,
+        hypervolume_reference: file.hypervolume_reference.clone(),
+        fitness_formula: file.fitness_formula.clone(),
         front: file.front.iter().map(|e| e.objectives.clone()).collect(),
         lost_evaluations: record.backend.lost_evaluations,
         retried_evaluations: record.backend.retried_evaluations,
