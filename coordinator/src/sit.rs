@@ -475,8 +475,9 @@ pub(crate) fn snapshots_svg(
     draw().map_err(|e| format!("{}: {e}", out.display()))
 }
 
-/// Convex hull (counter-clockwise) of 2-D points (monotone chain).
-fn hull_2d(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+/// Convex hull (counter-clockwise) of 2-D points (monotone chain); the
+/// snapshot figures of the sit and the kick outline links with it.
+pub(crate) fn hull_2d(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     pts.dedup();
     if pts.len() < 3 {

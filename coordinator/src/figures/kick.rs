@@ -357,7 +357,7 @@ fn draw_robot(chart: &mut Chart<'_, '_>, robot: &Robot, row: &TraceRow) -> DrawR
                     (p.x, p.z)
                 })
                 .collect();
-            let mut outline = convex_hull(corners);
+            let mut outline = crate::sit::hull_2d(corners);
             chart
                 .draw_series(std::iter::once(Polygon::new(
                     outline.clone(),
@@ -383,33 +383,6 @@ fn draw_robot(chart: &mut Chart<'_, '_>, robot: &Robot, row: &TraceRow) -> DrawR
             .map_err(|e| e.to_string())?;
     }
     Ok(())
-}
-
-/// The convex hull of `points`, counter-clockwise (Andrew's monotone chain).
-fn convex_hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
-        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-    };
-    let mut hull: Vec<(f64, f64)> = Vec::new();
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &(f64, f64)>> = if pass == 0 {
-            Box::new(points.iter())
-        } else {
-            Box::new(points.iter().rev())
-        };
-        for &p in iter {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        hull.pop();
-    }
-    hull
 }
 
 /// An axis range over `values` (and `include`), padded, never empty.
