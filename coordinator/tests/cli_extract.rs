@@ -109,3 +109,31 @@ fn extracted_motions_score_what_the_run_recorded() {
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `figures` and `extract` refuse what they cannot draw or write, exit 2.
+#[test]
+fn figures_and_extract_refuse_bad_targets() {
+    let dir = temp_dir("figures-bad");
+    let d = dir.to_str().unwrap();
+    let out = hoap_evo(&["figures", "/nonexistent/run"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/run"));
+    let o = hoap_evo(&[
+        "run",
+        "--task",
+        "zdt1",
+        "--backend",
+        "threads",
+        "--population",
+        "4",
+        "--generations",
+        "1",
+        "--out",
+        d,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = hoap_evo(&["figures", d]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("need a kick run"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
