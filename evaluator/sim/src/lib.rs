@@ -16,7 +16,7 @@ pub use episode::{Simulated, hoap1, simulate};
 pub use fall::{FallCause, FallParams};
 pub use robot::{BodyError, BodyModel};
 pub use scene::{BallParams, BallProfile, BoxParams, FloorParams, Props, SceneParams, StepParams};
-pub use servo::{ServoParams, ServoProfile};
+pub use servo::{ServoCommand, ServoControl, ServoParams, ServoProfile};
 pub use simulation::{
     BALL_MOVING_MPS, BallContact, BallEnd, RollParams, SEATED_HOLD_S, SEATED_MAX_SPEED_MPS,
     SEATED_MAX_TILT_RAD, SEATED_MIN_WEIGHT_SHARE, SimOutcome, SimSettings, Simulation, TraceRow,

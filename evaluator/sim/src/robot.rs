@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use super::convert::{iso_to_rapier, mat_to_rapier, vec_to_rapier};
 use super::scene::groups;
-use super::servo::ServoParams;
+use super::servo::{ServoControl, ServoParams};
 
 /// Which collision family a link belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -359,11 +359,18 @@ impl SimRobot {
             let cmd = self.servo.slew(self.command[j], target, dt);
             self.command[j] = cmd.position;
             if let Some(link) = mb.link_mut(self.link_ids[j]) {
+                let (position, velocity, stiffness) = match self.servo.control {
+                    ServoControl::Position => (cmd.position, cmd.velocity, self.servo.stiffness),
+                    ServoControl::SpeedLimited => {
+                        let angle = f64::from(link.joint().coords()[3]);
+                        (0.0, self.servo.speed_target(&cmd, angle), 0.0)
+                    }
+                };
                 link.joint.data.set_motor(
                     JointAxis::AngX,
-                    cmd.position as Real,
-                    cmd.velocity as Real,
-                    self.servo.stiffness as Real,
+                    position as Real,
+                    velocity as Real,
+                    stiffness as Real,
                     self.servo.damping as Real,
                 );
             }

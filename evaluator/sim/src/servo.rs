@@ -1,7 +1,9 @@
-//! The joint servos of the simulated HOAP-1: a position servo on every joint,
-//! modelled as rapier's force-based position motor (torque = stiffness x angle
-//! error + damping x speed error, saturated at the servo torque), fed by a
-//! command that is slew-limited to the servo's top speed.
+//! The joint servos of the simulated HOAP-1: a servo on every joint, fed by a
+//! command that is slew-limited to the servo's top speed, turning it into
+//! torque by one of two laws ([`ServoControl`]): rapier's force-based position
+//! motor (torque = stiffness x angle error + damping x speed error, saturated
+//! at the servo torque), or a speed-saturated servo with the same stiffness
+//! and damping whose joint cannot outrun its top speed.
 //!
 //! The numbers are model parameters, not HOAP-1 datasheet values:
 //! - `max_torque_nm` 9 N·m and `max_speed_rps` 5 rad/s are the servo limits
@@ -30,6 +32,31 @@ pub struct ServoParams {
     pub max_torque_nm: f64,
     /// Top speed of the commanded angle [rad/s].
     pub max_speed_rps: f64,
+    /// How the servo turns the command into torque.
+    pub control: ServoControl,
+}
+
+/// The control law of a joint servo.
+///
+/// Both laws have the same static stiffness and damping: a joint held `e` rad
+/// off its command and moving at `v` rad/s against a command speed `w` gets
+/// `stiffness · e + damping · (w − v)` N·m (within the torque limit). They
+/// differ in how fast a joint may move.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ServoControl {
+    /// rapier's force-based position motor on the slew-limited command. The
+    /// command never moves faster than `max_speed_rps`, but a joint lagging it
+    /// moves faster while it catches up (5.4 rad/s measured for a 5 rad/s
+    /// command on a 0.5 rad shoulder step).
+    Position,
+    /// A speed-saturated servo, as a hobby or industrial servo with a top
+    /// speed: the position error sets a speed target
+    /// `w + (stiffness / damping) · e`, clamped to `±max_speed_rps`, and a
+    /// velocity motor drives the joint to it with gain `damping`. A joint under
+    /// its own servo never moves faster than its top speed; only outside
+    /// forces (gravity, an impact) beyond the torque limit can push it faster.
+    SpeedLimited,
 }
 
 impl Default for ServoParams {
@@ -55,17 +82,20 @@ pub enum ServoProfile {
     /// Webots model of its successor HOAP-2 sets on every joint
     /// (`cyberbotics/webots`, `projects/robots/fujitsu/hoap2/protos/Hoap2.proto`,
     /// REFERENCE.md §1), the closest published numbers. For motions meant
-    /// for hardware. Gains 1000 N·m/rad and 20 N·m·s/rad (see the module doc).
-    /// A 0.5 rad step on a shoulder settles within 1 % in 0.15 s (0.1 s at
-    /// 5 rad/s, then the servo's lag). The speed limit caps the command: the
-    /// soft motor catching up moves the joint up to 10 % faster (5.4 rad/s).
+    /// for hardware. Speed-limited servos ([`ServoControl::SpeedLimited`]),
+    /// gains 1000 N·m/rad and 20 N·m·s/rad (see the module doc). A 0.5 rad
+    /// step on a shoulder settles within 1 % in 0.1 s, the joint at 5.004 rad/s
+    /// at most (the solver's residual). A whole-body motion that overloads
+    /// many servos at once can still move joints faster (6.3 rad/s measured
+    /// on a kick planned at 20 rad/s, which falls).
     #[default]
     Hoap1,
     /// Servos as the paper's OpenHRP runs had them: position servos that track
     /// the plan, with no torque or speed limit of their own (the paper's
     /// section 5.2: "the torque was not limited"). The limits left, 200 N·m
     /// and 100 rad/s, only keep a diverging state from launching a link: a
-    /// planned kick needs under 20 rad/s and a few N·m. Same gains as `hoap1`.
+    /// planned kick needs under 20 rad/s and a few N·m. Same gains as `hoap1`,
+    /// position servos ([`ServoControl::Position`]).
     /// A 0.5 rad step on a shoulder settles within 1 % in 0.06 s.
     Paper,
 }
@@ -94,12 +124,14 @@ impl ServoProfile {
             damping: 20.0,
             max_torque_nm: 9.0,
             max_speed_rps: 5.0,
+            control: ServoControl::SpeedLimited,
         };
         match self {
             ServoProfile::Hoap1 => gains,
             ServoProfile::Paper => ServoParams {
                 max_torque_nm: 200.0,
                 max_speed_rps: 100.0,
+                control: ServoControl::Position,
                 ..gains
             },
         }
@@ -127,6 +159,15 @@ impl ServoParams {
             velocity: step / dt,
         }
     }
+
+    /// The speed target of a [`ServoControl::SpeedLimited`] servo whose joint
+    /// is at `angle` under the command `command`: the command's speed plus the
+    /// position error times `stiffness / damping`, clamped to the top speed.
+    pub fn speed_target(&self, command: &ServoCommand, angle: f64) -> f64 {
+        let gain = self.stiffness / self.damping;
+        (command.velocity + gain * (command.position - angle))
+            .clamp(-self.max_speed_rps, self.max_speed_rps)
+    }
 }
 
 #[cfg(test)]
@@ -141,5 +182,18 @@ mod tests {
         assert!((c.velocity - 5.0).abs() < 1e-9);
         let c = servo.slew(0.5, 0.501, 0.002);
         assert!((c.position - 0.501).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_speed_target_is_the_command_speed_plus_the_error_times_the_gain_clamped() {
+        let servo = ServoProfile::Hoap1.params();
+        let command = ServoCommand {
+            position: 0.01,
+            velocity: 1.0,
+        };
+        // gain 1000 / 20 = 50 /s: 1 rad/s + 50 x 0.002 rad
+        assert!((servo.speed_target(&command, 0.008) - 1.1).abs() < 1e-12);
+        assert_eq!(servo.speed_target(&command, -1.0), 5.0);
+        assert_eq!(servo.speed_target(&command, 1.0), -5.0);
     }
 }

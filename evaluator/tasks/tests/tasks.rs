@@ -125,14 +125,14 @@ fn sit_seed_genome_is_scored_by_eq_2() {
     assert_eq!(seed.len(), 8);
     let e = TaskSpec::Sit(sit).evaluate(&seed);
     assert_eq!(e.status, Status::Ok, "{e:?}");
-    let want = [0.1665030920858513, 0.4817591046803109, 0.0];
+    let want = [0.1679653557253414, 0.49894969916889836, 0.0];
     for (got, want) in e.objectives.iter().zip(want) {
         assert!((got - want).abs() < 1e-9, "objectives {:?}", e.objectives);
     }
     assert_eq!(e.metrics.waist_box_distance_m, e.objectives[2]);
-    // exp(-sin 0.16650) + exp(-0.48176) + 2 exp(-0), worked by hand.
+    // exp(-sin 0.16797) + exp(-0.49895) + 2 exp(-0), worked by hand.
     assert!(
-        (e.metrics.fitness - 3.46497).abs() < 1e-4,
+        (e.metrics.fitness - 3.45322).abs() < 1e-4,
         "fitness {}",
         e.metrics.fitness
     );
