@@ -70,6 +70,23 @@ fn read(path: PathBuf) -> Vec<u8> {
     std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// generations.csv with its one measured column (`evaluations_per_s`) blanked.
+fn generations_without_rates(dir: &Path) -> Vec<Vec<String>> {
+    let mut reader = csv::Reader::from_path(dir.join("generations.csv")).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let rate = header
+        .iter()
+        .position(|h| h == "evaluations_per_s")
+        .unwrap();
+    let mut rows = vec![header.iter().map(String::from).collect::<Vec<_>>()];
+    for r in reader.records() {
+        let mut row: Vec<String> = r.unwrap().iter().map(String::from).collect();
+        row[rate].clear();
+        rows.push(row);
+    }
+    rows
+}
+
 #[test]
 fn resumed_run_writes_the_same_front_as_a_straight_one() {
     for algorithm in [AlgorithmKind::Nsga2, AlgorithmKind::Moga] {
@@ -87,6 +104,7 @@ fn resumed_run_writes_the_same_front_as_a_straight_one() {
             "fitness.svg",
             "front.svg",
             "evaluations.csv",
+            "history.bin",
             "checkpoint.bin",
             "checkpoint.prev.bin",
         ] {
@@ -111,6 +129,17 @@ fn resumed_run_writes_the_same_front_as_a_straight_one() {
                 .unwrap();
             std::io::Write::write_all(&mut log, b"99,0,9999,ok,,0.5\n").unwrap();
             drop(log);
+            // ... and its history frame, and a generations.csv row.
+            for (name, bytes) in [
+                ("history.bin", &b"\x10\0\0\0half a frame"[..]),
+                ("generations.csv", &b"99,0,9999\n"[..]),
+            ] {
+                let mut f = std::fs::OpenOptions::new()
+                    .append(true)
+                    .open(resumed.join(name))
+                    .unwrap();
+                std::io::Write::write_all(&mut f, bytes).unwrap();
+            }
             assert_eq!(
                 execute(&resumed, &c2, Start::Resume, None, 3).unwrap(),
                 Outcome::Finished
@@ -124,6 +153,11 @@ fn resumed_run_writes_the_same_front_as_a_straight_one() {
                 read(straight.join("evaluations.csv")),
                 read(resumed.join("evaluations.csv")),
                 "{algorithm:?} stop {stop}: evaluations.csv"
+            );
+            assert_eq!(
+                generations_without_rates(&straight),
+                generations_without_rates(&resumed),
+                "{algorithm:?} stop {stop}: generations.csv"
             );
             let _ = std::fs::remove_dir_all(&resumed);
         }
@@ -305,4 +339,39 @@ fn execute_with_source(
         quiet: true,
     };
     session::execute(dir, c, source, &task(), &mut backend, Start::Fresh, options).map(|(o, _)| o)
+}
+
+/// A checkpoint holds the search state and a fixed-size record: the
+/// per-generation history is appended to history.bin, so the checkpoint of
+/// generation 40 is no larger than generation 10's but for a few varint
+/// bytes of growing counters (it grew by about 200 bytes a generation when
+/// the rows were in it), and the history holds every generation. (The
+/// archive is kept small, so that it is full by generation 10.)
+#[test]
+fn the_checkpoint_stays_the_same_size_as_the_run_grows() {
+    let c = RunConfig {
+        generations: 40,
+        archive_capacity: 5,
+        ..config(AlgorithmKind::Moga)
+    };
+    let dir = temp_dir("flat-checkpoint");
+    execute(&dir, &c, Start::Fresh, Some(10), 1).unwrap();
+    let at_10 = read(dir.join("checkpoint.bin")).len();
+    let history_10 = read(dir.join("history.bin")).len();
+    execute(&dir, &c, Start::Resume, None, 1).unwrap();
+    let at_40 = read(dir.join("checkpoint.bin")).len();
+    let history_40 = read(dir.join("history.bin")).len();
+    assert!(
+        at_40 <= at_10 + 64,
+        "checkpoint {at_10} bytes at generation 10, {at_40} at 40"
+    );
+    // 30 more generations of 3 islands' rows went to the history instead.
+    assert!(
+        history_40 - history_10 > 30 * 3 * 50,
+        "history {history_10} -> {history_40} bytes"
+    );
+    let cp = checkpoint::read(&dir, c.result_hash(), task().hash()).unwrap();
+    assert_eq!(cp.record.history_log.rows, 41);
+    assert_eq!(cp.record.history_log.bytes, history_40 as u64);
+    let _ = std::fs::remove_dir_all(&dir);
 }

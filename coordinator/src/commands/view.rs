@@ -654,10 +654,11 @@ impl RunSource {
         Ok((false, members, ckpt))
     }
 
-    fn generations(&self) -> Result<Vec<GenerationRow>, ApiError> {
+    /// generations.csv's rows, and the archive hypervolume of each generation.
+    fn generations(&self) -> Result<(Vec<GenerationRow>, Vec<Option<f64>>), ApiError> {
         let path = self.dir.join("generations.csv");
         if !path.exists() {
-            return Ok(Vec::new());
+            return Ok((Vec::new(), Vec::new()));
         }
         let text = fs::read_to_string(&path)
             .map_err(|e| ApiError::Internal(format!("{}: {e}", path.display())))?;
@@ -672,6 +673,7 @@ impl RunSource {
             .clone();
         let column = |name: &str| header.iter().position(|h| h == name);
         let mut rows = Vec::new();
+        let mut archive_hypervolume = Vec::new();
         for record in reader.records() {
             let Ok(c) = record else { continue };
             if c.len() < header.len() {
@@ -689,6 +691,10 @@ impl RunSource {
             else {
                 continue;
             };
+            // One value per generation, repeated on every island's row.
+            if archive_hypervolume.len() == generation {
+                archive_hypervolume.push(opt("archive_hypervolume"));
+            }
             rows.push(GenerationRow {
                 generation,
                 island,
@@ -703,7 +709,7 @@ impl RunSource {
                 errors: int("errors").unwrap_or(0),
             });
         }
-        Ok(rows)
+        Ok((rows, archive_hypervolume))
     }
 }
 
@@ -738,8 +744,8 @@ impl Source for RunSource {
     }
 
     fn run(&self) -> Result<RunData, ApiError> {
-        let generations = self.generations()?;
-        let (finished, members, ckpt) = self.front()?;
+        let (generations, archive_hypervolume) = self.generations()?;
+        let (finished, members, _) = self.front()?;
         let kick = matches!(self.task, TaskSpec::Kick(_));
         let front = members
             .iter()
@@ -772,9 +778,7 @@ impl Source for RunSource {
             finished,
             planned_generations: self.generations,
             generations,
-            archive_hypervolume: ckpt
-                .map(|c| c.record.archive_hypervolume)
-                .unwrap_or_default(),
+            archive_hypervolume,
             front,
             members_have_motions: kick,
             front_axes,

@@ -29,13 +29,15 @@ use super::record::RunRecord;
 use crate::search::SavedSearch;
 
 pub const MAGIC: &[u8; 8] = b"HOAPCKPT";
-pub const FORMAT_VERSION: u32 = 6;
+pub const FORMAT_VERSION: u32 = 7;
 pub const FILE_NAME: &str = "checkpoint.bin";
 pub const PREVIOUS_FILE_NAME: &str = "checkpoint.prev.bin";
 const TEMP_FILE_NAME: &str = "checkpoint.tmp";
 const HEADER_LEN: usize = 8 + 4 + 8 + 8;
 
-/// Everything needed to continue a run.
+/// Everything needed to continue a run, but the record's history, which is
+/// in `history.bin` (see `run::history`): its size does not grow with the
+/// generations.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
     /// `RunConfig::result_hash` of the run's configuration.
@@ -67,6 +69,8 @@ pub enum CheckpointError {
     Checksum { path: PathBuf },
     #[error("{path}: cannot decode the checkpoint: {message}")]
     Decode { path: PathBuf, message: String },
+    #[error(transparent)]
+    History(#[from] super::history::HistoryError),
     #[error(
         "{path}: the checkpoint belongs to another {what} ({found:016x}, expected {expected:016x}); was config.toml edited?"
     )]
@@ -78,8 +82,30 @@ pub enum CheckpointError {
     },
 }
 
+/// A checkpoint to be written, borrowing its parts (encoded exactly as the
+/// [`Checkpoint`] it decodes to).
+#[derive(Serialize)]
+pub struct CheckpointRef<'a> {
+    pub config_hash: u64,
+    pub task_hash: u64,
+    pub search: &'a SavedSearch,
+    pub record: &'a RunRecord,
+}
+
+impl<'a> From<&'a Checkpoint> for CheckpointRef<'a> {
+    fn from(c: &'a Checkpoint) -> Self {
+        CheckpointRef {
+            config_hash: c.config_hash,
+            task_hash: c.task_hash,
+            search: &c.search,
+            record: &c.record,
+        }
+    }
+}
+
 /// Encodes a checkpoint into the file format.
-pub fn encode(checkpoint: &Checkpoint) -> Vec<u8> {
+pub fn encode<'a>(checkpoint: impl Into<CheckpointRef<'a>>) -> Vec<u8> {
+    let checkpoint: CheckpointRef = checkpoint.into();
     let payload = bincode::serde::encode_to_vec(checkpoint, bincode::config::standard())
         .expect("a checkpoint is always encodable");
     let mut bytes = Vec::with_capacity(HEADER_LEN + payload.len());
@@ -143,7 +169,10 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<Checkpoint, CheckpointError> 
 }
 
 /// Writes `checkpoint` into `dir` atomically, keeping the previous one.
-pub fn write(dir: &Path, checkpoint: &Checkpoint) -> Result<(), CheckpointError> {
+pub fn write<'a>(
+    dir: &Path,
+    checkpoint: impl Into<CheckpointRef<'a>>,
+) -> Result<(), CheckpointError> {
     let bytes = encode(checkpoint);
     let temp = dir.join(TEMP_FILE_NAME);
     let io = |path: &Path| {

@@ -1,6 +1,6 @@
 //! The driver loop of a run: step the search one generation (one batch to the
 //! backend, the observers told as its evaluations finish), record it
-//! (evaluations.csv first), checkpoint it, tell the observers; stop at the end,
+//! (evaluations.csv and history.bin first), checkpoint it, tell the observers; stop at the end,
 //! on Ctrl-C (`crate::interrupt`) or after a requested generation.
 
 use std::time::Instant;
@@ -8,8 +8,9 @@ use std::time::Instant;
 use hoap_tasks::Evaluation;
 
 use super::RunError;
-use super::checkpoint::{self, Checkpoint};
+use super::checkpoint::{self, CheckpointError, CheckpointRef};
 use super::evaluations::EvaluationLog;
+use super::history::HistoryLog;
 use super::observer::{Observer, Outcome, RunContext};
 use super::record::RunRecord;
 use crate::backend::{Backend, BackendError, BackendStats};
@@ -30,6 +31,12 @@ pub(crate) struct Control {
     pub stop_after: Option<usize>,
 }
 
+/// The append-only files a generation is written to before its checkpoint.
+pub(crate) struct Logs<'a> {
+    pub evaluations: &'a mut EvaluationLog,
+    pub history: &'a mut HistoryLog,
+}
+
 /// Runs `search` to its configured end (or a stop), checkpointing every generation into `ctx.dir`.
 pub(crate) fn drive(
     ctx: &RunContext,
@@ -37,7 +44,7 @@ pub(crate) fn drive(
     search: &mut dyn Search,
     backend: &mut dyn Backend,
     record: &mut RunRecord,
-    log: &mut EvaluationLog,
+    logs: Logs<'_>,
     observers: &mut [&mut dyn Observer],
 ) -> Result<Outcome, RunError> {
     let Control {
@@ -75,17 +82,22 @@ pub(crate) fn drive(
             Err(e) => return Err(RunError::Backend(e)),
         };
         let batch_s = t.elapsed().as_secs_f64();
-        record.add(ctx.problem, &report, batch_s);
-        record.evaluations_log = log.append(&report, record.evaluations_log)?;
+        let added = record.add(ctx.problem, &report, batch_s);
+        record.evaluations_log = logs.evaluations.append(&report, record.evaluations_log)?;
+        record.history_log = logs
+            .history
+            .append(&added, record.history_log)
+            .map_err(CheckpointError::from)?;
         record.wall_s = wall_before + started.elapsed().as_secs_f64();
         record.backend = add_stats(backend_before, backend.stats());
-        let cp = Checkpoint {
+        let saved = search.save();
+        let cp = CheckpointRef {
             config_hash: identity.config_hash,
             task_hash: identity.task_hash,
-            search: search.save(),
-            record: record.clone(),
+            search: &saved,
+            record: &*record,
         };
-        checkpoint::write(ctx.dir, &cp)?;
+        checkpoint::write(ctx.dir, cp)?;
         for o in observers.iter_mut() {
             o.on_generation(ctx, search, &report, record)?;
         }

@@ -5,6 +5,7 @@ pub mod checkpoint;
 pub(crate) mod config;
 pub(crate) mod driver;
 pub(crate) mod evaluations;
+pub(crate) mod history;
 pub(crate) mod lock;
 pub(crate) mod observer;
 pub(crate) mod outputs;

@@ -17,7 +17,7 @@ use serde::Serialize;
 use super::RunError;
 use super::observer::{Observer, Outcome, RunContext};
 use super::plots;
-use super::record::RunRecord;
+use super::record::{GenerationRow, RunRecord};
 use crate::search::engine::front_hypervolume;
 use crate::search::{GenerationReport, Individual, Problem, Search};
 
@@ -102,10 +102,12 @@ fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| x.to_string())
 }
 
-/// A table written with the csv crate (quoting as needed) into a string.
-fn csv_table(header: Vec<String>, rows: impl Iterator<Item = Vec<String>>) -> String {
+/// A table (with its header, if any) written with the csv crate (quoting as
+/// needed) into a string.
+fn csv_table(header: Option<Vec<String>>, rows: impl Iterator<Item = Vec<String>>) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let written = std::iter::once(header)
+    let written = header
+        .into_iter()
         .chain(rows)
         .try_for_each(|r| w.write_record(&r));
     let bytes = written
@@ -135,6 +137,17 @@ fn lethal_column(reason: LethalReason) -> String {
 /// generation, the whole run's archive hypervolume, and the lethal
 /// evaluations by reason.
 pub(crate) fn generations_csv(problem: &Problem, record: &RunRecord) -> String {
+    csv_table(
+        Some(generations_header(problem)),
+        record
+            .rows
+            .iter()
+            .map(|r| generation_cells(problem, record, r)),
+    )
+}
+
+/// generations.csv's column names.
+fn generations_header(problem: &Problem) -> Vec<String> {
     let mut header: Vec<String> = ["generation", "island", "evaluations", "best_fitness"]
         .map(String::from)
         .to_vec();
@@ -163,46 +176,48 @@ pub(crate) fn generations_csv(problem: &Problem, record: &RunRecord) -> String {
     }
     header.push("archive_hypervolume".into());
     header.extend(LethalReason::ALL.into_iter().map(lethal_column));
+    header
+}
+
+/// The cells of one row of generations.csv.
+fn generation_cells(problem: &Problem, record: &RunRecord, r: &GenerationRow) -> Vec<String> {
     let per_headline = |v: &[Option<f64>]| {
         (0..problem.headlines.len())
             .map(|i| opt(v.get(i).copied().flatten()))
             .collect::<Vec<_>>()
     };
-    let rows = record.rows.iter().map(|r| {
-        let mut cells = vec![
-            r.generation.to_string(),
-            r.island.to_string(),
-            r.evaluations.to_string(),
-            opt(r.best_fitness),
-        ];
-        cells.extend(per_headline(&r.headlines));
-        cells.extend([
-            opt(r.hypervolume),
-            r.feasible.to_string(),
-            r.lethal.to_string(),
-            r.fallen.to_string(),
-            r.errors.to_string(),
-            format!("{:.1}", r.evaluations_per_s),
-        ]);
-        cells.push(opt(r.best_so_far_fitness));
-        cells.extend(per_headline(&r.best_so_far));
-        for k in 0..problem.objective_count() {
-            cells.push(opt(r.objective_mean.get(k).copied().flatten()));
-            cells.push(opt(r.objective_sd.get(k).copied().flatten()));
-        }
-        // The whole run's archive, one value per generation.
-        cells.push(opt(record
-            .archive_hypervolume
-            .get(r.generation)
-            .copied()
-            .flatten()));
-        cells.extend(
-            (0..LethalReason::ALL.len())
-                .map(|i| r.lethal_by_reason.get(i).map_or(0, |n| *n).to_string()),
-        );
-        cells
-    });
-    csv_table(header, rows)
+    let mut cells = vec![
+        r.generation.to_string(),
+        r.island.to_string(),
+        r.evaluations.to_string(),
+        opt(r.best_fitness),
+    ];
+    cells.extend(per_headline(&r.headlines));
+    cells.extend([
+        opt(r.hypervolume),
+        r.feasible.to_string(),
+        r.lethal.to_string(),
+        r.fallen.to_string(),
+        r.errors.to_string(),
+        format!("{:.1}", r.evaluations_per_s),
+    ]);
+    cells.push(opt(r.best_so_far_fitness));
+    cells.extend(per_headline(&r.best_so_far));
+    for k in 0..problem.objective_count() {
+        cells.push(opt(r.objective_mean.get(k).copied().flatten()));
+        cells.push(opt(r.objective_sd.get(k).copied().flatten()));
+    }
+    // The whole run's archive, one value per generation.
+    cells.push(opt(record
+        .archive_hypervolume
+        .get(r.generation)
+        .copied()
+        .flatten()));
+    cells.extend(
+        (0..LethalReason::ALL.len())
+            .map(|i| r.lethal_by_reason.get(i).map_or(0, |n| *n).to_string()),
+    );
+    cells
 }
 
 fn status_name(s: &Status) -> String {
@@ -228,7 +243,7 @@ pub(crate) fn front_csv(file: &FrontFile) -> String {
         cells.extend(e.genes.iter().map(|v| v.to_string()));
         cells
     });
-    csv_table(header, rows)
+    csv_table(Some(header), rows)
 }
 
 /// The best genome as a motion file (`best.motion.toml`), for the tasks whose
@@ -304,7 +319,46 @@ pub(crate) fn summary(
 }
 
 /// Writes the run directory's tables and plots.
-pub(crate) struct RunDirectory;
+#[derive(Default)]
+pub(crate) struct RunDirectory {
+    /// Rows of the record in generations.csv, once this session wrote it whole.
+    generations_written: Option<usize>,
+}
+
+impl RunDirectory {
+    /// Brings generations.csv up to `record`: the whole file the first time
+    /// in a session (a resumed run's file may lack the last generation, or
+    /// be gone), then only the new rows, appended, so that a generation costs
+    /// the same however many came before it.
+    fn write_generations(&mut self, ctx: &RunContext, record: &RunRecord) -> Result<(), RunError> {
+        let path = ctx.dir.join(GENERATIONS_FILE);
+        match self.generations_written {
+            None => write(&path, generations_csv(ctx.problem, record))?,
+            Some(written) => {
+                let rows = record.rows[written..]
+                    .iter()
+                    .map(|r| generation_cells(ctx.problem, record, r));
+                append(&path, csv_table(None, rows))?;
+            }
+        }
+        self.generations_written = Some(record.rows.len());
+        Ok(())
+    }
+}
+
+/// The run directory's table of generations.
+const GENERATIONS_FILE: &str = "generations.csv";
+
+/// Appends `contents` to the file at `path`.
+fn append(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), RunError> {
+    use std::io::Write;
+    let io = |source| RunError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut file = fs::OpenOptions::new().append(true).open(path).map_err(io)?;
+    file.write_all(contents.as_ref()).map_err(io)
+}
 
 impl Observer for RunDirectory {
     fn on_generation(
@@ -314,10 +368,7 @@ impl Observer for RunDirectory {
         _report: &GenerationReport,
         record: &RunRecord,
     ) -> Result<(), RunError> {
-        write(
-            &ctx.dir.join("generations.csv"),
-            generations_csv(ctx.problem, record),
-        )
+        self.write_generations(ctx, record)
     }
 
     fn on_finish(
@@ -327,10 +378,7 @@ impl Observer for RunDirectory {
         record: &RunRecord,
         _: Outcome,
     ) -> Result<(), RunError> {
-        write(
-            &ctx.dir.join("generations.csv"),
-            generations_csv(ctx.problem, record),
-        )?;
+        self.write_generations(ctx, record)?;
         let file = front_file(ctx, search);
         let json = serde_json::to_string_pretty(&file).expect("a front is serialisable");
         write(&ctx.dir.join("front.json"), json + "\n")?;

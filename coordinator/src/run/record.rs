@@ -1,15 +1,18 @@
 //! The run's own record beyond the search state: a row per generation and
 //! island (for generations.csv and fitness.svg), the best individual by
 //! scalar fitness, wall time and the backend's counters. Checkpointed with
-//! the search, so a resumed run writes the same tables as a straight one.
-//! Its size grows with the generations, not the evaluations: every
-//! evaluation is in `evaluations.csv`, which front.svg reads back.
+//! the search, so a resumed run writes the same tables as a straight one;
+//! the per-generation history (rows, archive hypervolume) is not in the
+//! checkpoint but appended to `history.bin` (`history`), so a checkpoint
+//! stays the same size however long the run. Every evaluation is in
+//! `evaluations.csv`, which front.svg reads back.
 
 use hoap_evaluation::{LethalReason, Status};
 use hoap_tasks::Better;
 use serde::{Deserialize, Serialize};
 
 use super::evaluations::LogPosition;
+use super::history::GenerationHistory;
 use crate::backend::BackendStats;
 use crate::search::ga;
 use crate::search::{GenerationReport, Individual, Problem};
@@ -58,12 +61,15 @@ fn mean_sd(values: &[f64]) -> (Option<f64>, Option<f64>) {
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RunRecord {
+    /// A row per generation and island; in `history.bin`, not the checkpoint.
+    #[serde(skip)]
     pub rows: Vec<GenerationRow>,
     /// The best individual: by the GA's order (violation, then scalar
     /// fitness) if the task has a fitness, else by violation, then its first
     /// headline; none for a task with neither.
     pub best: Option<Individual>,
-    /// Best archive hypervolume per generation.
+    /// Best archive hypervolume per generation; in `history.bin`, not the checkpoint.
+    #[serde(skip)]
     pub archive_hypervolume: Vec<Option<f64>>,
     /// Wall time of all sessions so far [s].
     pub wall_s: f64,
@@ -71,11 +77,19 @@ pub struct RunRecord {
     pub backend: BackendStats,
     /// How far `evaluations.csv` was written.
     pub evaluations_log: LogPosition,
+    /// How far `history.bin` was written (`rows` counts generations).
+    pub history_log: LogPosition,
 }
 
 impl RunRecord {
-    /// Takes in one generation that took `batch_s` seconds to evaluate.
-    pub fn add(&mut self, problem: &Problem, report: &GenerationReport, batch_s: f64) {
+    /// Takes in one generation that took `batch_s` seconds to evaluate; what
+    /// it added to the history.
+    pub(crate) fn add(
+        &mut self,
+        problem: &Problem,
+        report: &GenerationReport,
+        batch_s: f64,
+    ) -> GenerationHistory {
         let rate = if batch_s > 0.0 {
             report.batch as f64 / batch_s
         } else {
@@ -100,6 +114,7 @@ impl RunRecord {
             .iter()
             .map(|h| self.best.as_ref().map(|b| h.quantity.of(&b.evaluation)))
             .collect();
+        let first_row = self.rows.len();
         for s in &report.islands {
             let mine: Vec<&Individual> = report
                 .evaluated
@@ -145,6 +160,18 @@ impl RunRecord {
             });
         }
         self.archive_hypervolume.push(report.archive_hypervolume);
+        GenerationHistory {
+            rows: self.rows[first_row..].to_vec(),
+            archive_hypervolume: report.archive_hypervolume,
+        }
+    }
+
+    /// Puts back the history read from `history.bin` on resume.
+    pub(crate) fn restore_history(&mut self, generations: Vec<GenerationHistory>) {
+        for g in generations {
+            self.rows.extend(g.rows);
+            self.archive_hypervolume.push(g.archive_hypervolume);
+        }
     }
 
     /// The best of `f` over all islands per generation (for fitness.svg).

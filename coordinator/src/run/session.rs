@@ -11,8 +11,9 @@ use hoap_tasks::TaskSpec;
 use super::RunError;
 use super::checkpoint::{self, CheckpointError};
 use super::config::{ConfigError, ConfigSource, RunConfig};
-use super::driver::{Control, Identity, drive};
+use super::driver::{Control, Identity, Logs, drive};
 use super::evaluations::EvaluationLog;
+use super::history::HistoryLog;
 use super::observer::{Observer, Outcome, RunContext};
 use super::outputs::{self, RunDirectory, Summary};
 use super::progress::{Plan, Progress};
@@ -147,13 +148,24 @@ pub fn execute(
         resumed.then_some(record.evaluations_log),
     )?;
     record.evaluations_log = position;
+    let mut history = if resumed {
+        let (history, generations) = HistoryLog::resume(dir, record.history_log)
+            .map_err(|e| SessionError::Checkpoint(e.into()))?;
+        record.restore_history(generations);
+        history
+    } else {
+        let (history, position) =
+            HistoryLog::create(dir).map_err(|e| SessionError::Checkpoint(e.into()))?;
+        record.history_log = position;
+        history
+    };
     let ctx = RunContext {
         dir,
         config,
         task,
         problem: &problem,
     };
-    let mut files = RunDirectory;
+    let mut files = RunDirectory::default();
     let plan = Plan {
         generations: config.generations,
         done: search.generation(),
@@ -172,7 +184,10 @@ pub fn execute(
         search.as_mut(),
         backend,
         &mut record,
-        &mut log,
+        Logs {
+            evaluations: &mut log,
+            history: &mut history,
+        },
         &mut observers,
     )?;
     Ok((
