@@ -27,7 +27,9 @@ project=()
 for _ in $(seq "$runs"); do
   project+=("$("$evo" --json evaluate models/motions/kick.toml | python3 -c 'import json,sys; d=json.load(sys.stdin); print(d["cpu_s"], d["sim_steps"], d["ball_distance_m"], d["fell"])')")
 done
-mujoco=$("$venv/bin/python" scripts/bench_mujoco.py models/hoap1/hoap1.urdf "$out/kick-export" "$runs")
+# (from $out: MuJoCo writes its warnings to MUJOCO_LOG.TXT in the working directory)
+root=$PWD
+mujoco=$(cd "$out" && "$root/$venv/bin/python" "$root/scripts/bench_mujoco.py" "$root/models/hoap1/hoap1.urdf" kick-export "$runs")
 cpu=$(grep -m1 "model name" /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 python3 - "$cpu" "$mujoco" "${project[@]}" <<'PY' | tee "$out/mujoco.txt"
 import json, statistics, sys
