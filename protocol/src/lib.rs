@@ -18,6 +18,7 @@
 //! The coordinator's node is named [`COORDINATOR_NODE_NAME`]; an evaluator
 //! that no longer finds it alive exits.
 
+pub mod net;
 pub mod services;
 pub mod wire;
 

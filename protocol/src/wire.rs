@@ -175,8 +175,10 @@ pub enum TaskFileError {
     Decode { path: String, message: String },
 }
 
-/// The bytes of a task file carrying `task` (the task's own encoding).
-fn task_file_bytes(task: &[u8]) -> Vec<u8> {
+/// The bytes of a task file carrying `task` (the task's own encoding): what
+/// the iceoryx2 evaluators read from the task file and remote evaluators
+/// fetch over the network.
+pub fn task_bytes(task: &[u8]) -> Vec<u8> {
     let mut bytes = TASK_FILE_MAGIC.to_vec();
     bytes.extend_from_slice(&WIRE_VERSION.to_le_bytes());
     bytes.extend_from_slice(task);
@@ -185,7 +187,7 @@ fn task_file_bytes(task: &[u8]) -> Vec<u8> {
 
 /// Writes a task file carrying `task` at `path`.
 pub fn write_task_file(path: &Path, task: &[u8]) -> std::io::Result<()> {
-    std::fs::write(path, task_file_bytes(task))
+    std::fs::write(path, task_bytes(task))
 }
 
 /// Reads a task file written by [`write_task_file`] and decodes its payload
@@ -196,6 +198,18 @@ pub fn read_task_file<T, E: std::fmt::Display>(
 ) -> Result<T, TaskFileError> {
     let p = || path.display().to_string();
     let bytes = std::fs::read(path).map_err(|source| TaskFileError::Io { path: p(), source })?;
+    decode_task_bytes(&bytes, &p(), decode)
+}
+
+/// Checks the framing of task bytes (see [`task_bytes`]) from `origin` (a
+/// path, or where they were fetched from, for the error) and decodes their
+/// payload with `decode`.
+pub fn decode_task_bytes<T, E: std::fmt::Display>(
+    bytes: &[u8],
+    origin: &str,
+    decode: impl FnOnce(&[u8]) -> Result<T, E>,
+) -> Result<T, TaskFileError> {
+    let p = || origin.to_string();
     if bytes.len() < 12 || &bytes[..8] != TASK_FILE_MAGIC {
         return Err(TaskFileError::Magic { path: p() });
     }
@@ -299,7 +313,7 @@ mod tests {
             read_task_file(&path, refuse),
             Err(TaskFileError::Decode { message, .. }) if message == "not a task"
         ));
-        let mut bytes = task_file_bytes(&task);
+        let mut bytes = task_bytes(&task);
         bytes[8] ^= 0xff;
         std::fs::write(&path, &bytes).unwrap();
         assert!(matches!(
