@@ -7,7 +7,8 @@
 //! by its timeout), so timeouts cost no real time and every run is
 //! reproducible. Faults ([`JobFault`], [`StartFault`]) are injected by
 //! trigger: the n-th request sent, every request whose first gene has a
-//! value, or the n-th worker started.
+//! value, or the n-th worker started. Workers may also join on their own
+//! ([`FakeTransport::with_joiner`], as remote evaluators do) and leave.
 
 use std::time::{Duration, Instant};
 
@@ -16,7 +17,7 @@ use hoap_protocol::{Hello, RefusalCode, Request, WIRE_VERSION};
 use hoap_tasks::TaskSpec;
 
 use super::PoolError;
-use super::transport::{Event, Exit, Transport, WorkerId};
+use super::transport::{Event, Exit, FIRST_JOINED_ID, Transport, WorkerId};
 
 /// A misbehaviour on one job.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,6 +69,8 @@ pub(crate) enum Trigger {
 pub(crate) struct Log {
     /// Workers started, in order.
     pub started: Vec<WorkerId>,
+    /// Workers that joined on their own, in order.
+    pub joined: Vec<WorkerId>,
     /// Workers killed, in order.
     pub killed: Vec<WorkerId>,
     /// Every request sent: (worker, job id, first gene).
@@ -108,6 +111,17 @@ pub(crate) struct FakeTransport {
     requests: usize,
 }
 
+/// A worker that joins on its own.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Joiner {
+    /// It joins after this much virtual time.
+    pub after: Duration,
+    /// It leaves (its liveliness is lost) this long after joining.
+    pub leaves_after: Option<Duration>,
+    /// It joins with another wire version or task.
+    pub fault: Option<StartFault>,
+}
+
 impl FakeTransport {
     pub(crate) fn new(task: &TaskSpec) -> FakeTransport {
         FakeTransport {
@@ -135,6 +149,33 @@ impl FakeTransport {
     /// Adds a fault of the `n`-th worker started.
     pub(crate) fn with_start(mut self, n: usize, fault: StartFault) -> Self {
         self.start_faults.push((n, fault));
+        self
+    }
+
+    /// Adds a worker that joins on its own (ids from [`FIRST_JOINED_ID`]).
+    pub(crate) fn with_joiner(mut self, joiner: Joiner) -> Self {
+        let id = FIRST_JOINED_ID + self.log.joined.len() as WorkerId;
+        self.log.joined.push(id);
+        let at = self.clock + joiner.after;
+        let mut hello = Hello {
+            wire_version: WIRE_VERSION,
+            evaluator_id: id,
+            pid: 5000 + self.log.joined.len() as u32,
+            _reserved: 0,
+            task_hash: self.task_hash,
+        };
+        match joiner.fault {
+            Some(StartFault::WrongWireVersion) => hello.wire_version = 999,
+            Some(StartFault::WrongTask) => hello.task_hash ^= 1,
+            _ => {}
+        }
+        self.deliver(at, Event::Joined(hello));
+        self.workers.push(FakeWorker {
+            id,
+            busy_until: at,
+            dies_at: joiner.leaves_after.map(|d| at + d),
+            killed: true,
+        });
         self
     }
 
@@ -326,7 +367,7 @@ impl Transport for FakeTransport {
         self.workers.retain(|w| w.id != worker);
         self.outbox.retain(|(_, e)| match e {
             Event::Reply { worker: w, .. } => *w != worker,
-            Event::Hello(h) => h.evaluator_id != worker,
+            Event::Hello(h) | Event::Joined(h) => h.evaluator_id != worker,
         });
     }
 

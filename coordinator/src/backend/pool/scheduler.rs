@@ -28,8 +28,13 @@
 //! - **Respawn.** Every retired worker is replaced by a fresh one;
 //!   [`MAX_FAILED_STARTS`] workers in a row that fail before announcing
 //!   themselves stop the pool.
-//! - **Joining.** A worker's hello must carry the coordinator's
+//! - **Joining.** A started worker's hello must carry the coordinator's
 //!   [`WIRE_VERSION`] and the run's task hash, or the pool stops with an error.
+//! - **Joined workers** ([`Event::Joined`]: remote evaluators) take work as
+//!   soon as they join and under the same credit, timeouts and charges; one
+//!   with another wire version or task is refused (killed, given nothing)
+//!   and the run goes on. A joined worker that leaves or is retired is not
+//!   replaced: its jobs go back to the queue for the others.
 //!
 //! Evaluation is a pure function of (task, genes), so none of this changes a
 //! result: only costs and counters.
@@ -122,6 +127,8 @@ struct Worker {
     last_progress: Instant,
     /// The job ids it answered last (bounded).
     answered: VecDeque<u64>,
+    /// Joined on its own ([`Event::Joined`]): never replaced.
+    joined: bool,
 }
 
 /// One job of the current batch.
@@ -249,6 +256,19 @@ impl<T: Transport> Scheduler<T> {
         Ok(scheduler)
     }
 
+    /// Waits until at least `n` workers that joined on their own are in
+    /// service (or a stop is requested).
+    pub(crate) fn await_joined(&mut self, n: usize) -> Result<(), PoolError> {
+        let mut nothing = Batch::new(&[]);
+        while self.workers.iter().filter(|w| w.joined).count() < n {
+            self.check_stop()?;
+            self.take_events(&mut nothing)?;
+            self.check_liveness(&mut nothing)?;
+            self.wait(LIVENESS_TICK)?;
+        }
+        Ok(())
+    }
+
     /// The transport underneath.
     pub(crate) fn transport(&self) -> &T {
         &self.transport
@@ -357,8 +377,43 @@ impl<T: Transport> Scheduler<T> {
             solo: false,
             last_progress: now,
             answered: VecDeque::new(),
+            joined: false,
         });
         Ok(())
+    }
+
+    /// Takes a worker that joined on its own into service, if it speaks our
+    /// wire version and holds our task; refuses (kills) it otherwise.
+    fn joined(&mut self, hello: &Hello) {
+        let id = hello.evaluator_id;
+        if self.workers.iter().any(|w| w.id == id) {
+            tracing::warn!("pool: evaluator {id} joined twice; the second join is ignored");
+            return;
+        }
+        let describe = self.transport.describe(id);
+        if hello.wire_version != WIRE_VERSION || hello.task_hash != self.task_hash {
+            tracing::warn!(
+                "pool: evaluator {id} ({describe}) joined with wire version {} and task {:016x}, \
+                 the run's are {WIRE_VERSION} and {:016x}: refused, it gets no work",
+                hello.wire_version,
+                hello.task_hash,
+                self.task_hash
+            );
+            self.transport.kill(id);
+            return;
+        }
+        tracing::info!("pool: evaluator {id} ({describe}) joined");
+        let now = self.transport.now();
+        self.workers.push(Worker {
+            id,
+            state: WorkerState::Ready,
+            started_at: now,
+            in_flight: Vec::new(),
+            solo: false,
+            last_progress: now,
+            answered: VecDeque::new(),
+            joined: true,
+        });
     }
 
     /// Takes every event that arrived; retires workers that answered garbage.
@@ -370,6 +425,7 @@ impl<T: Transport> Scheduler<T> {
         for event in events.drain(..) {
             match event {
                 Event::Hello(hello) => self.hello(&hello)?,
+                Event::Joined(hello) => self.joined(&hello),
                 Event::Reply { worker, reply } => {
                     // Nothing more is taken from a worker once it answered garbage.
                     if faulty.iter().any(|(w, _)| *w == worker) {
@@ -556,10 +612,15 @@ impl<T: Transport> Scheduler<T> {
             _ => worker.in_flight.first().map(|f| f.job_id),
         };
         tracing::warn!(
-            "pool: evaluator {} ({}) {what}; re-sending its {} job(s) and starting a replacement",
+            "pool: evaluator {} ({}) {what}; re-sending its {} job(s){}",
             worker.id,
             self.transport.describe(worker.id),
-            worker.in_flight.len()
+            worker.in_flight.len(),
+            if worker.joined {
+                ""
+            } else {
+                " and starting a replacement"
+            }
         );
         self.transport.kill(worker.id);
         for flight in worker.in_flight.iter().rev() {
@@ -596,6 +657,10 @@ impl<T: Transport> Scheduler<T> {
             }
             batch.queue.push_front(flight.job);
             self.stats.retried_evaluations += 1;
+        }
+        if worker.joined {
+            // It joined on its own, and may join again; nothing to replace.
+            return Ok(());
         }
         if worker.state == WorkerState::Starting {
             self.failed_starts += 1;
@@ -666,7 +731,8 @@ mod tests {
     //! workers, without starting a process and in virtual time.
 
     use super::*;
-    use crate::backend::pool::fake::{FakeTransport, JobFault, StartFault, Trigger};
+    use crate::backend::pool::fake::{FakeTransport, JobFault, Joiner, StartFault, Trigger};
+    use crate::backend::pool::transport::FIRST_JOINED_ID;
     use hoap_tasks::NullTask;
     use hoap_tasks::{Zdt, ZdtTask};
 
@@ -1070,6 +1136,86 @@ mod tests {
             }) => {}
             other => panic!("expected a task mismatch, got {:?}", other.err()),
         }
+    }
+
+    #[test]
+    fn joined_workers_share_the_work_and_are_never_started() {
+        let task = zdt();
+        let batch = genomes(60, 30, 20);
+        let fake = FakeTransport::new(&task)
+            .with_joiner(Joiner::default())
+            .with_joiner(Joiner {
+                after: Duration::from_millis(100),
+                ..Joiner::default()
+            });
+        let s = run_one(fake, &task, config(1, 2), &batch);
+        assert_eq!(faults(&s), (0, 0, 0));
+        let log = &s.transport().log;
+        assert_eq!(log.started, vec![0], "only the local worker is started");
+        for id in [0, FIRST_JOINED_ID, FIRST_JOINED_ID + 1] {
+            assert!(log.sent.iter().any(|&(w, _, _)| w == id), "{id} got work");
+        }
+    }
+
+    #[test]
+    fn await_joined_waits_for_the_joiners() {
+        let task = zdt();
+        let fake = FakeTransport::new(&task).with_joiner(Joiner {
+            after: Duration::from_millis(300),
+            ..Joiner::default()
+        });
+        let begin = fake.now();
+        let mut s = start(fake, &task, config(1, 2));
+        s.await_joined(0).unwrap();
+        assert!(s.transport().now().duration_since(begin) < Duration::from_millis(300));
+        s.await_joined(1).unwrap();
+        assert!(s.transport().now().duration_since(begin) >= Duration::from_millis(300));
+    }
+
+    #[test]
+    fn a_joined_worker_that_leaves_loses_nothing_and_is_not_replaced() {
+        // One try only: had its leaving charged a try, its jobs would be lost.
+        let task = zdt();
+        let batch = genomes(40, 30, 21);
+        let fake = FakeTransport::new(&task).with_joiner(Joiner {
+            after: Duration::ZERO,
+            leaves_after: Some(Duration::from_millis(35)),
+            fault: None,
+        });
+        let mut cfg = config(1, 3);
+        cfg.max_tries = 1;
+        let mut s = run_one(fake, &task, cfg, &batch);
+        let (lost, retried, restarts) = faults(&s);
+        assert_eq!((lost, restarts), (0, 0));
+        assert!(retried >= 1, "its jobs went back to the queue");
+        let log = &s.transport().log;
+        assert_eq!(log.started, vec![0]);
+        assert_eq!(log.killed, vec![FIRST_JOINED_ID]);
+        // The pool goes on with its own worker.
+        assert_same(&s.run_batch(&batch).unwrap(), &in_process(&task, &batch));
+    }
+
+    #[test]
+    fn a_joiner_of_another_wire_version_or_task_gets_no_work_and_the_run_goes_on() {
+        let task = zdt();
+        let batch = genomes(30, 30, 22);
+        let fake = FakeTransport::new(&task)
+            .with_joiner(Joiner {
+                fault: Some(StartFault::WrongWireVersion),
+                ..Joiner::default()
+            })
+            .with_joiner(Joiner {
+                fault: Some(StartFault::WrongTask),
+                ..Joiner::default()
+            })
+            .with_joiner(Joiner::default());
+        let s = run_one(fake, &task, config(1, 2), &batch);
+        assert_eq!(faults(&s), (0, 0, 0));
+        let log = &s.transport().log;
+        assert_eq!(log.killed, vec![FIRST_JOINED_ID, FIRST_JOINED_ID + 1]);
+        let refused = |w: WorkerId| w == FIRST_JOINED_ID || w == FIRST_JOINED_ID + 1;
+        assert!(!log.sent.iter().any(|&(w, _, _)| refused(w)));
+        assert!(log.sent.iter().any(|&(w, _, _)| w == FIRST_JOINED_ID + 2));
     }
 
     #[test]

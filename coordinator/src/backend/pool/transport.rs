@@ -5,9 +5,18 @@
 //! what then happens is the scheduler's business (`scheduler`), so a second
 //! transport (zenoh, for other hosts) reuses that policy instead of copying it.
 //!
-//! Transports: `iceoryx2` (local evaluator processes over shared memory) and,
-//! in unit tests, `fake` (in-process workers with injectable faults on a
-//! virtual clock).
+//! Workers come two ways: the scheduler *starts* a worker with an id of its
+//! own choosing (from 0 up; a local evaluator process), or a worker *joins*
+//! on its own (a remote evaluator): the transport gives it an id from
+//! [`FIRST_JOINED_ID`] up and reports it with [`Event::Joined`]. A joined
+//! worker is never started or replaced by the scheduler; when it leaves
+//! (its liveliness is lost) the transport reports it through
+//! [`Transport::exited`] as killed from outside, and its jobs go elsewhere.
+//!
+//! Transports: `iceoryx2` (local evaluator processes over shared memory),
+//! `zenoh` (remote evaluators that join over the network), `mixed` (both at
+//! once, routing by id) and, in unit tests, `fake` (in-process workers with
+//! injectable faults on a virtual clock).
 
 use std::time::{Duration, Instant};
 
@@ -18,6 +27,10 @@ use super::PoolError;
 /// A worker's id: fresh for every worker started, never reused within a run
 /// (the evaluator id of the wire types).
 pub(crate) type WorkerId = u32;
+
+/// The first id a transport gives a worker that joined on its own; the
+/// scheduler's started workers have ids below it.
+pub(crate) const FIRST_JOINED_ID: WorkerId = 1 << 31;
 
 /// How a worker ended.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -33,8 +46,11 @@ pub(crate) struct Exit {
 /// Something that arrived from the workers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Event {
-    /// A worker announced itself (its id is inside).
+    /// A worker the scheduler started announced itself (its id is inside).
     Hello(Hello),
+    /// A worker joined on its own, ready for work (its id, at least
+    /// [`FIRST_JOINED_ID`], is inside).
+    Joined(Hello),
     /// A reply came through `worker`'s channel.
     Reply { worker: WorkerId, reply: Reply },
 }
@@ -42,7 +58,8 @@ pub(crate) enum Event {
 /// The moving parts under a scheduler. Every call returns promptly except
 /// [`Transport::wait`].
 pub(crate) trait Transport {
-    /// Starts worker `worker`; its [`Event::Hello`] comes later, or never.
+    /// Starts worker `worker` (an id below [`FIRST_JOINED_ID`]); its
+    /// [`Event::Hello`] comes later, or never.
     fn start(&mut self, worker: WorkerId) -> Result<(), PoolError>;
 
     /// Sends one request to `worker`, without waking it (see [`Transport::wake`]).
