@@ -6,7 +6,7 @@
 pub(crate) mod pool;
 pub(crate) mod threads;
 
-pub use pool::{PoolConfig, PoolError, ProcessPool, TimeoutPolicy, shm_files};
+pub use pool::{PoolConfig, PoolError, ProcessPool, RemoteConfig, TimeoutPolicy, shm_files};
 pub use threads::ThreadsBackend;
 
 use hoap_tasks::Evaluation;

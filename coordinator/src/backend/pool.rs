@@ -7,8 +7,10 @@
 //! transport of this pool is [`iceoryx2`] (one request service, one reply
 //! service and one wake-up event per evaluator, one shared ready event, a
 //! private runtime directory per run: [`runtime_dir`]); unit tests run the
-//! scheduler over an in-process `fake` transport with injected faults. A
-//! transport for other hosts plugs in under the same scheduler.
+//! scheduler over an in-process `fake` transport with injected faults. A run
+//! that listens ([`ProcessPool::start_listening`]) also takes remote
+//! evaluators that join over the network ([`zenoh`]), under the same
+//! scheduler: the pool's transport is [`mixed`], local and remote by id.
 //!
 //! Each evaluator holds up to [`PoolConfig::in_flight`] jobs so none idles
 //! while its answer travels; a dead, hung or garbage-answering evaluator is
@@ -25,12 +27,14 @@
 #[cfg(test)]
 mod fake;
 mod iceoryx2;
+mod mixed;
 pub(crate) mod runtime_dir;
 mod scheduler;
 mod slot;
 mod spawner;
 pub(crate) mod timeout;
 mod transport;
+mod zenoh;
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -39,6 +43,9 @@ use hoap_protocol::{MAX_GENES, WIRE_VERSION};
 use hoap_tasks::{Evaluation, TaskSpec};
 
 use self::iceoryx2::Iceoryx2Transport;
+use self::mixed::MixedTransport;
+pub use self::zenoh::RemoteConfig;
+use self::zenoh::ZenohTransport;
 use super::{Backend, BackendError, BackendStats, Finished};
 pub use runtime_dir::shm_files;
 use scheduler::{Scheduler, SchedulerConfig};
@@ -108,6 +115,8 @@ pub enum PoolError {
     RuntimeDir { path: PathBuf, message: String },
     #[error("iceoryx2: {0}")]
     Ipc(String),
+    #[error("zenoh: {0}")]
+    Net(String),
     #[error("cannot start evaluator {bin}: {message}")]
     Spawn { bin: String, message: String },
     #[error(
@@ -139,7 +148,7 @@ impl From<PoolError> for BackendError {
 
 /// A pool of evaluator processes for one task.
 pub struct ProcessPool {
-    scheduler: Scheduler<Iceoryx2Transport>,
+    scheduler: Scheduler<MixedTransport>,
 }
 
 /// Finds the evaluator binary: `configured`, `$HOAP_EVALUATOR_BIN`, next to
@@ -184,6 +193,24 @@ pub(crate) fn find_evaluator_bin(
 impl ProcessPool {
     /// Starts the evaluators and waits until every one has announced itself.
     pub fn start(task: TaskSpec, config: PoolConfig) -> Result<ProcessPool, PoolError> {
+        Self::open(task, config, None)
+    }
+
+    /// [`ProcessPool::start`], and listens for remote evaluators as
+    /// `remote` says; they join the run's work whenever they come.
+    pub fn start_listening(
+        task: TaskSpec,
+        config: PoolConfig,
+        remote: &RemoteConfig,
+    ) -> Result<ProcessPool, PoolError> {
+        Self::open(task, config, Some(remote))
+    }
+
+    fn open(
+        task: TaskSpec,
+        config: PoolConfig,
+        remote: Option<&RemoteConfig>,
+    ) -> Result<ProcessPool, PoolError> {
         if config.evaluators == 0 || config.in_flight == 0 || config.max_tries == 0 {
             return Err(PoolError::Config(format!(
                 "evaluators ({}), in_flight ({}) and max_tries ({}) must be at least 1",
@@ -194,11 +221,16 @@ impl ProcessPool {
             return Err(PoolError::TooManyGenes(task.gene_count()));
         }
         let bin = find_evaluator_bin(config.evaluator_bin.as_deref())?;
-        let transport = Iceoryx2Transport::open(&task, &config, bin)?;
+        let local = Iceoryx2Transport::open(&task, &config, bin)?;
+        let remote = match remote {
+            Some(r) => Some(ZenohTransport::open(&task, r)?),
+            None => None,
+        };
+        let transport = MixedTransport { local, remote };
         let scheduler = Scheduler::start(transport, &task, SchedulerConfig::from(&config))?;
         tracing::debug!(
             "pool: run {} started with {} evaluators",
-            scheduler.transport().run_id(),
+            scheduler.transport().local.run_id(),
             config.evaluators
         );
         Ok(ProcessPool { scheduler })
@@ -206,17 +238,28 @@ impl ProcessPool {
 
     /// The evaluators' process ids (for tests and diagnostics).
     pub fn evaluator_pids(&self) -> Vec<u32> {
-        self.scheduler.transport().pids()
+        self.scheduler.transport().local.pids()
     }
 
     /// The run id of this pool (its iceoryx2 prefix is derived from it).
     pub fn run_id(&self) -> &str {
-        self.scheduler.transport().run_id()
+        self.scheduler.transport().local.run_id()
+    }
+
+    /// Waits until `n` remote evaluators have joined (or a stop is requested).
+    pub fn await_remote(&mut self, n: usize) -> Result<(), PoolError> {
+        self.scheduler.await_joined(n)
+    }
+
+    /// The token remote evaluators present, if the pool listens.
+    pub fn remote_token(&self) -> Option<String> {
+        let remote = self.scheduler.transport().remote.as_ref()?;
+        Some(remote.token().reveal())
     }
 
     /// The pool's private runtime directory (task file and iceoryx2 root).
     pub fn runtime_dir(&self) -> &std::path::Path {
-        self.scheduler.transport().runtime_dir()
+        self.scheduler.transport().local.runtime_dir()
     }
 
     /// The per-job timeout in force now.
