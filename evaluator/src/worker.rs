@@ -65,12 +65,21 @@ pub enum WorkerError {
     /// The run's services could not be joined or used.
     #[error("iceoryx2: {0}")]
     Ipc(String),
+    /// The network run could not be reached or used.
+    #[error("zenoh: {0}")]
+    Net(String),
+    /// The run refused this evaluator (a wrong token, wire version or task).
+    #[error("{0}")]
+    Refused(String),
 }
 
 impl WorkerError {
     /// Whether the error is the caller's input's fault (exit code 2).
     pub fn is_input(&self) -> bool {
-        matches!(self, WorkerError::TaskFile(_) | WorkerError::BadArgument(_))
+        matches!(
+            self,
+            WorkerError::TaskFile(_) | WorkerError::BadArgument(_) | WorkerError::Refused(_)
+        )
     }
 }
 
