@@ -252,6 +252,18 @@ pub struct RunArgs {
     /// Run directory (default: runs/<task>-<algorithm>-<timestamp>).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Also accept remote evaluators (`hoap-evaluator --connect`) on this zenoh
+    /// endpoint, tcp/ADDR:PORT; the local pool keeps running. The run's token is
+    /// printed on stderr. A non-loopback ADDR needs `[remote] auth_dictionary`
+    /// in the config file.
+    #[arg(long, value_name = "ENDPOINT")]
+    pub listen: Option<String>,
+    /// With --listen: wait until N remote evaluators have joined before the first evaluation.
+    #[arg(long, value_name = "N", requires = "listen", value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub await_remote: Option<u16>,
+    /// With --listen: also write the run's token into FILE (mode 0600; removed at the end of the run).
+    #[arg(long, value_name = "FILE", requires = "listen")]
+    pub token_file: Option<PathBuf>,
     /// Stop (as if interrupted, after the checkpoint) once generation G is done; for tests of resume.
     #[arg(long, value_name = "G", hide = true)]
     pub stop_after: Option<usize>,

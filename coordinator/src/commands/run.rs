@@ -8,7 +8,7 @@ use hoap_tasks::TaskSpec;
 
 use super::Context;
 use crate::backend::Backend;
-use crate::backend::pool::{PoolConfig, ProcessPool};
+use crate::backend::pool::{PoolConfig, ProcessPool, RemoteConfig};
 use crate::backend::threads::ThreadsBackend;
 use crate::cli::RunArgs;
 use crate::error::{Failure, ResultExt};
@@ -21,8 +21,9 @@ pub(crate) fn run(args: &RunArgs, ctx: Context) -> Result<(), Failure> {
     crate::interrupt::install_handler();
     let (config, source) = RunConfig::load(args).input()?;
     let task = build_task(&config)?;
+    let remote = remote_config(args, &config)?;
     let dir = args.out.clone().unwrap_or_else(|| default_run_dir(&config));
-    let mut backend = make_backend(&config, &task)?;
+    let mut backend = make_backend_listening(&config, &task, remote.as_ref())?;
     let options = SessionOptions {
         stop_after: args.stop_after,
         quiet: false,
@@ -51,6 +52,55 @@ pub(crate) fn make_backend(
     config: &RunConfig,
     task: &TaskSpec,
 ) -> Result<Box<dyn Backend>, Failure> {
+    make_backend_listening(config, task, None)
+}
+
+/// What `--listen` (and `--token-file`) ask for, checked: a zenoh TCP
+/// endpoint of an IP address and port, on loopback unless the config file
+/// sets `[remote] auth_dictionary`, with the process pool.
+fn remote_config(args: &RunArgs, config: &RunConfig) -> Result<Option<RemoteConfig>, Failure> {
+    let Some(listen) = &args.listen else {
+        return Ok(None);
+    };
+    let bad = |why: String| Failure::Input(anyhow!("--listen {listen}: {why}"));
+    let addr: std::net::SocketAddr = listen
+        .strip_prefix("tcp/")
+        .and_then(|a| a.parse().ok())
+        .ok_or_else(|| {
+            bad(
+                "expected a zenoh TCP endpoint tcp/ADDR:PORT with ADDR an IP address \
+                 (tcp/127.0.0.1:7447, tcp/[::1]:7447)"
+                    .into(),
+            )
+        })?;
+    if config.backend != BackendKind::Processes {
+        return Err(bad(
+            "remote evaluators serve the process pool; --backend threads cannot listen".into(),
+        ));
+    }
+    if !addr.ip().is_loopback() && config.remote.auth_dictionary.is_none() {
+        return Err(bad(format!(
+            "{} is not a loopback address, and listening on the network needs authentication, \
+             else anyone who reaches the port can join: set [remote] auth_dictionary = \
+             \"FILE\" (zenoh's user:password lines) in the run's config file \
+             (TLS is not built into this hoap-evo)",
+            addr.ip()
+        )));
+    }
+    Ok(Some(RemoteConfig {
+        listen: listen.clone(),
+        auth_dictionary: config.remote.auth_dictionary.clone(),
+        token_file: args.token_file.clone(),
+        await_remote: args.await_remote.map_or(0, usize::from),
+    }))
+}
+
+/// [`make_backend`], the pool also accepting remote evaluators as `remote` says.
+fn make_backend_listening(
+    config: &RunConfig,
+    task: &TaskSpec,
+    remote: Option<&RemoteConfig>,
+) -> Result<Box<dyn Backend>, Failure> {
     let workers = config.evaluators.unwrap_or_else(available_cores);
     match config.backend {
         BackendKind::Threads => Ok(Box::new(
@@ -70,8 +120,28 @@ pub(crate) fn make_backend(
                 evaluators: workers,
                 ..PoolConfig::default()
             };
-            let pool = ProcessPool::start(task.clone(), pool_config)
-                .map_err(|e| Failure::Internal(anyhow!("cannot start the evaluator pool: {e}")))?;
+            let mut pool = match remote {
+                None => ProcessPool::start(task.clone(), pool_config),
+                Some(r) => ProcessPool::start_listening(task.clone(), pool_config, r),
+            }
+            .map_err(|e| Failure::Internal(anyhow!("cannot start the evaluator pool: {e}")))?;
+            if let (Some(r), Some(token)) = (remote, pool.remote_token()) {
+                // For the operator, like the viewer's URL: how remote evaluators join.
+                eprintln!(
+                    "hoap-evo: remote evaluators join with: hoap-evaluator --connect {} --token {token}",
+                    r.listen
+                );
+                if r.await_remote > 0 {
+                    eprintln!(
+                        "hoap-evo: waiting for {} remote evaluator(s) to join",
+                        r.await_remote
+                    );
+                    pool.await_remote(r.await_remote).map_err(|e| match e {
+                        crate::backend::PoolError::Interrupted => Failure::Interrupted,
+                        e => Failure::Internal(anyhow!("waiting for remote evaluators: {e}")),
+                    })?;
+                }
+            }
             Ok(Box::new(pool))
         }
     }

@@ -90,6 +90,25 @@ pub struct RunConfig {
     pub kick: KickOptions,
     pub sit: SitOptions,
     pub zdt: ZdtOptions,
+    /// Remote evaluators (`run --listen`); absent from config.toml when unset.
+    #[serde(skip_serializing_if = "RemoteOptions::is_unset")]
+    pub remote: RemoteOptions,
+}
+
+/// How a run that listens (`hoap-evo run --listen`) lets remote evaluators in.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RemoteOptions {
+    /// zenoh's user/password dictionary (a file of `user:password` lines)
+    /// remote evaluators must authenticate against; required to listen on
+    /// anything but loopback.
+    pub auth_dictionary: Option<PathBuf>,
+}
+
+impl RemoteOptions {
+    fn is_unset(&self) -> bool {
+        *self == RemoteOptions::default()
+    }
 }
 
 impl Default for RunConfig {
@@ -113,6 +132,7 @@ impl Default for RunConfig {
             kick: KickOptions::default(),
             sit: SitOptions::default(),
             zdt: ZdtOptions::default(),
+            remote: RemoteOptions::default(),
         }
     }
 }
@@ -276,10 +296,11 @@ impl RunConfig {
     }
 
     /// Every file path of the configuration, by its dotted field name.
-    fn paths_mut(&mut self) -> [(&'static str, &mut Option<PathBuf>); 2] {
+    fn paths_mut(&mut self) -> [(&'static str, &mut Option<PathBuf>); 3] {
         [
             ("kick.motion", &mut self.kick.motion),
             ("sit.motion", &mut self.sit.motion),
+            ("remote.auth_dictionary", &mut self.remote.auth_dictionary),
         ]
     }
 
@@ -508,6 +529,9 @@ mod tests {
             backend: None,
             seed: None,
             out: None,
+            listen: None,
+            await_remote: None,
+            token_file: None,
             stop_after: None,
         }
     }
