@@ -278,3 +278,462 @@ fn listening_on_the_network_without_authentication_is_refused() {
     );
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// A TCP relay that injects faults into the links through it: every chunk is
+/// delayed by `delay` each way, everything stalls while `stall` says so,
+/// and `cut` closes the connections open at the time.
+mod relay {
+    use std::io::{Read, Write};
+    use std::net::{Shutdown, SocketAddr, TcpListener, TcpStream};
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::mpsc;
+    use std::sync::{Arc, Mutex};
+    use std::time::{Duration, Instant};
+
+    pub(crate) struct Relay {
+        pub(crate) addr: SocketAddr,
+        stall_until: Arc<Mutex<Option<Instant>>>,
+        open: Arc<Mutex<Vec<TcpStream>>>,
+        pub(crate) connections: Arc<AtomicUsize>,
+        stop: Arc<AtomicBool>,
+    }
+
+    impl Relay {
+        /// Listens on `bind` (port 0: any) and forwards to `target`.
+        pub(crate) fn start(bind: &str, target: SocketAddr, delay: Duration) -> Relay {
+            let listener = TcpListener::bind(bind).unwrap();
+            listener.set_nonblocking(true).unwrap();
+            let relay = Relay {
+                addr: listener.local_addr().unwrap(),
+                stall_until: Arc::default(),
+                open: Arc::default(),
+                connections: Arc::default(),
+                stop: Arc::default(),
+            };
+            let (stall, open, count, stop) = (
+                relay.stall_until.clone(),
+                relay.open.clone(),
+                relay.connections.clone(),
+                relay.stop.clone(),
+            );
+            std::thread::spawn(move || {
+                while !stop.load(Ordering::SeqCst) {
+                    let Ok((client, _)) = listener.accept() else {
+                        std::thread::sleep(Duration::from_millis(10));
+                        continue;
+                    };
+                    client.set_nonblocking(false).unwrap();
+                    let Ok(server) = TcpStream::connect(target) else {
+                        continue;
+                    };
+                    count.fetch_add(1, Ordering::SeqCst);
+                    for s in [&client, &server] {
+                        s.set_nodelay(true).unwrap();
+                        open.lock().unwrap().push(s.try_clone().unwrap());
+                    }
+                    pump(
+                        client.try_clone().unwrap(),
+                        server.try_clone().unwrap(),
+                        delay,
+                        stall.clone(),
+                    );
+                    pump(server, client, delay, stall.clone());
+                }
+            });
+            relay
+        }
+
+        /// Stalls both ways of every link for `d`, from now.
+        pub(crate) fn stall(&self, d: Duration) {
+            *self.stall_until.lock().unwrap() = Some(Instant::now() + d);
+        }
+
+        /// Cuts every connection open now.
+        pub(crate) fn cut(&self) {
+            for s in self.open.lock().unwrap().drain(..) {
+                let _ = s.shutdown(Shutdown::Both);
+            }
+        }
+    }
+
+    impl Drop for Relay {
+        fn drop(&mut self) {
+            self.stop.store(true, Ordering::SeqCst);
+            self.cut();
+        }
+    }
+
+    /// Copies `from` to `to`, each chunk `delay` late, holding everything during a stall.
+    fn pump(
+        mut from: TcpStream,
+        mut to: TcpStream,
+        delay: Duration,
+        stall: Arc<Mutex<Option<Instant>>>,
+    ) {
+        let (tx, rx) = mpsc::channel::<(Instant, Vec<u8>)>();
+        std::thread::spawn(move || {
+            let mut buf = vec![0u8; 64 * 1024];
+            loop {
+                match from.read(&mut buf) {
+                    Ok(0) | Err(_) => break,
+                    Ok(n) => {
+                        if tx
+                            .send((Instant::now() + delay, buf[..n].to_vec()))
+                            .is_err()
+                        {
+                            break;
+                        }
+                    }
+                }
+            }
+            let _ = from.shutdown(Shutdown::Both);
+        });
+        std::thread::spawn(move || {
+            for (due, bytes) in rx {
+                loop {
+                    let now = Instant::now();
+                    let until = stall.lock().unwrap().filter(|&t| t > now);
+                    let wait = until.unwrap_or(due).max(due);
+                    if wait <= now {
+                        break;
+                    }
+                    std::thread::sleep((wait - now).min(Duration::from_millis(20)));
+                }
+                if to.write_all(&bytes).is_err() {
+                    break;
+                }
+            }
+            let _ = to.shutdown(Shutdown::Both);
+        });
+    }
+}
+
+/// Reads a child's stderr lines into a shared list as they come.
+fn collect_lines(child: &mut Guard) -> std::sync::Arc<std::sync::Mutex<Vec<String>>> {
+    use std::io::BufRead;
+    let lines = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let stderr = child.0.as_mut().unwrap().stderr.take().unwrap();
+    let sink = lines.clone();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(stderr)
+            .lines()
+            .map_while(Result::ok)
+        {
+            sink.lock().unwrap().push(line);
+        }
+    });
+    lines
+}
+
+fn count_lines(lines: &std::sync::Mutex<Vec<String>>, needle: &str) -> usize {
+    lines
+        .lock()
+        .unwrap()
+        .iter()
+        .filter(|l| l.contains(needle))
+        .count()
+}
+
+/// Where the faulty scenario runs: the coordinator's address, how an
+/// evaluator is started (in a namespace or not), and its authentication.
+struct Network {
+    /// The coordinator's and the relay's address.
+    ip: String,
+    /// A command prefix for evaluators (`ip netns exec NS`), or none.
+    wrapper: Vec<String>,
+    /// The run's config file (with `[remote] auth_dictionary`), if any.
+    config: Option<PathBuf>,
+    /// `--user U --password-file F` for evaluators.
+    auth: Vec<String>,
+}
+
+impl Network {
+    fn evaluator(&self, connect: &str, extra: &[&str]) -> Command {
+        let mut cmd = match self.wrapper.split_first() {
+            Some((first, rest)) => {
+                let mut c = Command::new(first);
+                c.args(rest).arg(evaluator_bin());
+                c
+            }
+            None => Command::new(evaluator_bin()),
+        };
+        cmd.args(["--connect", connect, "--workers", "1"])
+            .args(&self.auth)
+            .args(extra);
+        cmd
+    }
+}
+
+/// A slow ZDT run (remote evaluators sleep 300 ms a job) with the local pool
+/// and remote evaluators: one through the fault-injecting relay (50 ms each
+/// way, a 3 s stall, then a cut), one SIGKILLed mid-run, one started later.
+/// The run loses nothing and writes the front of the local pool alone.
+fn faulty_remote_run(net: &Network, base: &Path) {
+    std::fs::create_dir_all(base).unwrap();
+    let args = |out: &Path| {
+        let mut v = run_args(out);
+        v.iter_mut()
+            .skip_while(|a| *a != "--generations")
+            .nth(1)
+            .map(|g| *g = "14".into());
+        if let Some(c) = &net.config {
+            v.extend(["--config".into(), c.display().to_string()]);
+        }
+        v
+    };
+    let alone = base.join("alone");
+    let out = hoap_evo(&args(&alone).iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+
+    let port = free_port();
+    let connect = format!("tcp/{}:{port}", net.ip);
+    let token_file = base.join("token");
+    let mut coordinator = Guard::spawn(
+        Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
+            .args(args(&base.join("faulty")))
+            .args(["--listen", &connect, "--await-remote", "2", "--token-file"])
+            .arg(&token_file)
+            .env("RUST_LOG", "warn,hoap_coordinator=info"),
+    );
+    let log = collect_lines(&mut coordinator);
+    wait_for_file(&token_file, Duration::from_secs(60));
+    let token = token_file.display().to_string();
+    let relay = relay::Relay::start(
+        &format!("{}:0", net.ip),
+        format!("{}:{port}", net.ip).parse().unwrap(),
+        Duration::from_millis(50),
+    );
+    let via_relay = format!("tcp/{}", relay.addr);
+    let slow = ["--token-file", &token, "--fault-slow-ms", "300"];
+    let mut relayed = Guard::spawn(&mut net.evaluator(&via_relay, &slow));
+    let mut victim = Guard::spawn(&mut net.evaluator(&connect, &slow));
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while count_lines(&log, "joined") < 2 {
+        assert!(
+            Instant::now() < deadline,
+            "the evaluators never joined: {:?}",
+            log.lock().unwrap()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let running = |c: &mut Guard, what: &str| {
+        assert!(
+            c.0.as_mut().unwrap().try_wait().unwrap().is_none(),
+            "the run ended before {what}: make it longer"
+        );
+    };
+    std::thread::sleep(Duration::from_secs(2));
+    running(&mut coordinator, "the SIGKILL");
+    let pid = victim.0.as_ref().unwrap().id();
+    // The victim is the evaluator itself, or `ip netns exec` having exec'd into it.
+    unsafe {
+        libc::kill(pid as i32, libc::SIGKILL);
+    }
+    let killed = victim.wait(Duration::from_secs(10), "the killed evaluator");
+    assert_eq!(killed.status.code(), None, "killed by a signal");
+    std::thread::sleep(Duration::from_secs(1));
+    let mut late = Guard::spawn(&mut net.evaluator(&connect, &slow));
+    std::thread::sleep(Duration::from_secs(2));
+    running(&mut coordinator, "the stall");
+    relay.stall(Duration::from_secs(3));
+    std::thread::sleep(Duration::from_secs(4));
+    running(&mut coordinator, "the cut");
+    relay.cut();
+
+    let run = coordinator.wait(Duration::from_secs(240), "the coordinator");
+    let log_text = log.lock().unwrap().join("\n");
+    assert_eq!(run.status.code(), Some(0), "{log_text}");
+    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(summary["lost_evaluations"], 0, "{summary}");
+    assert_eq!(summary["evaluations"], 2 * 12 * 15, "{summary}");
+    assert!(
+        log_text.contains("left the run"),
+        "the SIGKILL and the cut were seen as evaluators leaving: {log_text}"
+    );
+    let late = late.wait(Duration::from_secs(30), "the late evaluator");
+    assert_eq!(late.status.code(), Some(0), "{}", stderr(&late));
+    assert!(
+        answered(&late) > 0,
+        "the late evaluator got work: {}",
+        stderr(&late)
+    );
+    // The relayed one ends with the run, or once the cut link stays down.
+    let relayed = relayed.wait(Duration::from_secs(60), "the relayed evaluator");
+    assert_eq!(relayed.status.code(), Some(0), "{}", stderr(&relayed));
+    if std::env::var_os("HOAP_TEST_SHOW_LOGS").is_some() {
+        eprintln!(
+            "coordinator:\n{log_text}\nrelayed:\n{}\nlate:\n{}",
+            stderr(&relayed),
+            stderr(&late)
+        );
+    }
+    assert!(relay.connections.load(std::sync::atomic::Ordering::SeqCst) >= 1);
+    assert_eq!(
+        std::fs::read(alone.join("front.json")).unwrap(),
+        std::fs::read(base.join("faulty").join("front.json")).unwrap(),
+        "the faulty run's front is the local pool's"
+    );
+}
+
+#[test]
+fn a_killed_evaluator_a_late_one_and_a_faulty_link_lose_nothing_on_loopback() {
+    let base = temp_dir("remote", "faulty");
+    let net = Network {
+        ip: "127.0.0.1".into(),
+        wrapper: Vec::new(),
+        config: None,
+        auth: Vec::new(),
+    };
+    faulty_remote_run(&net, &base);
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// A network namespace with a veth pair to the root namespace, removed on drop.
+struct Netns {
+    name: String,
+    host_ip: String,
+}
+
+fn ip(args: &[&str]) -> Result<(), String> {
+    let out = Command::new("ip")
+        .args(args)
+        .output()
+        .map_err(|e| format!("cannot run `ip` (iproute2): {e}"))?;
+    if out.status.success() {
+        Ok(())
+    } else {
+        Err(format!("`ip {}`: {}", args.join(" "), stderr(&out).trim()))
+    }
+}
+
+impl Netns {
+    fn make() -> Result<Netns, String> {
+        let pid = std::process::id();
+        let name = format!("hoapz{pid}");
+        let (host, peer) = (
+            format!("hzh{}", pid % 100_000),
+            format!("hzp{}", pid % 100_000),
+        );
+        let subnet = format!("10.213.{}", pid % 250);
+        let host_ip = format!("{subnet}.1");
+        ip(&["netns", "add", &name])?;
+        let ns = Netns { name, host_ip };
+        let n = ns.name.as_str();
+        ip(&["link", "add", &host, "type", "veth", "peer", "name", &peer])?;
+        ip(&["link", "set", &peer, "netns", n])?;
+        ip(&["addr", "add", &format!("{}/30", ns.host_ip), "dev", &host])?;
+        ip(&["link", "set", &host, "up"])?;
+        ip(&[
+            "netns",
+            "exec",
+            n,
+            "ip",
+            "addr",
+            "add",
+            &format!("{subnet}.2/30"),
+            "dev",
+            &peer,
+        ])?;
+        ip(&["netns", "exec", n, "ip", "link", "set", &peer, "up"])?;
+        ip(&["netns", "exec", n, "ip", "link", "set", "lo", "up"])?;
+        Ok(ns)
+    }
+}
+
+impl Drop for Netns {
+    fn drop(&mut self) {
+        // Deleting the namespace destroys its end of the veth pair, and so the pair.
+        let _ = ip(&["netns", "del", &self.name]);
+    }
+}
+
+#[test]
+fn remote_evaluators_in_a_network_namespace_over_a_veth_pair_with_authentication() {
+    let ns = match Netns::make() {
+        Ok(ns) => ns,
+        Err(e) => {
+            eprintln!(
+                "SKIPPED remote_evaluators_in_a_network_namespace: cannot make a network \
+                 namespace and veth pair (needs CAP_NET_ADMIN and iproute2): {e}"
+            );
+            return;
+        }
+    };
+    let base = temp_dir("remote", "netns");
+    std::fs::create_dir_all(&base).unwrap();
+    std::fs::write(base.join("users.txt"), "hoap:s3cret-pass\n").unwrap();
+    std::fs::write(base.join("password"), "s3cret-pass\n").unwrap();
+    std::fs::write(base.join("wrong-password"), "guess\n").unwrap();
+    let config = base.join("run.toml");
+    std::fs::write(&config, "[remote]\nauth_dictionary = \"users.txt\"\n").unwrap();
+    let net = Network {
+        ip: ns.host_ip.clone(),
+        wrapper: ["ip", "netns", "exec", &ns.name]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        config: Some(config.clone()),
+        auth: vec![
+            "--user".into(),
+            "hoap".into(),
+            "--password-file".into(),
+            base.join("password").display().to_string(),
+        ],
+    };
+    // Without the dictionary the same address is refused.
+    let out = hoap_evo(
+        &[
+            &run_args(&base.join("refused"))
+                .iter()
+                .map(String::as_str)
+                .collect::<Vec<_>>()[..],
+            &["--listen", &format!("tcp/{}:7447", ns.host_ip)],
+        ]
+        .concat(),
+    );
+    refused(&out, "auth_dictionary");
+
+    // A wrong password does not even connect.
+    let port = free_port();
+    let connect = format!("tcp/{}:{port}", ns.host_ip);
+    let token_file = base.join("probe-token");
+    let mut coordinator = Guard::spawn(
+        Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
+            .args(run_args(&base.join("probe")))
+            .args(["--config", &config.display().to_string()])
+            .args(["--listen", &connect, "--await-remote", "1", "--token-file"])
+            .arg(&token_file),
+    );
+    wait_for_file(&token_file, Duration::from_secs(60));
+    let token = token_file.display().to_string();
+    let mut wrong = net.evaluator(&connect, &["--token-file", &token]);
+    let wrong_args: Vec<String> = wrong
+        .get_args()
+        .map(|a| a.to_string_lossy().into())
+        .collect();
+    let password = base.join("password").display().to_string();
+    let wrong_pass = base.join("wrong-password").display().to_string();
+    let mut cmd = Command::new(wrong.get_program());
+    cmd.args(
+        wrong_args
+            .iter()
+            .map(|a| if *a == password { &wrong_pass } else { a }),
+    );
+    let mut stranger = Guard::spawn(&mut cmd);
+    let o = stranger.wait(
+        Duration::from_secs(60),
+        "the evaluator with a wrong password",
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("cannot connect"), "{}", stderr(&o));
+    // The right one joins and the probe run finishes.
+    let mut right = Guard::spawn(&mut wrong.arg("--fault-slow-ms").arg("1"));
+    let run = coordinator.wait(Duration::from_secs(120), "the probe run");
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let o = right.wait(Duration::from_secs(30), "the authenticated evaluator");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    faulty_remote_run(&net, &base.join("faulty"));
+    drop(ns);
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -231,6 +231,9 @@ pub(crate) fn answer(
         );
         std::process::abort();
     }
+    if let Some(pause) = faults.slow {
+        std::thread::sleep(pause);
+    }
     let fault = faults.take_once();
     if fault == Some(FaultKind::Hang) {
         tracing::warn!(

@@ -76,6 +76,9 @@ struct Cli {
     /// Fault injection: announce this wire version.
     #[arg(long, hide = true)]
     fault_wire_version: Option<u32>,
+    /// Fault injection: sleep this many milliseconds before every evaluation (a slow host).
+    #[arg(long, hide = true)]
+    fault_slow_ms: Option<u64>,
 }
 
 fn main() {
@@ -85,6 +88,7 @@ fn main() {
         once: cli.fault_once.zip(cli.fault_marker.clone()),
         poison_gene: cli.fault_poison_gene,
         wire_version: cli.fault_wire_version,
+        slow: cli.fault_slow_ms.map(std::time::Duration::from_millis),
     };
     match cli.connect.clone() {
         Some(connect) => remote(&cli, connect, faults),

@@ -45,6 +45,8 @@ pub struct Faults {
     pub poison_gene: Option<f64>,
     /// Announce this wire version instead of the real one.
     pub wire_version: Option<u32>,
+    /// Sleep this long before every evaluation (a slow host).
+    pub slow: Option<std::time::Duration>,
 }
 
 impl Faults {
