@@ -472,10 +472,8 @@ fn faulty_remote_run(net: &Network, base: &Path) {
     std::fs::create_dir_all(base).unwrap();
     let args = |out: &Path| {
         let mut v = run_args(out);
-        v.iter_mut()
-            .skip_while(|a| *a != "--generations")
-            .nth(1)
-            .map(|g| *g = "14".into());
+        let at = v.iter().position(|a| a == "--generations").unwrap();
+        v[at + 1] = "14".into();
         if let Some(c) = &net.config {
             v.extend(["--config".into(), c.display().to_string()]);
         }
@@ -727,7 +725,7 @@ fn remote_evaluators_in_a_network_namespace_over_a_veth_pair_with_authentication
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("cannot connect"), "{}", stderr(&o));
     // The right one joins and the probe run finishes.
-    let mut right = Guard::spawn(&mut wrong.arg("--fault-slow-ms").arg("1"));
+    let mut right = Guard::spawn(wrong.arg("--fault-slow-ms").arg("1"));
     let run = coordinator.wait(Duration::from_secs(120), "the probe run");
     assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
     let o = right.wait(Duration::from_secs(30), "the authenticated evaluator");
@@ -735,5 +733,89 @@ fn remote_evaluators_in_a_network_namespace_over_a_veth_pair_with_authentication
 
     faulty_remote_run(&net, &base.join("faulty"));
     drop(ns);
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn two_listening_runs_of_different_tasks_never_meet() {
+    let base = temp_dir("remote", "two");
+    std::fs::create_dir_all(&base).unwrap();
+    let start = |name: &str, task: &str| {
+        let port = free_port();
+        let connect = format!("tcp/127.0.0.1:{port}");
+        let token_file = base.join(format!("{name}.token"));
+        let mut args = run_args(&base.join(name));
+        let at = args.iter().position(|a| a == "zdt1").unwrap();
+        args[at] = task.into();
+        let child = Guard::spawn(
+            Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
+                .args(args)
+                .args(["--listen", &connect, "--await-remote", "1", "--token-file"])
+                .arg(&token_file),
+        );
+        wait_for_file(&token_file, Duration::from_secs(60));
+        (child, connect, token_file.display().to_string())
+    };
+    let (mut a, a_at, a_token) = start("a", "zdt1");
+    let (mut b, b_at, b_token) = start("b", "zdt2");
+    // A's token at B's endpoint: B has nothing under A's prefix.
+    let o = evaluator(&b_at, &["--token-file", &a_token])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no run"), "{}", stderr(&o));
+    for (run, at, token) in [(&mut a, &a_at, &a_token), (&mut b, &b_at, &b_token)] {
+        let mut remote = Guard::spawn(&mut evaluator(at, &["--token-file", token]));
+        let out = run.wait(Duration::from_secs(120), "a run");
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let o = remote.wait(Duration::from_secs(30), "its evaluator");
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(stderr(&o).contains(if at == &a_at {
+            "task zdt1"
+        } else {
+            "task zdt2"
+        }));
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn a_remote_evaluator_stops_on_sigterm_and_the_run_goes_on() {
+    let base = temp_dir("remote", "sigterm");
+    std::fs::create_dir_all(&base).unwrap();
+    let connect = format!("tcp/127.0.0.1:{}", free_port());
+    let token_file = base.join("token");
+    let mut coordinator = Guard::spawn(
+        Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
+            .args(run_args(&base.join("run")))
+            .args(["--listen", &connect, "--await-remote", "2", "--token-file"])
+            .arg(&token_file)
+            .env("RUST_LOG", "warn,hoap_coordinator=info"),
+    );
+    let log = collect_lines(&mut coordinator);
+    wait_for_file(&token_file, Duration::from_secs(60));
+    let token = token_file.display().to_string();
+    let mut first = Guard::spawn(&mut evaluator(&connect, &["--token-file", &token]));
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while count_lines(&log, "joined") < 1 {
+        assert!(Instant::now() < deadline, "{:?}", log.lock().unwrap());
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    unsafe {
+        libc::kill(first.0.as_ref().unwrap().id() as i32, libc::SIGTERM);
+    }
+    let o = first.wait(Duration::from_secs(10), "the SIGTERMed evaluator");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("stopped by a signal"), "{}", stderr(&o));
+    // It left; two more make the run start and finish.
+    let mut more: Vec<Guard> = (0..2)
+        .map(|_| Guard::spawn(&mut evaluator(&connect, &["--token-file", &token])))
+        .collect();
+    let run = coordinator.wait(Duration::from_secs(120), "the coordinator");
+    assert_eq!(run.status.code(), Some(0), "{:?}", log.lock().unwrap());
+    for m in &mut more {
+        let o = m.wait(Duration::from_secs(30), "an evaluator");
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
     let _ = std::fs::remove_dir_all(&base);
 }

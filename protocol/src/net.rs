@@ -202,6 +202,8 @@ pub enum JoinReply {
 }
 
 /// A message from the coordinator to one evaluator.
+// Decoded once per job and gone: boxing the request would buy nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ToWorker {
     /// A job.
