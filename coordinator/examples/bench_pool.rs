@@ -7,6 +7,11 @@
 //!   (batch wall time / jobs, median and p99 over R batches of N jobs), and the
 //!   latency of a one-job batch (median and p99 over M round trips).
 //!
+//! `bench_pool dispatch-zenoh [--evaluators E] [--in-flight K] [--jobs N] [--reps R] [--round-trips M]`
+//!   The same over zenoh on loopback: a listening pool with no local
+//!   evaluator and E `hoap-evaluator --connect` processes of one slot each,
+//!   against the iceoryx2 pool of E evaluators in the same run.
+//!
 //! `bench_pool throughput [--task kick|sit|null] [--spin-us S] [--task-file FILE] [--jobs-per-evaluator J] [--max-evaluators E]`
 //!   A real evaluation: the built-in kick or sit on its seed genome, the null
 //!   task busy-waiting S microseconds (default 500000, about one kick), or any
@@ -158,6 +163,115 @@ fn dispatch(args: &[String]) {
     );
 }
 
+/// Per-job cost with jobs in flight and one-job round trips of `p` (median, p99 in us).
+fn measure(
+    p: &mut dyn Backend,
+    batch: &[Vec<f64>],
+    reps: usize,
+    round_trips: usize,
+) -> [(f64, f64); 2] {
+    p.evaluate_batch(&batch[..batch.len().min(1000)]).unwrap(); // warm-up
+    let per_job: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            p.evaluate_batch(batch).unwrap();
+            t.elapsed().as_secs_f64() / batch.len() as f64
+        })
+        .collect();
+    let one = &batch[..1];
+    let rtt: Vec<f64> = (0..round_trips)
+        .map(|_| {
+            let t = Instant::now();
+            p.evaluate_batch(one).unwrap();
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    [stats_us(per_job), stats_us(rtt)]
+}
+
+fn dispatch_zenoh(args: &[String]) {
+    use hoap_coordinator::backend::RemoteConfig;
+    let evaluators: usize = arg(args, "--evaluators", 2);
+    let in_flight: usize = arg(args, "--in-flight", 4);
+    let jobs: usize = arg(args, "--jobs", 5_000);
+    let reps: usize = arg(args, "--reps", 7);
+    let round_trips: usize = arg(args, "--round-trips", 1_000);
+    let task = TaskSpec::Null(NullTask {
+        genes: 8,
+        spin_us: 0,
+    });
+    let batch = genomes(jobs, 8);
+    println!(
+        "dispatch over zenoh (loopback): null task, {jobs} jobs per batch x {reps} batches, {round_trips} single-job round trips"
+    );
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map(|a| a.port())
+        .expect("a free port");
+    let listen = format!("tcp/127.0.0.1:{port}");
+    let remote = RemoteConfig {
+        listen: listen.clone(),
+        auth_dictionary: None,
+        token_file: None,
+        await_remote: evaluators,
+    };
+    let config = PoolConfig {
+        evaluators: 0,
+        in_flight,
+        ..PoolConfig::default()
+    };
+    let mut p = ProcessPool::start_listening(task.clone(), config, &remote).unwrap_or_else(|e| {
+        eprintln!("bench_pool: cannot start the listening pool: {e}");
+        std::process::exit(1);
+    });
+    let token = p.remote_token().expect("it listens");
+    let bin = std::env::current_exe()
+        .unwrap()
+        .parent()
+        .and_then(|d| d.parent())
+        .map(|d| d.join("hoap-evaluator"))
+        .expect("target/<profile>/hoap-evaluator");
+    let mut children: Vec<std::process::Child> = (0..evaluators)
+        .map(|_| {
+            std::process::Command::new(&bin)
+                .args(["--connect", &listen, "--token", &token, "--workers", "1"])
+                .spawn()
+                .expect("hoap-evaluator starts")
+        })
+        .collect();
+    p.await_remote(evaluators).unwrap();
+    let [(zm, zp), (zrm, zrp)] = measure(&mut p, &batch, reps, round_trips);
+    drop(p); // the run's end: the evaluators leave
+    for c in &mut children {
+        let _ = c.wait();
+    }
+    let mut local = pool(&task, evaluators, in_flight);
+    let [(pm, pp), (rm, rp)] = measure(&mut local, &batch, reps, round_trips);
+    drop(local);
+    println!("{:<48} {:>12} {:>12}", "", "median [us]", "p99 [us]");
+    println!(
+        "{:<48} {zm:>12.2} {zp:>12.2}",
+        format!("zenoh ({evaluators} remote, {in_flight} in flight): per job")
+    );
+    println!(
+        "{:<48} {zrm:>12.2} {zrp:>12.2}",
+        "zenoh: one-job round trip"
+    );
+    println!(
+        "{:<48} {pm:>12.2} {pp:>12.2}",
+        format!("iceoryx2 pool ({evaluators}, {in_flight} in flight): per job")
+    );
+    println!(
+        "{:<48} {rm:>12.2} {rp:>12.2}",
+        "iceoryx2 pool: one-job round trip"
+    );
+    // README: a kick evaluation takes 0.39 s on one evaluator (2.57 evaluations/s).
+    println!(
+        "zenoh per-job dispatch as a share of a 0.39 s kick evaluation: {:.3} %",
+        zm * 1e-6 / 0.39 * 100.0
+    );
+}
+
 fn throughput(args: &[String]) {
     let task = match args.iter().position(|a| a == "--task-file") {
         Some(i) => {
@@ -274,9 +388,12 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("dispatch") => dispatch(&args[1..]),
+        Some("dispatch-zenoh") => dispatch_zenoh(&args[1..]),
         Some("throughput") => throughput(&args[1..]),
         _ => {
-            eprintln!("usage: bench_pool dispatch|throughput [options] (see the source's header)");
+            eprintln!(
+                "usage: bench_pool dispatch|dispatch-zenoh|throughput [options] (see the source's header)"
+            );
             std::process::exit(2);
         }
     }

@@ -249,6 +249,17 @@ fn listening_on_the_network_without_authentication_is_refused() {
         &with(&["--listen", "tcp/127.0.0.1:7447", "--backend", "threads"]),
         "threads",
     );
+    refused(
+        &with(&[
+            "--listen",
+            "tcp/127.0.0.1:7447",
+            "--token-file",
+            "/nonexistent/dir/token",
+        ]),
+        "--token-file",
+    );
+    refused(&with(&["--token-file", "t"]), "--listen");
+    refused(&with(&["--await-remote", "1"]), "--listen");
     assert!(!out.exists(), "a refused run creates no run directory");
     // The evaluator's own bad input.
     let bin = evaluator_bin();

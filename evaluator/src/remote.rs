@@ -319,6 +319,7 @@ fn serve_slot(
         let replies = session
             .declare_publisher(net::reply_key(&prefix, id))
             .congestion_control(CongestionControl::Block)
+            .express(true)
             .wait()
             .map_err(net_error("declare the reply publisher"))?;
         let _alive = session

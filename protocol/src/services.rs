@@ -145,6 +145,20 @@ pub struct CoordinatorRun {
     pub ready: Listener<Ipc>,
 }
 
+/// Another notifier of the run's ready event, for the coordinator itself: a
+/// thread that receives work from elsewhere (remote evaluators) wakes the
+/// coordinator's wait on `ready` with it. It takes one of the event's spare
+/// notifier places (see [`RunLimits`]).
+pub fn open_ready_notifier(node: &Node<Ipc>, run_id: &str) -> Result<Notifier<Ipc>, ServiceError> {
+    node.service_builder(&name(&ready_event(run_id))?)
+        .event()
+        .open()
+        .map_err(failed("open ready event"))?
+        .notifier_builder()
+        .create()
+        .map_err(failed("create ready notifier"))
+}
+
 /// Creates the run-wide services (the coordinator, once per run).
 pub fn create_run(
     node: &Node<Ipc>,

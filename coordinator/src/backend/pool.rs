@@ -211,9 +211,11 @@ impl ProcessPool {
         config: PoolConfig,
         remote: Option<&RemoteConfig>,
     ) -> Result<ProcessPool, PoolError> {
-        if config.evaluators == 0 || config.in_flight == 0 || config.max_tries == 0 {
+        // A listening pool may leave all the work to remote evaluators.
+        let no_local = config.evaluators == 0 && remote.is_none();
+        if no_local || config.in_flight == 0 || config.max_tries == 0 {
             return Err(PoolError::Config(format!(
-                "evaluators ({}), in_flight ({}) and max_tries ({}) must be at least 1",
+                "evaluators ({}, 0 only for a pool that listens), in_flight ({}) and max_tries ({}) must be at least 1",
                 config.evaluators, config.in_flight, config.max_tries
             )));
         }
@@ -223,7 +225,14 @@ impl ProcessPool {
         let bin = find_evaluator_bin(config.evaluator_bin.as_deref())?;
         let local = Iceoryx2Transport::open(&task, &config, bin)?;
         let remote = match remote {
-            Some(r) => Some(ZenohTransport::open(&task, r)?),
+            Some(r) => {
+                let waker = local.waker()?;
+                Some(ZenohTransport::open(
+                    &task,
+                    r,
+                    Box::new(move || waker.wake()),
+                )?)
+            }
             None => None,
         };
         let transport = MixedTransport { local, remote };

@@ -87,6 +87,15 @@ fn remote_config(args: &RunArgs, config: &RunConfig) -> Result<Option<RemoteConf
             addr.ip()
         )));
     }
+    if let Some(file) = &args.token_file {
+        let dir = file.parent().filter(|p| !p.as_os_str().is_empty());
+        if dir.is_some_and(|d| !d.is_dir()) {
+            return Err(Failure::Input(anyhow!(
+                "--token-file {}: its directory does not exist",
+                file.display()
+            )));
+        }
+    }
     Ok(Some(RemoteConfig {
         listen: listen.clone(),
         auth_dictionary: config.remote.auth_dictionary.clone(),

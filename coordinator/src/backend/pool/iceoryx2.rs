@@ -138,9 +138,28 @@ impl Iceoryx2Transport {
         self.dir.run_id()
     }
 
+    /// A waker of [`Transport::wait`] for other threads (see `zenoh`).
+    pub(crate) fn waker(&self) -> Result<Waker, PoolError> {
+        let notifier =
+            services::open_ready_notifier(&self.shared().node, self.dir.run_id()).map_err(ipc)?;
+        Ok(Waker(std::sync::Mutex::new(notifier)))
+    }
+
     /// The run's runtime directory.
     pub(crate) fn runtime_dir(&self) -> &Path {
         self.dir.path()
+    }
+}
+
+/// Wakes the transport's wait from any thread.
+pub(crate) struct Waker(std::sync::Mutex<iceoryx2::port::notifier::Notifier<Ipc>>);
+
+impl Waker {
+    pub(crate) fn wake(&self) {
+        let notifier = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        if let Err(e) = notifier.notify() {
+            tracing::debug!("pool: wake: {e:?}");
+        }
     }
 }
 

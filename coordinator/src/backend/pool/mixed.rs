@@ -1,7 +1,9 @@
 //! The pool's transport: its local iceoryx2 evaluators and, when the run
 //! listens, remote zenoh evaluators, under one scheduler. Calls are routed
 //! by worker id: the scheduler starts local workers (ids below
-//! [`FIRST_JOINED_ID`]), remote ones join with ids from it up.
+//! [`FIRST_JOINED_ID`]), remote ones join with ids from it up. The scheduler
+//! sleeps on the iceoryx2 transport's `ready` event, which the zenoh
+//! transport's threads also notify when something arrives from the network.
 
 use std::time::Duration;
 
@@ -11,11 +13,6 @@ use super::PoolError;
 use super::iceoryx2::Iceoryx2Transport;
 use super::transport::{Event, Exit, FIRST_JOINED_ID, Transport, WorkerId};
 use super::zenoh::ZenohTransport;
-
-/// While remote evaluators may answer, the iceoryx2 wait is cut into slices
-/// this long, after each of which zenoh's arrivals are looked at (a
-/// zenoh callback cannot wake iceoryx2's listener).
-pub(crate) const REMOTE_POLL: Duration = Duration::from_millis(2);
 
 /// Local evaluators, and remote ones if the run listens.
 pub(crate) struct MixedTransport {
@@ -62,7 +59,8 @@ impl Transport for MixedTransport {
         match &self.remote {
             None => self.local.wait(timeout),
             Some(r) if r.has_events() => Ok(()),
-            Some(_) => self.local.wait(timeout.min(REMOTE_POLL)),
+            // An arrival after the look notifies the ready event: no wake-up is lost.
+            Some(_) => self.local.wait(timeout),
         }
     }
 

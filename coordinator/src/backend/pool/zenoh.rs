@@ -14,7 +14,8 @@
 //! message an evaluator sends. Anything else is dropped and logged.
 //!
 //! zenoh calls back on its own threads; they fill [`Inner`] under a mutex
-//! and signal a condition variable, on which [`Transport::wait`] sleeps.
+//! and signal a condition variable, on which [`Transport::wait`] sleeps, and
+//! call a waker of the pool's iceoryx2 wait (`mixed`).
 
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -70,13 +71,22 @@ struct Inner {
     newly_gone: bool,
 }
 
-#[derive(Debug, Default)]
+/// Wakes whoever sleeps on the pool's other transport (the iceoryx2 one's `ready` event).
+pub(crate) type Wake = Box<dyn Fn() + Send + Sync>;
+
 struct Shared {
     inner: Mutex<Inner>,
     arrived: Condvar,
+    wake: Wake,
 }
 
 impl Shared {
+    /// Tells the sleepers that something arrived.
+    fn signal(&self) {
+        self.arrived.notify_all();
+        (self.wake)();
+    }
+
     fn lock(&self) -> MutexGuard<'_, Inner> {
         // A callback that panicked leaves consistent data (every change is one statement).
         self.inner.lock().unwrap_or_else(|e| e.into_inner())
@@ -133,9 +143,11 @@ impl ZenohTransport {
     /// Opens a zenoh session listening on `config.listen` and declares the
     /// run's task and join queryables, its reply and liveliness subscribers
     /// and the coordinator's liveliness token, under a fresh random prefix.
+    /// `wake` is called whenever an event arrives (from zenoh's threads).
     pub(crate) fn open(
         task: &TaskSpec,
         config: &RemoteConfig,
+        wake: Wake,
     ) -> Result<ZenohTransport, PoolError> {
         let token = Token::from_random(rand::random(), rand::random());
         let prefix = token.prefix();
@@ -149,6 +161,7 @@ impl ZenohTransport {
                 ..Inner::default()
             }),
             arrived: Condvar::new(),
+            wake,
         });
         let task_bytes = wire::task_bytes(&task.encode());
         let task_hash = task.hash();
@@ -223,7 +236,7 @@ impl ZenohTransport {
                         inner.gone.insert(id);
                         inner.newly_gone = true;
                         drop(inner);
-                        state.arrived.notify_all();
+                        state.signal();
                     }
                     // Never known to the scheduler: forgotten here.
                     Some(false) => {
@@ -395,7 +408,7 @@ fn from_worker(state: &Shared, id: WorkerId, bytes: &[u8]) {
         }
     }
     drop(inner);
-    state.arrived.notify_all();
+    state.signal();
 }
 
 impl Transport for ZenohTransport {
@@ -414,8 +427,11 @@ impl Transport for ZenohTransport {
             .publishers
             .get(&worker)
             .ok_or_else(|| PoolError::Net(format!("no remote evaluator {worker}")))?;
-        // Drop rather than block on a congested link: a lost job is a timeout, a
-        // blocked coordinator would stall every evaluator.
+        // Blocking (not dropping) on a full queue: with `express` every message
+        // takes a batch of zenoh's small queue, and dropping lost jobs under load
+        // (measured: a job and its 30 s timeout in a run of 40,000). zenoh closes a link
+        // blocked past its `wait_before_close` (5 s), so a stuck evaluator costs
+        // the coordinator at most that, and then leaves.
         publisher
             .put(ToWorker::Job(*request).encode())
             .wait()
@@ -438,7 +454,8 @@ impl Transport for ZenohTransport {
                 let publisher = self
                     .session
                     .declare_publisher(net::job_key(&self.prefix, id))
-                    .congestion_control(CongestionControl::Drop)
+                    .congestion_control(CongestionControl::Block)
+                    .express(true)
                     .wait()
                     .map_err(net("declare a job publisher"))?;
                 self.publishers.insert(id, publisher);
