@@ -17,6 +17,12 @@
 //!
 //! The coordinator's node is named [`COORDINATOR_NODE_NAME`]; an evaluator
 //! that no longer finds it alive exits.
+//!
+//! # Over the network
+//!
+//! Remote evaluators (zenoh) use the same [`Request`], [`Reply`] and
+//! [`Hello`], byte-encoded and framed with the wire version, under a run's
+//! own key prefix and token: [`net`].
 
 pub mod net;
 pub mod services;
