@@ -115,7 +115,7 @@ fn wait_for_file(path: &Path, limit: Duration) -> String {
         if let Ok(mut f) = std::fs::File::open(path) {
             let mut text = String::new();
             f.read_to_string(&mut text).unwrap();
-            if text.ends_with('\n') {
+            if text.ends_with('\n') && text.contains('.') {
                 return text.trim().to_string();
             }
         }
@@ -167,6 +167,12 @@ fn remote_evaluators_over_zenoh_write_the_front_of_the_local_pool_alone() {
 
     let mixed = base.join("mixed");
     let token_file = base.join("token");
+    // A token file left readable by others is made private before the token goes in.
+    std::fs::write(&token_file, "stale\n").unwrap();
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&token_file, std::fs::Permissions::from_mode(0o644)).unwrap();
+    }
     let connect = format!("tcp/127.0.0.1:{}", free_port());
     let mut coordinator = Guard::spawn(
         Command::new(env!("CARGO_BIN_EXE_hoap-evo"))

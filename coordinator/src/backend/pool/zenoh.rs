@@ -259,7 +259,7 @@ impl ZenohTransport {
             .wait()
             .map_err(net("declare the end publisher"))?;
 
-        let transport = ZenohTransport {
+        let mut transport = ZenohTransport {
             session,
             prefix,
             token,
@@ -274,7 +274,6 @@ impl ZenohTransport {
             _coordinator: coordinator,
             closed: false,
         };
-        let mut transport = transport;
         if let Some(path) = &config.token_file {
             write_private(path, &format!("{}\n", transport.token.reveal())).map_err(|e| {
                 PoolError::Config(format!(
@@ -304,16 +303,18 @@ impl ZenohTransport {
     }
 }
 
-/// Writes `text` to a new file at `path` readable by the user only.
+/// Writes `text` to a file at `path` readable by the user only (an existing
+/// file is made so before it is written).
 fn write_private(path: &Path, text: &str) -> std::io::Result<()> {
     use std::io::Write;
-    use std::os::unix::fs::OpenOptionsExt;
+    use std::os::unix::fs::{OpenOptionsExt, PermissionsExt};
     let mut f = std::fs::OpenOptions::new()
         .write(true)
         .create(true)
         .truncate(true)
         .mode(0o600)
         .open(path)?;
+    f.set_permissions(std::fs::Permissions::from_mode(0o600))?;
     f.write_all(text.as_bytes())
 }
 
