@@ -603,8 +603,7 @@ impl RunSource {
     }
 
     /// The final front (front.json) if the run is over, else the checkpoint's archive.
-    fn front(&self) -> Result<(bool, Vec<Member>, Option<checkpoint::Checkpoint>), ApiError> {
-        let ckpt = self.checkpoint();
+    fn front(&self) -> Result<(bool, Vec<Member>), ApiError> {
         let path = self.dir.join("front.json");
         if path.is_file() {
             let text = fs::read_to_string(&path)
@@ -629,10 +628,10 @@ impl RunSource {
                     metrics: serde_json::from_value(m["metrics"].clone()).ok(),
                 })
                 .collect();
-            return Ok((true, members, ckpt));
+            return Ok((true, members));
         }
-        let members = ckpt
-            .as_ref()
+        let members = self
+            .checkpoint()
             .map(|c| {
                 c.search
                     .archive
@@ -651,7 +650,7 @@ impl RunSource {
                     .collect()
             })
             .unwrap_or_default();
-        Ok((false, members, ckpt))
+        Ok((false, members))
     }
 
     /// generations.csv's rows, and the archive hypervolume of each generation.
@@ -745,7 +744,7 @@ impl Source for RunSource {
 
     fn run(&self) -> Result<RunData, ApiError> {
         let (generations, archive_hypervolume) = self.generations()?;
-        let (finished, members, _) = self.front()?;
+        let (finished, members) = self.front()?;
         let kick = matches!(self.task, TaskSpec::Kick(_));
         let front = members
             .iter()
@@ -792,7 +791,7 @@ impl Source for RunSource {
                 self.task_name
             )));
         };
-        let (_, members, _) = self.front()?;
+        let (_, members) = self.front()?;
         let m = members.get(index).ok_or_else(|| {
             ApiError::NotFound(format!(
                 "no front member {index}: the front has {}",
