@@ -20,7 +20,7 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use hoap_protocol::net::{self, FromWorker, JoinReply, JoinRequest, ToWorker, Token};
-use hoap_protocol::{Hello, WIRE_VERSION, wire};
+use hoap_protocol::wire;
 use hoap_tasks::TaskSpec;
 use zenoh::Wait;
 use zenoh::qos::CongestionControl;
@@ -263,7 +263,7 @@ fn join(
 ) -> Result<Option<(u32, u64)>, WorkerError> {
     let request = JoinRequest {
         secret: args.token.secret().to_string(),
-        wire_version: args.faults.wire_version.unwrap_or(WIRE_VERSION),
+        wire_version: args.faults.wire_version(),
         task_hash,
         pid: std::process::id(),
         host: host_name(),
@@ -327,13 +327,7 @@ fn serve_slot(
             .declare_token(net::alive_key(&prefix, id))
             .wait()
             .map_err(net_error("declare the liveliness token"))?;
-        let hello = Hello {
-            wire_version: args.faults.wire_version.unwrap_or(WIRE_VERSION),
-            evaluator_id: id,
-            pid: std::process::id(),
-            _reserved: 0,
-            task_hash,
-        };
+        let hello = args.faults.hello(id, task_hash);
         replies
             .put(FromWorker::Hello { ticket, hello }.encode())
             .wait()

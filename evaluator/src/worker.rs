@@ -18,9 +18,7 @@ use std::time::{Duration, Instant};
 
 use hoap_protocol::services::{self, EvaluatorEnds, ServiceError};
 use hoap_protocol::wire;
-use hoap_protocol::{
-    COORDINATOR_NODE_NAME, Hello, RefusalCode, Reply, Request, WIRE_VERSION, run_config,
-};
+use hoap_protocol::{COORDINATOR_NODE_NAME, RefusalCode, Reply, Request, run_config};
 use iceoryx2::node::NodeView;
 use iceoryx2::prelude::*;
 
@@ -116,13 +114,7 @@ pub fn run(args: &WorkerArgs) -> Result<Exit, WorkerError> {
         ready: notifier,
         announce: hello_publisher,
     } = ends;
-    let hello = Hello {
-        wire_version: args.faults.wire_version.unwrap_or(WIRE_VERSION),
-        evaluator_id: id,
-        pid: std::process::id(),
-        _reserved: 0,
-        task_hash,
-    };
+    let hello = args.faults.hello(id, task_hash);
     hello_publisher
         .send_copy(hello)
         .map_err(ipc("send hello"))?;

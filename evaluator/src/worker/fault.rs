@@ -61,6 +61,22 @@ impl Faults {
         Some(*kind)
     }
 
+    /// The wire version this evaluator announces: the real one unless faked.
+    pub fn wire_version(&self) -> u32 {
+        self.wire_version.unwrap_or(hoap_protocol::WIRE_VERSION)
+    }
+
+    /// The hello of evaluator `id` serving a task of hash `task_hash`.
+    pub fn hello(&self, id: u32, task_hash: u64) -> hoap_protocol::Hello {
+        hoap_protocol::Hello {
+            wire_version: self.wire_version(),
+            evaluator_id: id,
+            pid: std::process::id(),
+            _reserved: 0,
+            task_hash,
+        }
+    }
+
     /// Whether `genes` is the poison job.
     pub fn is_poison(&self, genes: &[f64]) -> bool {
         matches!((self.poison_gene, genes.first()), (Some(p), Some(g)) if p == *g)
