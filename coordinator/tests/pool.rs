@@ -2,7 +2,11 @@
 //! to in-process evaluation, faults (SIGKILL, hang, garbage, poison job),
 //! isolation of concurrent pools, and cleanup of processes and files.
 
+mod common;
+
 use std::path::PathBuf;
+
+use common::evaluator_bin;
 
 use hoap_coordinator::backend::Backend;
 use std::time::{Duration, Instant};
@@ -13,23 +17,6 @@ use hoap_tasks::NullTask;
 use hoap_tasks::{ErrorKind, Status};
 use hoap_tasks::{Evaluation, TaskSpec};
 use hoap_tasks::{Zdt, ZdtTask};
-
-/// target/<profile>/hoap-evaluator: this test binary lives in target/<profile>/deps/.
-fn evaluator_bin() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let bin = exe
-        .parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("hoap-evaluator");
-    assert!(
-        bin.is_file(),
-        "{} missing: build the workspace (cargo test --workspace)",
-        bin.display()
-    );
-    bin
-}
 
 /// A private runtime base per test, so tests running in parallel stay apart.
 fn runtime_dir(test: &str) -> PathBuf {

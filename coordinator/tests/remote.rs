@@ -11,24 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{hoap_evo, refused, temp_dir};
-
-/// target/<profile>/hoap-evaluator: this test binary lives in target/<profile>/deps/.
-fn evaluator_bin() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let bin = exe
-        .parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("hoap-evaluator");
-    assert!(
-        bin.is_file(),
-        "{} missing: build the workspace",
-        bin.display()
-    );
-    bin
-}
+use common::{evaluator_bin, hoap_evo, refused, temp_dir};
 
 /// A loopback port that was free a moment ago.
 fn free_port() -> u16 {
@@ -37,6 +20,19 @@ fn free_port() -> u16 {
         .local_addr()
         .unwrap()
         .port()
+}
+
+/// `hoap-evo` with `args`, listening at `connect`, holding its first
+/// generation until `await_remote` remote evaluators joined, its token written
+/// to `token_file`.
+fn listening(args: Vec<String>, connect: &str, await_remote: usize, token_file: &Path) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_hoap-evo"));
+    cmd.args(args)
+        .args(["--listen", connect, "--await-remote"])
+        .arg(await_remote.to_string())
+        .arg("--token-file")
+        .arg(token_file);
+    cmd
 }
 
 /// A small ZDT run on one local evaluator into `out`.
@@ -174,12 +170,7 @@ fn remote_evaluators_over_zenoh_write_the_front_of_the_local_pool_alone() {
         std::fs::set_permissions(&token_file, std::fs::Permissions::from_mode(0o644)).unwrap();
     }
     let connect = format!("tcp/127.0.0.1:{}", free_port());
-    let mut coordinator = Guard::spawn(
-        Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
-            .args(run_args(&mixed))
-            .args(["--listen", &connect, "--await-remote", "2", "--token-file"])
-            .arg(&token_file),
-    );
+    let mut coordinator = Guard::spawn(&mut listening(run_args(&mixed), &connect, 2, &token_file));
     let token = wait_for_file(&token_file, Duration::from_secs(60));
     let meta = std::fs::metadata(&token_file).unwrap();
     use std::os::unix::fs::PermissionsExt;
@@ -504,10 +495,7 @@ fn faulty_remote_run(net: &Network, base: &Path) {
     let connect = format!("tcp/{}:{port}", net.ip);
     let token_file = base.join("token");
     let mut coordinator = Guard::spawn(
-        Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
-            .args(args(&base.join("faulty")))
-            .args(["--listen", &connect, "--await-remote", "2", "--token-file"])
-            .arg(&token_file)
+        listening(args(&base.join("faulty")), &connect, 2, &token_file)
             .env("RUST_LOG", "warn,hoap_coordinator=info"),
     );
     let log = collect_lines(&mut coordinator);
@@ -713,11 +701,8 @@ fn remote_evaluators_in_a_network_namespace_over_a_veth_pair_with_authentication
     let connect = format!("tcp/{}:{port}", ns.host_ip);
     let token_file = base.join("probe-token");
     let mut coordinator = Guard::spawn(
-        Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
-            .args(run_args(&base.join("probe")))
-            .args(["--config", &config.display().to_string()])
-            .args(["--listen", &connect, "--await-remote", "1", "--token-file"])
-            .arg(&token_file),
+        listening(run_args(&base.join("probe")), &connect, 1, &token_file)
+            .args(["--config", &config.display().to_string()]),
     );
     wait_for_file(&token_file, Duration::from_secs(60));
     let token = token_file.display().to_string();
@@ -764,12 +749,7 @@ fn two_listening_runs_of_different_tasks_never_meet() {
         let mut args = run_args(&base.join(name));
         let at = args.iter().position(|a| a == "zdt1").unwrap();
         args[at] = task.into();
-        let child = Guard::spawn(
-            Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
-                .args(args)
-                .args(["--listen", &connect, "--await-remote", "1", "--token-file"])
-                .arg(&token_file),
-        );
+        let child = Guard::spawn(&mut listening(args, &connect, 1, &token_file));
         wait_for_file(&token_file, Duration::from_secs(60));
         (child, connect, token_file.display().to_string())
     };
@@ -803,10 +783,7 @@ fn a_remote_evaluator_stops_on_sigterm_and_the_run_goes_on() {
     let connect = format!("tcp/127.0.0.1:{}", free_port());
     let token_file = base.join("token");
     let mut coordinator = Guard::spawn(
-        Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
-            .args(run_args(&base.join("run")))
-            .args(["--listen", &connect, "--await-remote", "2", "--token-file"])
-            .arg(&token_file)
+        listening(run_args(&base.join("run")), &connect, 2, &token_file)
             .env("RUST_LOG", "warn,hoap_coordinator=info"),
     );
     let log = collect_lines(&mut coordinator);

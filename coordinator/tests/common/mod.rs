@@ -1,5 +1,6 @@
 //! What the command-line tests share: a fresh temporary directory, the
-//! `hoap-evo` binary run with arguments, its JSON answer, and its refusal.
+//! `hoap-evo` binary run with arguments, its JSON answer, and its refusal;
+//! where the `hoap-evaluator` binary is.
 #![allow(dead_code)] // each test file uses its own part
 
 use std::path::PathBuf;
@@ -35,4 +36,21 @@ pub(crate) fn refused(out: &Output, needle: &str) {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains(needle), "expected {needle:?} in: {err}");
+}
+
+/// target/<profile>/hoap-evaluator: a test binary lives in target/<profile>/deps/.
+pub(crate) fn evaluator_bin() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let bin = exe
+        .parent()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .join("hoap-evaluator");
+    assert!(
+        bin.is_file(),
+        "{} missing: build the workspace (cargo test --workspace)",
+        bin.display()
+    );
+    bin
 }
