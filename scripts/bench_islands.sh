@@ -2,8 +2,8 @@
 # Run throughput against its limit with 1, 2, 4 and 8 islands: a kick run (MOGA, `kick.toml`,
 # the process pool) of the same 32 offspring a generation, split over the islands, for
 # GENERATIONS generations. The limit is evaluators / (CPU seconds per evaluation), the CPU
-# measured on the run's own evaluator processes (rusage of the reaped children, less nothing:
-# the coordinator's share is included, so the figure is a lower bound on the efficiency):
+# that of the whole run, coordinator and reaped evaluator processes (the coordinator's share
+# counts as evaluation, so the efficiency is slightly overstated by its small part):
 # efficiency = evaluations/s achieved / limit = CPU seconds / (evaluators x wall seconds).
 #
 #   scripts/bench_islands.sh [EVALUATORS=2] [GENERATIONS=4]

@@ -34,7 +34,7 @@ import re, sys
 # frame, looking from the leaf up; phases outside the stepping loop are matched anywhere.
 PHASES = [
     ("pipeline (pose -> ZMP-balanced trajectory)", r"^hoap_pipeline::"),
-    ("building the rapier world", r"Simulation::new|SimRobot::insert|scene::build|::insert_"),
+    ("building the rapier world", r"^hoap_sim::(simulation::Simulation::new|robot::SimRobot::insert|scene::(insert_|new_world))"),
     ("the ball rolled to rest", r"roll_to_rest"),
 ]
 STEP_PARTS = [
