@@ -189,10 +189,17 @@ fn remote_evaluators_over_zenoh_write_the_front_of_the_local_pool_alone() {
         &connect,
         &["--token", &token, "--fault-wire-version", "999"],
     ));
+    // One with the run's token that forges another task's hash when it joins: refused, no work.
+    let mut forged = Guard::spawn(&mut evaluator(
+        &connect,
+        &["--token", &token, "--fault-task-hash", "123456789abcdef0"],
+    ));
     let stranger = stranger.wait(Duration::from_secs(60), "the stranger");
     refused(&stranger, "wrong token");
     let old = old.wait(Duration::from_secs(60), "the old evaluator");
     refused(&old, "wire version 999");
+    let forged = forged.wait(Duration::from_secs(60), "the forged evaluator");
+    refused(&forged, "holds task 123456789abcdef0");
 
     let token_arg = token_file.display().to_string();
     let mut remotes: Vec<Guard> = (0..2)
@@ -213,6 +220,42 @@ fn remote_evaluators_over_zenoh_write_the_front_of_the_local_pool_alone() {
         remote_jobs += jobs;
     }
     assert!(remote_jobs < 2 * 12 * 7, "the local evaluator worked too");
+    // Every generation used the local evaluator and both remote ones (the
+    // first batch fills every evaluator's credit at once) ...
+    let mut reader = csv::Reader::from_path(mixed.join("generations.csv")).unwrap();
+    let column = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "evaluators")
+        .expect("an evaluators column");
+    let in_use: Vec<String> = reader
+        .records()
+        .map(|r| r.unwrap()[column].to_string())
+        .collect();
+    assert_eq!(in_use, vec!["3"; 2 * 7], "evaluators in use per row");
+    // ... and the progress names each host, its evaluators and its rate.
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname").unwrap();
+    let log = stderr(&run);
+    let last = log
+        .lines()
+        .rfind(|l| l.contains("gen 6/6 done"))
+        .unwrap_or_else(|| panic!("no progress line of the last generation in: {log}"));
+    assert!(
+        last.contains("(local 1 evaluator ")
+            && last.contains(&format!(", {} 2 evaluators ", host.trim())),
+        "{last}"
+    );
+    let hosts = summary["hosts"].as_array().expect("hosts in the summary");
+    assert_eq!(hosts.len(), 2, "{summary}");
+    assert_eq!(hosts[0]["host"], "local");
+    assert_eq!(hosts[1]["host"], host.trim());
+    assert_eq!(hosts[1]["most_evaluators"], 2);
+    assert_eq!(hosts[1]["evaluations"], remote_jobs, "{summary}");
+    assert_eq!(
+        hosts[0]["evaluations"].as_u64().unwrap() + remote_jobs,
+        2 * 12 * 7
+    );
     assert_eq!(
         std::fs::read(alone.join("front.json")).unwrap(),
         std::fs::read(mixed.join("front.json")).unwrap(),

@@ -70,18 +70,21 @@ fn read(path: PathBuf) -> Vec<u8> {
     std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// generations.csv with its one measured column (`evaluations_per_s`) blanked.
+/// generations.csv with its measured columns (`evaluations_per_s`, and
+/// `evaluators`, which the sessions' thread counts set) blanked.
 fn generations_without_rates(dir: &Path) -> Vec<Vec<String>> {
     let mut reader = csv::Reader::from_path(dir.join("generations.csv")).unwrap();
     let header = reader.headers().unwrap().clone();
-    let rate = header
+    let measured: Vec<usize> = ["evaluations_per_s", "evaluators"]
         .iter()
-        .position(|h| h == "evaluations_per_s")
-        .unwrap();
+        .map(|name| header.iter().position(|h| h == *name).unwrap())
+        .collect();
     let mut rows = vec![header.iter().map(String::from).collect::<Vec<_>>()];
     for r in reader.records() {
         let mut row: Vec<String> = r.unwrap().iter().map(String::from).collect();
-        row[rate].clear();
+        for &i in &measured {
+            row[i].clear();
+        }
         rows.push(row);
     }
     rows

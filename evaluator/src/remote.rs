@@ -301,7 +301,7 @@ fn serve_slot(
     task: &TaskSpec,
     slot: usize,
 ) -> Result<(), WorkerError> {
-    let task_hash = task.hash();
+    let task_hash = args.faults.task_hash(task.hash());
     let prefix = args.token.prefix();
     while !run.over() {
         if !run.coordinator_alive.load(Ordering::SeqCst) {

@@ -6,6 +6,7 @@
 pub(crate) mod pool;
 pub(crate) mod threads;
 
+pub(crate) use pool::LOCAL_HOST;
 pub use pool::{PoolConfig, PoolError, ProcessPool, RemoteConfig, TimeoutPolicy, shm_files};
 pub use threads::ThreadsBackend;
 
@@ -22,6 +23,22 @@ pub struct BackendStats {
     pub retried_evaluations: u64,
     /// Evaluator processes started to replace dead or hung ones.
     pub evaluator_restarts: u64,
+}
+
+/// One host's part in a batch: how many of its evaluators were in service
+/// when the batch ended, how many answered at least one of its jobs, and how
+/// many jobs they answered. A measurement, not a result.
+#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct HostUsage {
+    /// `local` for the coordinator's machine, else the name the evaluators
+    /// gave when they joined.
+    pub host: String,
+    /// Evaluators of the host in service at the end of the batch.
+    pub connected: usize,
+    /// Evaluators of the host that answered at least one job of the batch.
+    pub used: usize,
+    /// Jobs of the batch its evaluators answered.
+    pub evaluations: usize,
 }
 
 /// Why a batch could not be evaluated.
@@ -56,4 +73,11 @@ pub trait Backend {
 
     /// Counters so far.
     fn stats(&self) -> BackendStats;
+
+    /// Each host's part in the last batch, the coordinator's machine first,
+    /// then by name; empty before the first batch, and from a backend that
+    /// does not know (the run's records then leave the evaluators blank).
+    fn last_batch_hosts(&self) -> Vec<HostUsage> {
+        Vec::new()
+    }
 }

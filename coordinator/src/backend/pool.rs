@@ -46,10 +46,11 @@ use self::iceoryx2::Iceoryx2Transport;
 use self::mixed::MixedTransport;
 pub use self::zenoh::RemoteConfig;
 use self::zenoh::ZenohTransport;
-use super::{Backend, BackendError, BackendStats, Finished};
+use super::{Backend, BackendError, BackendStats, Finished, HostUsage};
 pub use runtime_dir::shm_files;
 use scheduler::{Scheduler, SchedulerConfig};
 pub use timeout::TimeoutPolicy;
+pub(crate) use transport::LOCAL_HOST;
 
 /// The evaluator binary's file name.
 pub(crate) const EVALUATOR_BIN: &str = "hoap-evaluator";
@@ -302,6 +303,10 @@ impl Backend for ProcessPool {
 
     fn stats(&self) -> BackendStats {
         self.scheduler.stats()
+    }
+
+    fn last_batch_hosts(&self) -> Vec<HostUsage> {
+        self.scheduler.last_batch_hosts()
     }
 }
 

@@ -9,14 +9,17 @@
 use hoap_tasks::{Evaluation, TaskSpec};
 use rayon::prelude::*;
 
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 
-use super::{Backend, BackendError, BackendStats, Finished};
+use super::{Backend, BackendError, BackendStats, Finished, HostUsage, LOCAL_HOST};
 
 pub struct ThreadsBackend {
     task: TaskSpec,
     pool: rayon::ThreadPool,
     stats: BackendStats,
+    /// The last batch's evaluations per thread of the pool.
+    last_per_thread: Vec<usize>,
 }
 
 impl ThreadsBackend {
@@ -33,6 +36,7 @@ impl ThreadsBackend {
             task,
             pool,
             stats: BackendStats::default(),
+            last_per_thread: Vec::new(),
         })
     }
 
@@ -55,6 +59,10 @@ impl Backend for ThreadsBackend {
         finished: Finished<'_>,
     ) -> Result<Vec<Evaluation>, BackendError> {
         let (task, pool) = (&self.task, &self.pool);
+        let per_thread: Vec<AtomicUsize> = (0..pool.current_num_threads())
+            .map(|_| AtomicUsize::new(0))
+            .collect();
+        let per_thread_ref = &per_thread;
         let (done_tx, done_rx) = mpsc::channel::<()>();
         let results: Option<Vec<Evaluation>> = std::thread::scope(|scope| {
             let evaluating = scope.spawn(move || {
@@ -63,6 +71,9 @@ impl Backend for ThreadsBackend {
                         .par_iter()
                         .map(|g| {
                             let result = (!crate::interrupt::requested()).then(|| task.evaluate(g));
+                            if let Some(i) = rayon::current_thread_index() {
+                                per_thread_ref[i].fetch_add(1, Ordering::Relaxed);
+                            }
                             // The receiver outlives the senders; a send cannot fail.
                             let _ = done_tx.send(());
                             result
@@ -82,11 +93,25 @@ impl Backend for ThreadsBackend {
             return Err(BackendError::Interrupted);
         };
         self.stats.evaluations += results.len() as u64;
+        self.last_per_thread = per_thread.into_iter().map(|n| n.into_inner()).collect();
         Ok(results)
     }
 
     fn stats(&self) -> BackendStats {
         self.stats
+    }
+
+    /// One host, this one: its threads are its evaluators.
+    fn last_batch_hosts(&self) -> Vec<HostUsage> {
+        if self.last_per_thread.is_empty() {
+            return Vec::new();
+        }
+        vec![HostUsage {
+            host: LOCAL_HOST.to_string(),
+            connected: self.last_per_thread.len(),
+            used: self.last_per_thread.iter().filter(|&&n| n > 0).count(),
+            evaluations: self.last_per_thread.iter().sum(),
+        }]
     }
 }
 
@@ -110,6 +135,12 @@ mod tests {
             assert_eq!(e, &task.evaluate(g));
         }
         assert_eq!(b.stats().evaluations, 100);
+        let hosts = b.last_batch_hosts();
+        assert_eq!(hosts.len(), 1);
+        assert_eq!(hosts[0].host, LOCAL_HOST);
+        assert_eq!(hosts[0].connected, 2);
+        assert!((1..=2).contains(&hosts[0].used), "{hosts:?}");
+        assert_eq!(hosts[0].evaluations, 100);
     }
 
     #[test]

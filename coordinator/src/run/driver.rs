@@ -13,7 +13,7 @@ use super::evaluations::EvaluationLog;
 use super::history::HistoryLog;
 use super::observer::{Observer, Outcome, RunContext};
 use super::record::RunRecord;
-use crate::backend::{Backend, BackendError, BackendStats};
+use crate::backend::{Backend, BackendError, BackendStats, HostUsage};
 use crate::search::Search;
 
 /// Hashes a checkpoint must carry to be resumed under this run.
@@ -82,7 +82,7 @@ pub(crate) fn drive(
             Err(e) => return Err(RunError::Backend(e)),
         };
         let batch_s = t.elapsed().as_secs_f64();
-        let added = record.add(ctx.problem, &report, batch_s);
+        let added = record.add(ctx.problem, &report, batch_s, backend.last_batch_hosts());
         record.evaluations_log = logs.evaluations.append(&report, record.evaluations_log)?;
         record.history_log = logs
             .history
@@ -125,6 +125,10 @@ impl Backend for Counted<'_> {
 
     fn stats(&self) -> BackendStats {
         self.inner.stats()
+    }
+
+    fn last_batch_hosts(&self) -> Vec<HostUsage> {
+        self.inner.last_batch_hosts()
     }
 }
 

@@ -1,5 +1,6 @@
 //! `history.bin`: the run record's per-generation history (the rows of
-//! generations.csv and the archive's hypervolume), appended a generation at a
+//! generations.csv, the archive's hypervolume and each host's part in the
+//! batch), appended a generation at a
 //! time so that a checkpoint stays the same size however long the run.
 //!
 //! Layout (little-endian): magic `HOAPHIST` (8 bytes), format version (u32),
@@ -21,12 +22,12 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::evaluations::LogPosition;
-use super::record::GenerationRow;
+use super::record::{GenerationRow, HostRow};
 
 /// The file's name in the run directory.
 pub(crate) const FILE_NAME: &str = "history.bin";
 const MAGIC: &[u8; 8] = b"HOAPHIST";
-const FORMAT_VERSION: u32 = 1;
+const FORMAT_VERSION: u32 = 2;
 const HEADER_LEN: u64 = 8 + 4;
 const FRAME_HEADER_LEN: usize = 4 + 8;
 
@@ -37,6 +38,8 @@ pub(crate) struct GenerationHistory {
     pub rows: Vec<GenerationRow>,
     /// The whole run's archive hypervolume after the generation.
     pub archive_hypervolume: Option<f64>,
+    /// Each host's part in the generation's batch.
+    pub hosts: Vec<HostRow>,
 }
 
 /// Why the history could not be read back.
@@ -249,6 +252,7 @@ mod tests {
                     fallen: 1,
                     errors: 0,
                     evaluations_per_s: 2.5,
+                    evaluators: Some(3),
                     best_so_far_fitness: Some(1.0),
                     best_so_far: vec![Some(0.25)],
                     objective_mean: vec![Some(0.1)],
@@ -257,6 +261,13 @@ mod tests {
                 })
                 .collect(),
             archive_hypervolume: Some(g as f64),
+            hosts: vec![HostRow {
+                host: "local".into(),
+                connected: 3,
+                used: 3,
+                evaluations: 10 * g,
+                evaluations_per_s: 2.5,
+            }],
         }
     }
 

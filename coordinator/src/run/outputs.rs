@@ -160,6 +160,7 @@ fn generations_header(problem: &Problem) -> Vec<String> {
             "fallen",
             "errors",
             "evaluations_per_s",
+            "evaluators",
         ]
         .map(String::from),
     );
@@ -200,6 +201,7 @@ fn generation_cells(problem: &Problem, record: &RunRecord, r: &GenerationRow) ->
         r.fallen.to_string(),
         r.errors.to_string(),
         format!("{:.1}", r.evaluations_per_s),
+        r.evaluators.map_or(String::new(), |n| n.to_string()),
     ]);
     cells.push(opt(r.best_so_far_fitness));
     cells.extend(per_headline(&r.best_so_far));
@@ -279,6 +281,40 @@ pub struct Summary {
     pub front: Vec<Vec<f64>>,
     pub lost_evaluations: u64,
     pub retried_evaluations: u64,
+    /// Each host's part in the whole run, the local host first.
+    pub hosts: Vec<HostTotal>,
+}
+
+/// One host's part in a whole run (the sum of its [`HostRow`](super::record::HostRow)s).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct HostTotal {
+    pub host: String,
+    /// Jobs its evaluators answered.
+    pub evaluations: usize,
+    /// The most evaluators it had in service at the end of a batch.
+    pub most_evaluators: usize,
+}
+
+/// Each host's part in the whole run, in the order hosts first appear (the
+/// local host first in every batch).
+fn host_totals(record: &RunRecord) -> Vec<HostTotal> {
+    let mut totals: Vec<HostTotal> = Vec::new();
+    for row in record.hosts.iter().flatten() {
+        let i = match totals.iter().position(|t| t.host == row.host) {
+            Some(i) => i,
+            None => {
+                totals.push(HostTotal {
+                    host: row.host.clone(),
+                    evaluations: 0,
+                    most_evaluators: 0,
+                });
+                totals.len() - 1
+            }
+        };
+        totals[i].evaluations += row.evaluations;
+        totals[i].most_evaluators = totals[i].most_evaluators.max(row.connected);
+    }
+    totals
 }
 
 pub(crate) fn summary(
@@ -315,6 +351,7 @@ pub(crate) fn summary(
         front: file.front.iter().map(|e| e.objectives.clone()).collect(),
         lost_evaluations: record.backend.lost_evaluations,
         retried_evaluations: record.backend.retried_evaluations,
+        hosts: host_totals(record),
     }
 }
 

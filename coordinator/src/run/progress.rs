@@ -18,6 +18,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::RunError;
 use super::observer::{Observer, Outcome, RunContext};
 use super::record::RunRecord;
+use crate::backend::LOCAL_HOST;
 use crate::search::{GenerationReport, Search};
 
 /// Least time between two progress log lines without a terminal.
@@ -127,11 +128,46 @@ fn best_so_far(ctx: &RunContext, record: &RunRecord) -> String {
     }
 }
 
-/// The generation, how far its batch is, the rate and the best so far.
+/// Each host's evaluators in service and evaluations per second in the last
+/// batch (`local 2 evaluators 1.6/s, node7 4 evaluators 3.1/s`; only the
+/// count, `2 evaluators`, when all are local), or nothing before the first
+/// batch and for a backend that does not say.
+fn hosts(record: &RunRecord) -> String {
+    let Some(hosts) = record.hosts.last() else {
+        return String::new();
+    };
+    let plural = |n: usize| if n == 1 { "" } else { "s" };
+    if let [only] = &hosts[..]
+        && only.host == LOCAL_HOST
+    {
+        return format!("{} evaluator{}", only.connected, plural(only.connected));
+    }
+    hosts
+        .iter()
+        .map(|h| {
+            format!(
+                "{} {} evaluator{} {:.1}/s",
+                h.host,
+                h.connected,
+                plural(h.connected),
+                h.evaluations_per_s
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The generation, how far its batch is, the rate, each host's part and the best so far.
 fn message(ctx: &RunContext, record: &RunRecord, generation: usize, batch: String) -> String {
     let rate = record.rows.last().map_or(0.0, |r| r.evaluations_per_s);
+    let hosts = hosts(record);
+    let hosts = if hosts.is_empty() {
+        hosts
+    } else {
+        format!(" ({hosts})")
+    };
     format!(
-        "gen {generation}/{} {batch}, {rate:.1} evals/s, {}",
+        "gen {generation}/{} {batch}, {rate:.1} evals/s{hosts}, {}",
         ctx.config.generations,
         best_so_far(ctx, record)
     )
@@ -224,6 +260,29 @@ impl Observer for Progress {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::record::HostRow;
+
+    #[test]
+    fn the_hosts_part_names_each_host_its_evaluators_and_rate() {
+        let mut record = RunRecord::default();
+        assert_eq!(hosts(&record), "");
+        let row = |host: &str, connected, evaluations_per_s| HostRow {
+            host: host.into(),
+            connected,
+            used: connected,
+            evaluations: 10,
+            evaluations_per_s,
+        };
+        record.hosts.push(vec![row("local", 2, 1.55)]);
+        assert_eq!(hosts(&record), "2 evaluators");
+        record
+            .hosts
+            .push(vec![row("local", 2, 1.55), row("node7", 1, 0.8)]);
+        assert_eq!(
+            hosts(&record),
+            "local 2 evaluators 1.6/s, node7 1 evaluator 0.8/s"
+        );
+    }
 
     #[test]
     fn the_plan_expects_every_remaining_batch() {

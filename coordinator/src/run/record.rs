@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::evaluations::LogPosition;
 use super::history::GenerationHistory;
-use crate::backend::BackendStats;
+use crate::backend::{BackendStats, HostUsage};
 use crate::search::ga;
 use crate::search::{GenerationReport, Individual, Problem};
 
@@ -33,6 +33,9 @@ pub struct GenerationRow {
     pub errors: usize,
     /// Evaluations per second of the whole batch (a measurement, not a result).
     pub evaluations_per_s: f64,
+    /// Evaluators that answered at least one job of the whole batch, over
+    /// every host (a measurement; `None` from a backend that does not say).
+    pub evaluators: Option<usize>,
     /// The run's best individual so far (all islands, this generation
     /// included; see [`RunRecord::best`]): its scalar fitness...
     pub best_so_far_fitness: Option<f64>,
@@ -45,6 +48,39 @@ pub struct GenerationRow {
     /// This generation's lethal evaluations on the island by reason, in the
     /// order of `LethalReason::ALL`.
     pub lethal_by_reason: Vec<usize>,
+}
+
+/// One host's part in one generation's batch (in `history.bin` and the
+/// progress line): the backend's [`HostUsage`] and the rate it makes over the
+/// batch's wall time. Measurements, not results.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HostRow {
+    pub host: String,
+    /// Evaluators of the host in service at the end of the batch.
+    pub connected: usize,
+    /// Evaluators of the host that answered at least one job.
+    pub used: usize,
+    /// Jobs its evaluators answered.
+    pub evaluations: usize,
+    /// `evaluations` over the batch's wall time.
+    pub evaluations_per_s: f64,
+}
+
+impl HostRow {
+    fn new(usage: HostUsage, batch_s: f64) -> HostRow {
+        let evaluations_per_s = if batch_s > 0.0 {
+            usage.evaluations as f64 / batch_s
+        } else {
+            0.0
+        };
+        HostRow {
+            host: usage.host,
+            connected: usage.connected,
+            used: usage.used,
+            evaluations: usage.evaluations,
+            evaluations_per_s,
+        }
+    }
 }
 
 /// Mean and sample standard deviation (`None` for no values; the deviation also for one).
@@ -71,6 +107,9 @@ pub struct RunRecord {
     /// Best archive hypervolume per generation; in `history.bin`, not the checkpoint.
     #[serde(skip)]
     pub archive_hypervolume: Vec<Option<f64>>,
+    /// Each host's part in each generation's batch; in `history.bin`, not the checkpoint.
+    #[serde(skip)]
+    pub hosts: Vec<Vec<HostRow>>,
     /// Wall time of all sessions so far [s].
     pub wall_s: f64,
     /// Backend counters of all sessions so far.
@@ -82,14 +121,20 @@ pub struct RunRecord {
 }
 
 impl RunRecord {
-    /// Takes in one generation that took `batch_s` seconds to evaluate; what
-    /// it added to the history.
+    /// Takes in one generation that took `batch_s` seconds to evaluate on
+    /// `hosts`; what it added to the history.
     pub(crate) fn add(
         &mut self,
         problem: &Problem,
         report: &GenerationReport,
         batch_s: f64,
+        hosts: Vec<HostUsage>,
     ) -> GenerationHistory {
+        let evaluators = (!hosts.is_empty()).then(|| hosts.iter().map(|h| h.used).sum());
+        let hosts: Vec<HostRow> = hosts
+            .into_iter()
+            .map(|h| HostRow::new(h, batch_s))
+            .collect();
         let rate = if batch_s > 0.0 {
             report.batch as f64 / batch_s
         } else {
@@ -152,6 +197,7 @@ impl RunRecord {
                 fallen: s.fallen,
                 errors: s.errors,
                 evaluations_per_s: rate,
+                evaluators,
                 best_so_far_fitness,
                 best_so_far: best_so_far.clone(),
                 objective_mean,
@@ -160,9 +206,11 @@ impl RunRecord {
             });
         }
         self.archive_hypervolume.push(report.archive_hypervolume);
+        self.hosts.push(hosts.clone());
         GenerationHistory {
             rows: self.rows[first_row..].to_vec(),
             archive_hypervolume: report.archive_hypervolume,
+            hosts,
         }
     }
 
@@ -171,6 +219,7 @@ impl RunRecord {
         for g in generations {
             self.rows.extend(g.rows);
             self.archive_hypervolume.push(g.archive_hypervolume);
+            self.hosts.push(g.hosts);
         }
     }
 

@@ -76,9 +76,16 @@ struct Cli {
     /// Fault injection: announce this wire version.
     #[arg(long, hide = true)]
     fault_wire_version: Option<u32>,
+    /// Fault injection: announce this task hash (hexadecimal) when joining a run.
+    #[arg(long, hide = true, value_parser = parse_hex_u64)]
+    fault_task_hash: Option<u64>,
     /// Fault injection: sleep this many milliseconds before every evaluation (a slow host).
     #[arg(long, hide = true)]
     fault_slow_ms: Option<u64>,
+}
+
+fn parse_hex_u64(s: &str) -> Result<u64, String> {
+    u64::from_str_radix(s, 16).map_err(|e| format!("not a hexadecimal u64: {e}"))
 }
 
 fn main() {
@@ -88,6 +95,7 @@ fn main() {
         once: cli.fault_once.zip(cli.fault_marker.clone()),
         poison_gene: cli.fault_poison_gene,
         wire_version: cli.fault_wire_version,
+        task_hash: cli.fault_task_hash,
         slow: cli.fault_slow_ms.map(std::time::Duration::from_millis),
     };
     match cli.connect.clone() {

@@ -45,6 +45,8 @@ pub struct Faults {
     pub poison_gene: Option<f64>,
     /// Announce this wire version instead of the real one.
     pub wire_version: Option<u32>,
+    /// Announce this task hash instead of the task's (a forged join).
+    pub task_hash: Option<u64>,
     /// Sleep this long before every evaluation (a slow host).
     pub slow: Option<std::time::Duration>,
 }
@@ -64,6 +66,12 @@ impl Faults {
     /// The wire version this evaluator announces: the real one unless faked.
     pub fn wire_version(&self) -> u32 {
         self.wire_version.unwrap_or(hoap_protocol::WIRE_VERSION)
+    }
+
+    /// The task hash this evaluator announces for a task of hash `real`:
+    /// that one unless faked.
+    pub fn task_hash(&self, real: u64) -> u64 {
+        self.task_hash.unwrap_or(real)
     }
 
     /// The hello of evaluator `id` serving a task of hash `task_hash`.

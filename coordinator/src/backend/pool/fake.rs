@@ -251,22 +251,23 @@ impl Transport for FakeTransport {
         let Some(w) = self.worker(worker) else {
             return Err(PoolError::Ipc(format!("no worker {worker}")));
         };
-        if w.dies_at.is_some() {
-            // Sent to a dead or dying worker: "succeeds", and is never processed.
+        let begin = w.busy_until.max(clock);
+        let delay = match fault {
+            Some(JobFault::Delay(d)) => d,
+            _ => Duration::ZERO,
+        };
+        let done = begin + eval_time + delay;
+        if w.dies_at.is_some_and(|t| t < done) {
+            // Sent to a worker dead or dying before it could answer:
+            // "succeeds", and is never processed.
             return Ok(());
         }
-        let begin = w.busy_until.max(clock);
         if let Some(f @ (JobFault::Die | JobFault::Killed)) = fault {
             w.dies_at = Some(begin);
             w.killed = f == JobFault::Killed;
             self.log.faults.push((n, f));
             return Ok(());
         }
-        let delay = match fault {
-            Some(JobFault::Delay(d)) => d,
-            _ => Duration::ZERO,
-        };
-        let done = begin + eval_time + delay;
         w.busy_until = done;
         let mut reply = if request.task_hash != self.task_hash {
             wire::refusal(
@@ -378,6 +379,15 @@ impl Transport for FakeTransport {
 
     fn describe(&self, worker: WorkerId) -> String {
         format!("pid {}", 1000 + worker)
+    }
+
+    /// Joined workers are on host `remote`, started ones on the local host.
+    fn host(&self, worker: WorkerId) -> String {
+        if worker >= FIRST_JOINED_ID {
+            "remote".into()
+        } else {
+            super::transport::LOCAL_HOST.into()
+        }
     }
 
     fn now(&self) -> Instant {

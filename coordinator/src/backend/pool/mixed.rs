@@ -91,4 +91,11 @@ impl Transport for MixedTransport {
             _ => self.local.describe(worker),
         }
     }
+
+    fn host(&self, worker: WorkerId) -> String {
+        match &self.remote {
+            Some(r) if worker >= FIRST_JOINED_ID => r.host(worker),
+            _ => self.local.host(worker),
+        }
+    }
 }

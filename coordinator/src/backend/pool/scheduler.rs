@@ -47,9 +47,9 @@ use hoap_protocol::{Hello, MAX_GENES, Reply, Request, WIRE_VERSION};
 use hoap_tasks::{ErrorKind, Evaluation, Status, TaskSpec};
 
 use super::timeout::{JobTimeout, TimeoutPolicy};
-use super::transport::{Event, Exit, Transport, WorkerId};
+use super::transport::{Event, Exit, LOCAL_HOST, Transport, WorkerId};
 use super::{PoolConfig, PoolError};
-use crate::backend::{BackendStats, Finished};
+use crate::backend::{BackendStats, Finished, HostUsage};
 
 /// How often the scheduler checks its workers and timeouts while waiting.
 pub(crate) const LIVENESS_TICK: Duration = Duration::from_millis(100);
@@ -129,6 +129,10 @@ struct Worker {
     answered: VecDeque<u64>,
     /// Joined on its own ([`Event::Joined`]): never replaced.
     joined: bool,
+    /// The host it runs on ([`Transport::host`]).
+    host: String,
+    /// Jobs of the current batch it answered.
+    answered_in_batch: usize,
 }
 
 /// One job of the current batch.
@@ -198,6 +202,10 @@ pub(crate) struct Scheduler<T: Transport> {
     stats: BackendStats,
     /// Reused buffer of [`Transport::receive`].
     events: Vec<Event>,
+    /// Each host's part in the last batch (see [`HostUsage`]).
+    last_hosts: Vec<HostUsage>,
+    /// Jobs of the current batch answered by workers retired during it, by host.
+    retired_answers: Vec<(String, usize)>,
     closed: bool,
 }
 
@@ -222,6 +230,8 @@ impl<T: Transport> Scheduler<T> {
             timeout: JobTimeout::new(config.job_timeout),
             stats: BackendStats::default(),
             events: Vec::new(),
+            last_hosts: Vec::new(),
+            retired_answers: Vec::new(),
             closed: false,
         };
         for _ in 0..config.workers {
@@ -279,6 +289,48 @@ impl<T: Transport> Scheduler<T> {
         self.stats
     }
 
+    /// Each host's part in the last batch: the local host first, then by name.
+    pub(crate) fn last_batch_hosts(&self) -> Vec<HostUsage> {
+        self.last_hosts.clone()
+    }
+
+    /// Sums up each host's part in the batch that just ended and clears the
+    /// workers' counts for the next.
+    fn close_batch_usage(&mut self) {
+        let mut hosts: Vec<HostUsage> = Vec::new();
+        let entry = |hosts: &mut Vec<HostUsage>, host: &str| -> usize {
+            match hosts.iter().position(|h| h.host == host) {
+                Some(i) => i,
+                None => {
+                    hosts.push(HostUsage {
+                        host: host.to_string(),
+                        ..HostUsage::default()
+                    });
+                    hosts.len() - 1
+                }
+            }
+        };
+        for w in &mut self.workers {
+            let i = entry(&mut hosts, &w.host);
+            if w.state == WorkerState::Ready {
+                hosts[i].connected += 1;
+            }
+            if w.answered_in_batch > 0 {
+                hosts[i].used += 1;
+                hosts[i].evaluations += w.answered_in_batch;
+            }
+            w.answered_in_batch = 0;
+        }
+        for (host, answered) in self.retired_answers.drain(..) {
+            let i = entry(&mut hosts, &host);
+            hosts[i].used += 1;
+            hosts[i].evaluations += answered;
+        }
+        hosts.retain(|h| h.connected > 0 || h.used > 0);
+        hosts.sort_by(|a, b| (a.host != LOCAL_HOST, &a.host).cmp(&(b.host != LOCAL_HOST, &b.host)));
+        self.last_hosts = hosts;
+    }
+
     /// The per-job timeout in force now.
     pub(crate) fn job_timeout(&self) -> Duration {
         self.timeout.current()
@@ -313,6 +365,10 @@ impl<T: Transport> Scheduler<T> {
             return Err(PoolError::TooManyGenes(g.len()));
         }
         let mut batch = Batch::new(genomes);
+        for w in &mut self.workers {
+            w.answered_in_batch = 0;
+        }
+        self.retired_answers.clear();
         let mut last_liveness = self.transport.now();
         let mut told = 0;
         self.check_stop()?;
@@ -339,6 +395,7 @@ impl<T: Transport> Scheduler<T> {
             self.wait(LIVENESS_TICK)?;
         }
         self.stats.evaluations += batch.jobs.iter().filter(|j| !j.lost).count() as u64;
+        self.close_batch_usage();
         Ok(batch
             .jobs
             .into_iter()
@@ -369,6 +426,7 @@ impl<T: Transport> Scheduler<T> {
         self.next_worker_id += 1;
         self.transport.start(id)?;
         let now = self.transport.now();
+        let host = self.transport.host(id);
         self.workers.push(Worker {
             id,
             state: WorkerState::Starting,
@@ -378,6 +436,8 @@ impl<T: Transport> Scheduler<T> {
             last_progress: now,
             answered: VecDeque::new(),
             joined: false,
+            host,
+            answered_in_batch: 0,
         });
         Ok(())
     }
@@ -402,7 +462,7 @@ impl<T: Transport> Scheduler<T> {
             self.transport.kill(id);
             return;
         }
-        tracing::info!("pool: evaluator {id} ({describe}) joined");
+        let host = self.transport.host(id);
         let now = self.transport.now();
         self.workers.push(Worker {
             id,
@@ -413,7 +473,13 @@ impl<T: Transport> Scheduler<T> {
             last_progress: now,
             answered: VecDeque::new(),
             joined: true,
+            host: host.clone(),
+            answered_in_batch: 0,
         });
+        let on_host = self.workers.iter().filter(|w| w.host == host).count();
+        tracing::info!(
+            "pool: evaluator {id} ({describe}) joined; {on_host} evaluator(s) on {host} now"
+        );
     }
 
     /// Takes every event that arrived; retires workers that answered garbage.
@@ -543,6 +609,7 @@ impl<T: Transport> Scheduler<T> {
         if job.result.is_none() {
             job.result = Some(evaluation);
             batch.remaining -= 1;
+            worker.answered_in_batch += 1;
         }
         None
     }
@@ -589,6 +656,10 @@ impl<T: Transport> Scheduler<T> {
             return Ok(());
         };
         let worker = self.workers.remove(i);
+        if worker.answered_in_batch > 0 {
+            self.retired_answers
+                .push((worker.host.clone(), worker.answered_in_batch));
+        }
         let what = match &fault {
             Fault::Exited(Exit {
                 status,
@@ -1158,6 +1229,60 @@ mod tests {
     }
 
     #[test]
+    fn each_host_is_told_apart_with_its_evaluators_and_answers() {
+        let task = zdt();
+        let batch = genomes(60, 30, 23);
+        let fake = FakeTransport::new(&task)
+            .with_joiner(Joiner::default())
+            .with_joiner(Joiner::default());
+        let mut s = start(fake, &task, config(2, 2));
+        assert!(s.last_batch_hosts().is_empty(), "nothing before a batch");
+        s.await_joined(2).unwrap();
+        s.run_batch(&batch).unwrap();
+        let hosts = s.last_batch_hosts();
+        let names: Vec<&str> = hosts.iter().map(|h| h.host.as_str()).collect();
+        assert_eq!(names, [LOCAL_HOST, "remote"], "the local host first");
+        for h in &hosts {
+            assert_eq!((h.connected, h.used), (2, 2), "{h:?}");
+        }
+        assert_eq!(hosts.iter().map(|h| h.evaluations).sum::<usize>(), 60);
+        // Each host's answers are the jobs its workers were sent (no faults: one each).
+        let log = &s.transport().log;
+        let sent_remote = log
+            .sent
+            .iter()
+            .filter(|&&(w, _, _)| w >= FIRST_JOINED_ID)
+            .count();
+        assert_eq!(hosts[1].evaluations, sent_remote);
+        // A second batch counts afresh.
+        s.run_batch(&batch[..10]).unwrap();
+        let again = s.last_batch_hosts();
+        assert_eq!(again.iter().map(|h| h.evaluations).sum::<usize>(), 10);
+    }
+
+    #[test]
+    fn a_host_whose_evaluator_left_mid_batch_keeps_its_answers_and_loses_the_evaluator() {
+        let task = zdt();
+        let batch = genomes(100, 30, 24);
+        let fake = FakeTransport::new(&task).with_joiner(Joiner {
+            after: Duration::ZERO,
+            leaves_after: Some(Duration::from_millis(400)),
+            fault: None,
+        });
+        let mut s = start(fake, &task, config(1, 2));
+        s.await_joined(1).unwrap();
+        s.run_batch(&batch).unwrap();
+        let hosts = s.last_batch_hosts();
+        let remote = hosts
+            .iter()
+            .find(|h| h.host == "remote")
+            .unwrap_or_else(|| panic!("no remote host in {hosts:?}"));
+        assert_eq!((remote.connected, remote.used), (0, 1), "{hosts:?}");
+        assert!(remote.evaluations > 0, "{hosts:?}");
+        assert_eq!(hosts.iter().map(|h| h.evaluations).sum::<usize>(), 100);
+    }
+
+    #[test]
     fn await_joined_waits_for_the_joiners() {
         let task = zdt();
         let fake = FakeTransport::new(&task).with_joiner(Joiner {
@@ -1270,6 +1395,10 @@ mod tests {
 
         fn stats(&self) -> BackendStats {
             self.0.stats()
+        }
+
+        fn last_batch_hosts(&self) -> Vec<HostUsage> {
+            self.0.last_batch_hosts()
         }
     }
 

@@ -32,6 +32,9 @@ pub(crate) type WorkerId = u32;
 /// scheduler's started workers have ids below it.
 pub(crate) const FIRST_JOINED_ID: WorkerId = 1 << 31;
 
+/// The host name of workers on the coordinator's own machine.
+pub(crate) const LOCAL_HOST: &str = "local";
+
 /// How a worker ended.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) struct Exit {
@@ -90,6 +93,13 @@ pub(crate) trait Transport {
 
     /// How log lines name `worker` besides its id (`pid 1234`).
     fn describe(&self, worker: WorkerId) -> String;
+
+    /// The host `worker` runs on, for progress and the run's records:
+    /// [`LOCAL_HOST`] for workers on the coordinator's machine, else the name
+    /// the worker gave when it joined.
+    fn host(&self, _worker: WorkerId) -> String {
+        LOCAL_HOST.to_string()
+    }
 
     /// The time now: the scheduler's only clock (virtual in unit tests).
     fn now(&self) -> Instant {

@@ -542,6 +542,13 @@ impl Transport for ZenohTransport {
             None => "gone".into(),
         }
     }
+
+    fn host(&self, worker: WorkerId) -> String {
+        match self.shared.lock().remotes.get(&worker) {
+            Some(r) => r.host.clone(),
+            None => "gone".into(),
+        }
+    }
 }
 
 impl Drop for ZenohTransport {
