@@ -128,34 +128,53 @@ fn ga_on_zdt_is_refused() {
 /// A backend scoring the scalar fitness 1 - |x - 0.3|^2 / n, with genomes
 /// whose first gene is above 0.95 "falling" (infeasible) to exercise
 /// constraint handling.
-struct Sphere;
+#[derive(Default)]
+struct Sphere {
+    /// Submitted genomes not yet evaluated, with their tickets.
+    queued: Vec<(u64, Vec<f64>)>,
+    next_ticket: u64,
+}
+
+fn sphere(g: &[f64]) -> hoap_tasks::Evaluation {
+    use hoap_tasks::{Evaluation, Metrics, Status};
+    let d: f64 = g.iter().map(|x| (x - 0.3).powi(2)).sum::<f64>() / g.len() as f64;
+    let fell = g[0] > 0.95;
+    Evaluation {
+        status: if fell {
+            Status::Fell { at_s: 1.0 }
+        } else {
+            Status::Ok
+        },
+        objectives: vec![1.0 - d, d],
+        metrics: Metrics {
+            fitness: if fell { 0.0 } else { 1.0 - d },
+            ..Metrics::default()
+        },
+        sim_steps: 0,
+        cpu_s: 0.0,
+    }
+}
 
 impl hoap_coordinator::backend::Backend for Sphere {
-    fn evaluate_batch(
+    fn submit(
         &mut self,
-        genomes: &[Vec<f64>],
-    ) -> Result<Vec<hoap_tasks::Evaluation>, hoap_coordinator::backend::BackendError> {
-        use hoap_tasks::{Evaluation, Metrics, Status};
-        Ok(genomes
-            .iter()
-            .map(|g| {
-                let d: f64 = g.iter().map(|x| (x - 0.3).powi(2)).sum::<f64>() / g.len() as f64;
-                let fell = g[0] > 0.95;
-                Evaluation {
-                    status: if fell {
-                        Status::Fell { at_s: 1.0 }
-                    } else {
-                        Status::Ok
-                    },
-                    objectives: vec![1.0 - d, d],
-                    metrics: Metrics {
-                        fitness: if fell { 0.0 } else { 1.0 - d },
-                        ..Metrics::default()
-                    },
-                    sim_steps: 0,
-                    cpu_s: 0.0,
-                }
-            })
+        genomes: Vec<Vec<f64>>,
+    ) -> Result<u64, hoap_coordinator::backend::BackendError> {
+        let first = self.next_ticket;
+        for g in genomes {
+            self.queued.push((self.next_ticket, g));
+            self.next_ticket += 1;
+        }
+        Ok(first)
+    }
+
+    fn next_results(
+        &mut self,
+    ) -> Result<Vec<(u64, hoap_tasks::Evaluation)>, hoap_coordinator::backend::BackendError> {
+        Ok(self
+            .queued
+            .drain(..)
+            .map(|(ticket, g)| (ticket, sphere(&g)))
             .collect())
     }
 
@@ -190,7 +209,7 @@ fn elitist_ga_improves_monotonically_on_a_scalar_fitness() {
     c.crossover.operator = hoap_coordinator::search::CrossoverKind::Blx;
     c.mutation.operator = hoap_coordinator::search::MutationKind::Gaussian;
     let mut search = search::start(c, problem, None).unwrap();
-    let mut backend = Sphere;
+    let mut backend = Sphere::default();
     let mut bests = Vec::new();
     while !search.is_finished() {
         let r = search.step(&mut backend).unwrap();
@@ -210,4 +229,90 @@ fn elitist_ga_improves_monotonically_on_a_scalar_fitness() {
     assert!(last > 0.999 && last > first, "{first} -> {last}");
     // Elites are not re-evaluated: 2 x 20 initial + 40 x 2 x 19 offspring.
     assert_eq!(search.evaluations(), 40 + 40 * 38);
+}
+
+/// A backend that answers one job per call, the newest first (the reverse
+/// of submission), and notes at each submission how many submissions ago
+/// the oldest job still out was submitted.
+struct Newest {
+    task: TaskSpec,
+    /// Ticket, genes and the submission it came in.
+    queued: Vec<(u64, Vec<f64>, usize)>,
+    next_ticket: u64,
+    oldest_out_at_submit: Vec<Option<usize>>,
+}
+
+impl hoap_coordinator::backend::Backend for Newest {
+    fn submit(
+        &mut self,
+        genomes: Vec<Vec<f64>>,
+    ) -> Result<u64, hoap_coordinator::backend::BackendError> {
+        let submission = self.oldest_out_at_submit.len();
+        let oldest = self.queued.iter().map(|q| q.2).min();
+        self.oldest_out_at_submit
+            .push(oldest.map(|s| submission - s));
+        let first = self.next_ticket;
+        for g in genomes {
+            self.queued.push((self.next_ticket, g, submission));
+            self.next_ticket += 1;
+        }
+        Ok(first)
+    }
+
+    fn next_results(
+        &mut self,
+    ) -> Result<Vec<(u64, hoap_tasks::Evaluation)>, hoap_coordinator::backend::BackendError> {
+        Ok(self
+            .queued
+            .pop()
+            .map(|(ticket, g, _)| (ticket, self.task.evaluate(&g)))
+            .into_iter()
+            .collect())
+    }
+
+    fn stats(&self) -> hoap_coordinator::backend::BackendStats {
+        Default::default()
+    }
+}
+
+/// Islands do not wait for each other: an island breeds its next generation
+/// while another's offspring are still out (here the backend answers the
+/// newest job first, so the island submitted last runs ahead), and the
+/// search ends exactly as with the threads backend, migrations included.
+/// Behind a barrier, the 4 islands would submit in rounds of 4, and a job
+/// still out at a submission would be at most 3 submissions old.
+#[test]
+fn islands_breed_without_a_barrier_and_the_order_of_results_changes_nothing() {
+    for algorithm in [AlgorithmKind::Nsga2, AlgorithmKind::Moga] {
+        let mut c = config(algorithm, 4, 10, 12, 7);
+        c.migration.interval = 3;
+        let (_, _, in_order) = run(Zdt::Zdt2, c.clone());
+        let task = TaskSpec::Zdt(ZdtTask {
+            problem: Zdt::Zdt2,
+            genes: 30,
+        });
+        let mut newest = Newest {
+            task: task.clone(),
+            queued: Vec::new(),
+            next_ticket: 0,
+            oldest_out_at_submit: Vec::new(),
+        };
+        let mut search = search::start(c, Problem::new(task.describe()).unwrap(), None).unwrap();
+        while !search.is_finished() {
+            search.step(&mut newest).unwrap();
+        }
+        assert_eq!(search.save(), in_order.save(), "{algorithm:?}");
+        // 4 islands x 13 generations, each island's offspring one submission.
+        assert_eq!(newest.oldest_out_at_submit.len(), 4 * 13);
+        let ahead = newest
+            .oldest_out_at_submit
+            .iter()
+            .filter(|age| age.is_some_and(|a| a > 3))
+            .count();
+        assert!(
+            ahead >= 13,
+            "{algorithm:?}: only {ahead} submissions ran ahead of an earlier generation: {:?}",
+            newest.oldest_out_at_submit
+        );
+    }
 }

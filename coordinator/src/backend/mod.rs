@@ -1,7 +1,8 @@
-//! Evaluation backends: where a batch of genomes gets scored. The search sees
-//! only [`Backend`]; the iceoryx2 process pool and the in-process rayon
-//! threads backend implement it, and must give identical results for the same
-//! batch (evaluation is a pure function of (task, genes)).
+//! Evaluation backends: where genomes get scored. The search sees only
+//! [`Backend`] (submit genomes, take results as they finish); the iceoryx2
+//! (and zenoh) process pool and the in-process rayon threads backend
+//! implement it, and must give identical results for the same genomes
+//! (evaluation is a pure function of (task, genes)).
 
 pub(crate) mod pool;
 pub(crate) mod threads;
@@ -25,19 +26,19 @@ pub struct BackendStats {
     pub evaluator_restarts: u64,
 }
 
-/// One host's part in a batch: how many of its evaluators were in service
-/// when the batch ended, how many answered at least one of its jobs, and how
-/// many jobs they answered. A measurement, not a result.
+/// One host's part in the evaluations of a span of time (a generation): how
+/// many of its evaluators were in service at its end, how many answered at
+/// least one job, and how many jobs they answered. A measurement, not a result.
 #[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct HostUsage {
     /// `local` for the coordinator's machine, else the name the evaluators
     /// gave when they joined.
     pub host: String,
-    /// Evaluators of the host in service at the end of the batch.
+    /// Evaluators of the host in service at the end.
     pub connected: usize,
-    /// Evaluators of the host that answered at least one job of the batch.
+    /// Evaluators of the host that answered at least one job.
     pub used: usize,
-    /// Jobs of the batch its evaluators answered.
+    /// Jobs its evaluators answered.
     pub evaluations: usize,
 }
 
@@ -54,30 +55,65 @@ pub enum BackendError {
 /// grows (for progress only: it never changes a result).
 pub type Finished<'a> = &'a mut dyn FnMut(usize);
 
-/// Scores batches of genomes for one task.
+/// Scores genomes for one task: genomes are submitted as they are bred and
+/// their results come back as they finish, so that a caller (the search's
+/// islands) can keep the backend busy without waiting for a whole batch.
+/// Results are placed by ticket; their order of arrival carries no meaning.
 pub trait Backend {
-    /// Evaluates every genome; the i-th result belongs to the i-th genome.
-    fn evaluate_batch(&mut self, genomes: &[Vec<f64>]) -> Result<Vec<Evaluation>, BackendError>;
+    /// Queues `genomes` for evaluation; the ticket of the first, the others
+    /// following it one by one.
+    fn submit(&mut self, genomes: Vec<Vec<f64>>) -> Result<u64, BackendError>;
 
-    /// [`Backend::evaluate_batch`], calling `finished` as evaluations finish.
-    /// The default tells it once, when the whole batch is done.
+    /// Waits until at least one submitted genome is evaluated (returns at
+    /// once, empty, when none is outstanding) and returns every result not
+    /// yet returned, with its ticket.
+    fn next_results(&mut self) -> Result<Vec<(u64, Evaluation)>, BackendError>;
+
+    /// Evaluates every genome; the i-th result belongs to the i-th genome.
+    fn evaluate_batch(&mut self, genomes: &[Vec<f64>]) -> Result<Vec<Evaluation>, BackendError> {
+        self.evaluate_batch_counted(genomes, &mut |_| {})
+    }
+
+    /// [`Backend::evaluate_batch`], calling `finished` with the number of
+    /// its evaluations done each time it grows. Results of genomes submitted
+    /// before and not yet returned are dropped.
     fn evaluate_batch_counted(
         &mut self,
         genomes: &[Vec<f64>],
         finished: Finished<'_>,
     ) -> Result<Vec<Evaluation>, BackendError> {
-        let results = self.evaluate_batch(genomes)?;
-        finished(results.len());
-        Ok(results)
+        let first = self.submit(genomes.to_vec())?;
+        let mut results: Vec<Option<Evaluation>> = vec![None; genomes.len()];
+        let mut done = 0;
+        while done < genomes.len() {
+            let arrived = self.next_results()?;
+            if arrived.is_empty() {
+                return Err(BackendError::Failed(format!(
+                    "the backend returned {done} of {} results",
+                    genomes.len()
+                )));
+            }
+            for (ticket, evaluation) in arrived {
+                let slot = ticket
+                    .checked_sub(first)
+                    .and_then(|i| results.get_mut(usize::try_from(i).ok()?));
+                if let Some(slot @ None) = slot {
+                    *slot = Some(evaluation);
+                    done += 1;
+                    finished(done);
+                }
+            }
+        }
+        Ok(results.into_iter().flatten().collect())
     }
 
     /// Counters so far.
     fn stats(&self) -> BackendStats;
 
-    /// Each host's part in the last batch, the coordinator's machine first,
-    /// then by name; empty before the first batch, and from a backend that
+    /// Each host's part since the last call (see [`HostUsage`]), the
+    /// coordinator's machine first, then by name; empty from a backend that
     /// does not know (the run's records then leave the evaluators blank).
-    fn last_batch_hosts(&self) -> Vec<HostUsage> {
+    fn take_hosts(&mut self) -> Vec<HostUsage> {
         Vec::new()
     }
 }

@@ -285,10 +285,17 @@ impl ProcessPool {
 }
 
 impl Backend for ProcessPool {
-    fn evaluate_batch(&mut self, genomes: &[Vec<f64>]) -> Result<Vec<Evaluation>, BackendError> {
-        self.scheduler
-            .run_batch(genomes)
-            .map_err(BackendError::from)
+    fn submit(&mut self, genomes: Vec<Vec<f64>>) -> Result<u64, BackendError> {
+        Ok(self.scheduler.submit(genomes)? as u64)
+    }
+
+    fn next_results(&mut self) -> Result<Vec<(u64, Evaluation)>, BackendError> {
+        Ok(self
+            .scheduler
+            .next_results()?
+            .into_iter()
+            .map(|(ticket, e)| (ticket as u64, e))
+            .collect())
     }
 
     fn evaluate_batch_counted(
@@ -305,8 +312,8 @@ impl Backend for ProcessPool {
         self.scheduler.stats()
     }
 
-    fn last_batch_hosts(&self) -> Vec<HostUsage> {
-        self.scheduler.last_batch_hosts()
+    fn take_hosts(&mut self) -> Vec<HostUsage> {
+        self.scheduler.take_hosts()
     }
 }
 

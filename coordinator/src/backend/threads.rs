@@ -1,25 +1,38 @@
-//! The in-process backend: a dedicated rayon thread pool evaluates each batch
-//! with `TaskSpec::evaluate`, results in input order. No evaluator processes;
+//! The in-process backend: a dedicated rayon thread pool evaluates each
+//! submitted genome with `TaskSpec::evaluate` as a task of its own, and the
+//! results come back over a channel as they finish. No evaluator processes;
 //! the same results as the process pool because evaluation is pure.
 //!
 //! A stop (Ctrl-C, SIGTERM) is seen between evaluations: no new one starts,
 //! the running ones finish (one evaluation, about a second for a kick), and
-//! the batch is dropped; resume re-runs it from the last checkpoint.
+//! [`Backend::next_results`] says `Interrupted`; resume re-runs the
+//! generation from the last checkpoint.
+
+use std::sync::Arc;
+use std::sync::mpsc;
+use std::time::Duration;
 
 use hoap_tasks::{Evaluation, TaskSpec};
-use rayon::prelude::*;
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc;
+use super::{Backend, BackendError, BackendStats, HostUsage, LOCAL_HOST};
 
-use super::{Backend, BackendError, BackendStats, Finished, HostUsage, LOCAL_HOST};
+/// How often a wait for results looks at the stop flag.
+const STOP_POLL: Duration = Duration::from_millis(100);
+
+/// What a pool thread sends back: the ticket, the result (none if a stop
+/// came first) and the thread's index.
+type Done = (u64, Option<Evaluation>, Option<usize>);
 
 pub struct ThreadsBackend {
-    task: TaskSpec,
+    task: Arc<TaskSpec>,
     pool: rayon::ThreadPool,
     stats: BackendStats,
-    /// The last batch's evaluations per thread of the pool.
-    last_per_thread: Vec<usize>,
+    sender: mpsc::Sender<Done>,
+    receiver: mpsc::Receiver<Done>,
+    next_ticket: u64,
+    outstanding: usize,
+    /// Evaluations per thread of the pool since the hosts were last taken.
+    per_thread: Vec<usize>,
 }
 
 impl ThreadsBackend {
@@ -32,11 +45,17 @@ impl ThreadsBackend {
             .map_err(|e| {
                 BackendError::Failed(format!("could not start the evaluation threads: {e}"))
             })?;
+        let (sender, receiver) = mpsc::channel();
+        let per_thread = vec![0; pool.current_num_threads()];
         Ok(ThreadsBackend {
-            task,
+            task: Arc::new(task),
             pool,
             stats: BackendStats::default(),
-            last_per_thread: Vec::new(),
+            sender,
+            receiver,
+            next_ticket: 0,
+            outstanding: 0,
+            per_thread,
         })
     }
 
@@ -44,57 +63,69 @@ impl ThreadsBackend {
     pub fn threads(&self) -> usize {
         self.pool.current_num_threads()
     }
+
+    /// Takes in one result; `None` if it was skipped for a stop.
+    fn take(&mut self, (ticket, result, thread): Done) -> Option<(u64, Evaluation)> {
+        self.outstanding -= 1;
+        if let Some(i) = thread {
+            self.per_thread[i] += usize::from(result.is_some());
+        }
+        let evaluation = result?;
+        self.stats.evaluations += 1;
+        Some((ticket, evaluation))
+    }
 }
 
 impl Backend for ThreadsBackend {
-    fn evaluate_batch(&mut self, genomes: &[Vec<f64>]) -> Result<Vec<Evaluation>, BackendError> {
-        self.evaluate_batch_counted(genomes, &mut |_| {})
+    fn submit(&mut self, genomes: Vec<Vec<f64>>) -> Result<u64, BackendError> {
+        let first = self.next_ticket;
+        for genes in genomes {
+            let (task, sender, ticket) = (self.task.clone(), self.sender.clone(), self.next_ticket);
+            self.pool.spawn(move || {
+                let result = (!crate::interrupt::requested()).then(|| task.evaluate(&genes));
+                // The receiver lives as long as the backend; after that nobody listens.
+                let _ = sender.send((ticket, result, rayon::current_thread_index()));
+            });
+            self.next_ticket += 1;
+            self.outstanding += 1;
+        }
+        Ok(first)
     }
 
-    /// The pool's threads evaluate while this thread counts their finished
-    /// evaluations off a channel.
-    fn evaluate_batch_counted(
-        &mut self,
-        genomes: &[Vec<f64>],
-        finished: Finished<'_>,
-    ) -> Result<Vec<Evaluation>, BackendError> {
-        let (task, pool) = (&self.task, &self.pool);
-        let per_thread: Vec<AtomicUsize> = (0..pool.current_num_threads())
-            .map(|_| AtomicUsize::new(0))
-            .collect();
-        let per_thread_ref = &per_thread;
-        let (done_tx, done_rx) = mpsc::channel::<()>();
-        let results: Option<Vec<Evaluation>> = std::thread::scope(|scope| {
-            let evaluating = scope.spawn(move || {
-                pool.install(|| {
-                    genomes
-                        .par_iter()
-                        .map(|g| {
-                            let result = (!crate::interrupt::requested()).then(|| task.evaluate(g));
-                            if let Some(i) = rayon::current_thread_index() {
-                                per_thread_ref[i].fetch_add(1, Ordering::Relaxed);
-                            }
-                            // The receiver outlives the senders; a send cannot fail.
-                            let _ = done_tx.send(());
-                            result
-                        })
-                        .collect()
-                })
-            });
-            for (done, ()) in done_rx.iter().enumerate() {
-                finished(done + 1);
+    fn next_results(&mut self) -> Result<Vec<(u64, Evaluation)>, BackendError> {
+        if self.outstanding == 0 {
+            return Ok(Vec::new());
+        }
+        let first = loop {
+            if crate::interrupt::requested() {
+                tracing::info!(
+                    "threads: stop requested; the generation is dropped, resume re-runs it"
+                );
+                return Err(BackendError::Interrupted);
             }
-            evaluating
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-        });
-        let Some(results) = results.filter(|_| !crate::interrupt::requested()) else {
-            tracing::info!("threads: stop requested; the batch is dropped, resume re-runs it");
-            return Err(BackendError::Interrupted);
+            match self.receiver.recv_timeout(STOP_POLL) {
+                Ok(done) => break done,
+                Err(mpsc::RecvTimeoutError::Timeout) => continue,
+                Err(mpsc::RecvTimeoutError::Disconnected) => {
+                    return Err(BackendError::Failed(
+                        "the evaluation threads are gone".into(),
+                    ));
+                }
+            }
         };
-        self.stats.evaluations += results.len() as u64;
-        self.last_per_thread = per_thread.into_iter().map(|n| n.into_inner()).collect();
-        Ok(results)
+        let mut arrived = Vec::new();
+        let mut stopped = false;
+        for done in std::iter::once(first).chain(self.receiver.try_iter().collect::<Vec<_>>()) {
+            match self.take(done) {
+                Some(r) => arrived.push(r),
+                None => stopped = true,
+            }
+        }
+        if stopped || crate::interrupt::requested() {
+            tracing::info!("threads: stop requested; the generation is dropped, resume re-runs it");
+            return Err(BackendError::Interrupted);
+        }
+        Ok(arrived)
     }
 
     fn stats(&self) -> BackendStats {
@@ -102,15 +133,16 @@ impl Backend for ThreadsBackend {
     }
 
     /// One host, this one: its threads are its evaluators.
-    fn last_batch_hosts(&self) -> Vec<HostUsage> {
-        if self.last_per_thread.is_empty() {
-            return Vec::new();
-        }
+    fn take_hosts(&mut self) -> Vec<HostUsage> {
+        let counts = std::mem::replace(
+            &mut self.per_thread,
+            vec![0; self.pool.current_num_threads()],
+        );
         vec![HostUsage {
             host: LOCAL_HOST.to_string(),
-            connected: self.last_per_thread.len(),
-            used: self.last_per_thread.iter().filter(|&&n| n > 0).count(),
-            evaluations: self.last_per_thread.iter().sum(),
+            connected: counts.len(),
+            used: counts.iter().filter(|&&n| n > 0).count(),
+            evaluations: counts.iter().sum(),
         }]
     }
 }
@@ -135,7 +167,7 @@ mod tests {
             assert_eq!(e, &task.evaluate(g));
         }
         assert_eq!(b.stats().evaluations, 100);
-        let hosts = b.last_batch_hosts();
+        let hosts = b.take_hosts();
         assert_eq!(hosts.len(), 1);
         assert_eq!(hosts[0].host, LOCAL_HOST);
         assert_eq!(hosts[0].connected, 2);

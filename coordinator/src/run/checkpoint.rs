@@ -29,7 +29,7 @@ use super::record::RunRecord;
 use crate::search::SavedSearch;
 
 pub const MAGIC: &[u8; 8] = b"HOAPCKPT";
-pub const FORMAT_VERSION: u32 = 7;
+pub const FORMAT_VERSION: u32 = 8;
 pub const FILE_NAME: &str = "checkpoint.bin";
 pub const PREVIOUS_FILE_NAME: &str = "checkpoint.prev.bin";
 const TEMP_FILE_NAME: &str = "checkpoint.tmp";
@@ -279,7 +279,7 @@ mod tests {
                 evaluations: 40,
                 islands: vec![],
                 archive: Archive::new(5),
-                rng: RngState::of(&rand_chacha::ChaCha8Rng::seed_from_u64(1)),
+                rngs: vec![RngState::of(&rand_chacha::ChaCha8Rng::seed_from_u64(1))],
                 island_states: vec![1, 2, 3],
             },
             record: RunRecord::default(),

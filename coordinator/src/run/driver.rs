@@ -54,6 +54,7 @@ pub(crate) fn drive(
     let started = Instant::now();
     let wall_before = record.wall_s;
     let backend_before = record.backend;
+    let mut expected_batch = ctx.config.islands * ctx.config.population;
     let outcome = loop {
         if search.is_finished() {
             break Outcome::Finished;
@@ -74,6 +75,8 @@ pub(crate) fn drive(
             search.step(&mut Counted {
                 inner: backend,
                 tell: &mut tell,
+                finished: 0,
+                batch: expected_batch,
             })
         };
         let report = match stepped {
@@ -82,7 +85,11 @@ pub(crate) fn drive(
             Err(e) => return Err(RunError::Backend(e)),
         };
         let batch_s = t.elapsed().as_secs_f64();
-        let added = record.add(ctx.problem, &report, batch_s, backend.last_batch_hosts());
+        expected_batch = report.batch;
+        for o in observers.iter_mut() {
+            o.on_evaluations(ctx, record, report.batch, report.batch);
+        }
+        let added = record.add(ctx.problem, &report, batch_s, backend.take_hosts());
         record.evaluations_log = logs.evaluations.append(&report, record.evaluations_log)?;
         record.history_log = logs
             .history
@@ -109,26 +116,38 @@ pub(crate) fn drive(
     Ok(outcome)
 }
 
-/// A backend that tells `tell(finished, batch)` as the evaluations of each
-/// batch finish; results and counters are `inner`'s.
+/// A backend that tells `tell(finished, batch)` as the evaluations of the
+/// generation under way finish (`batch` is the size expected of it: the last
+/// generation's, and `finished` stops one short of it until the generation
+/// is done, since results of islands ahead count too); results and counters
+/// are `inner`'s.
 struct Counted<'a> {
     inner: &'a mut dyn Backend,
     tell: &'a mut dyn FnMut(usize, usize),
+    finished: usize,
+    batch: usize,
 }
 
 impl Backend for Counted<'_> {
-    fn evaluate_batch(&mut self, genomes: &[Vec<f64>]) -> Result<Vec<Evaluation>, BackendError> {
-        let Counted { inner, tell } = self;
-        let batch = genomes.len();
-        inner.evaluate_batch_counted(genomes, &mut |finished| tell(finished, batch))
+    fn submit(&mut self, genomes: Vec<Vec<f64>>) -> Result<u64, BackendError> {
+        self.inner.submit(genomes)
+    }
+
+    fn next_results(&mut self) -> Result<Vec<(u64, Evaluation)>, BackendError> {
+        let arrived = self.inner.next_results()?;
+        if !arrived.is_empty() && self.batch > 0 {
+            self.finished = (self.finished + arrived.len()).min(self.batch - 1);
+            (self.tell)(self.finished, self.batch);
+        }
+        Ok(arrived)
     }
 
     fn stats(&self) -> BackendStats {
         self.inner.stats()
     }
 
-    fn last_batch_hosts(&self) -> Vec<HostUsage> {
-        self.inner.last_batch_hosts()
+    fn take_hosts(&mut self) -> Vec<HostUsage> {
+        self.inner.take_hosts()
     }
 }
 

@@ -1,8 +1,9 @@
 //! The generation loop of a search: K islands of one [`Algorithm`] (GA, MOGA
-//! or NSGA-II), all their offspring evaluated as one batch by a [`Backend`],
-//! survival per island, migration, the archive. Deterministic: the result
-//! depends only on the config, the problem and the seed (one ChaCha8 stream,
-//! drawn in a fixed order). Does no I/O; observers report on
+//! or NSGA-II), each breeding, evaluated by a [`Backend`] and surviving at
+//! its own pace (`live`: no barrier between islands), migration at fixed
+//! generations, the archive. Deterministic: the result depends only on the
+//! config, the problem and the seed (a ChaCha8 stream per island), never on
+//! the order in which evaluations finish. Does no I/O; observers report on
 //! [`GenerationReport`]s and checkpoint [`SavedSearch`]es. The run sees a
 //! search as a [`Search`] (made by [`start`] or [`resume`]), whatever its
 //! algorithm; [`Evolution`] is the engine generic over the algorithm.
@@ -11,7 +12,7 @@
 //! evaluates and survives once, so a run of `generations` G evaluates
 //! K x N x (G + 1) genomes (GA: fewer, elites are not re-evaluated).
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
@@ -19,9 +20,10 @@ use super::algorithm::{Algorithm, Ga, Moga, Nsga2};
 use super::archive::Archive;
 use super::ga::GaConfig;
 use super::hypervolume::hypervolume_of_costs;
-use super::island::{self, MigrationConfig, in_degree};
+use super::island::{MigrationConfig, in_degree};
+use super::live::{Context, Islands, Snapshot, island_rng};
 use super::moga::MogaConfig;
-use super::operators::{CrossoverConfig, MutationConfig, standard_normal};
+use super::operators::{CrossoverConfig, MutationConfig};
 use super::problem::{Individual, Problem, ViolationClass};
 use crate::backend::{Backend, BackendError};
 
@@ -232,7 +234,8 @@ pub struct SearchState<S> {
     /// The algorithm's state of each island (see [`Algorithm::State`]).
     pub island_states: Vec<S>,
     pub archive: Archive,
-    pub rng: RngState,
+    /// Each island's stream.
+    pub rngs: Vec<RngState>,
 }
 
 /// A search saved between generations, whatever its algorithm: what a
@@ -247,7 +250,8 @@ pub struct SavedSearch {
     pub evaluations: u64,
     pub islands: Vec<Vec<Individual>>,
     pub archive: Archive,
-    pub rng: RngState,
+    /// Each island's stream.
+    pub rngs: Vec<RngState>,
     pub island_states: Vec<u8>,
 }
 
@@ -288,8 +292,10 @@ pub struct GenerationReport {
 
 /// A search in progress, as the run drives it, whatever its algorithm.
 pub trait Search {
-    /// Runs the next generation (the initial population first). On a backend
-    /// error nothing changes: the state stays that of the last generation.
+    /// Runs until every island has completed the next generation (the
+    /// initial population first); islands that get there early go on
+    /// breeding, their offspring evaluated meanwhile. On a backend error
+    /// nothing changes: the state stays that of the last generation.
     fn step(&mut self, backend: &mut dyn Backend) -> Result<GenerationReport, BackendError>;
     /// Generations completed; None before the initial population.
     fn generation(&self) -> Option<usize>;
@@ -350,8 +356,10 @@ pub struct Evolution<A: Algorithm> {
     config: SearchConfig,
     problem: Problem,
     seed_genome: Option<Vec<f64>>,
+    /// The last generation every island has completed.
     state: SearchState<A::State>,
-    rng: ChaCha8Rng,
+    /// The islands as they run, ahead of `state`; rebuilt from it after an error.
+    live: Option<Islands<A::State>>,
 }
 
 impl<A: Algorithm> Evolution<A> {
@@ -375,14 +383,15 @@ impl<A: Algorithm> Evolution<A> {
                 ),
             ));
         }
-        let rng = ChaCha8Rng::seed_from_u64(config.seed);
         let state = SearchState {
             generation: None,
             evaluations: 0,
             islands: Vec::new(),
             island_states: Vec::new(),
             archive: Archive::new(config.archive_capacity),
-            rng: RngState::of(&rng),
+            rngs: (0..config.islands)
+                .map(|i| RngState::of(&island_rng(config.seed, i)))
+                .collect(),
         };
         Ok(Evolution {
             algorithm,
@@ -390,7 +399,7 @@ impl<A: Algorithm> Evolution<A> {
             problem,
             seed_genome,
             state,
-            rng,
+            live: None,
         })
     }
 
@@ -416,63 +425,94 @@ impl<A: Algorithm> Evolution<A> {
             );
             return Err(config_error("checkpoint", message));
         }
+        if saved.rngs.len() != config.islands
+            || (saved.generation.is_some() && saved.islands.len() != config.islands)
+        {
+            let message = format!(
+                "{} islands and {} streams saved, the configuration has {} islands",
+                saved.islands.len(),
+                saved.rngs.len(),
+                config.islands
+            );
+            return Err(config_error("checkpoint", message));
+        }
         let state = SearchState {
             generation: saved.generation,
             evaluations: saved.evaluations,
             islands: saved.islands.clone(),
             island_states,
             archive: saved.archive.clone(),
-            rng: saved.rng.clone(),
+            rngs: saved.rngs.clone(),
         };
-        let rng = state.rng.restore();
         Ok(Evolution {
             algorithm,
             config,
             problem,
             seed_genome: None,
             state,
-            rng,
+            live: None,
         })
     }
 
-    fn initial_genomes(&self, rng: &mut ChaCha8Rng) -> (Vec<Vec<f64>>, Vec<usize>) {
-        let (k, n, g) = (
-            self.config.islands,
-            self.config.population,
-            self.problem.gene_count,
-        );
-        let mut genomes = Vec::with_capacity(k * n);
-        let mut owners = Vec::with_capacity(k * n);
-        for island in 0..k {
-            for j in 0..n {
-                let genes = match &self.seed_genome {
-                    Some(seed) if j == 0 => seed.clone(),
-                    Some(seed) => seed
-                        .iter()
-                        .map(|&x| {
-                            (x + self.config.init.seeded_sigma * standard_normal(rng))
-                                .clamp(0.0, 1.0)
-                        })
-                        .collect(),
-                    None => (0..g).map(|_| rng.random::<f64>()).collect(),
-                };
-                genomes.push(genes);
-                owners.push(island);
-            }
+    fn context(&self) -> Context<'_, A> {
+        Context {
+            algorithm: &self.algorithm,
+            config: &self.config,
+            problem: &self.problem,
+            seed_genome: self.seed_genome.as_deref(),
         }
-        (genomes, owners)
     }
 
-    fn offspring_genomes(&self, rng: &mut ChaCha8Rng) -> (Vec<Vec<f64>>, Vec<usize>) {
-        let mut genomes = Vec::new();
-        let mut owners = Vec::new();
-        let islands = self.state.islands.iter().zip(&self.state.island_states);
-        for (island, (pop, state)) in islands.enumerate() {
-            let children = self.algorithm.breed(pop, state, rng);
-            owners.extend(std::iter::repeat_n(island, children.len()));
-            genomes.extend(children);
+    /// Runs `live` until every island has completed `generation`; their snapshots.
+    fn run_to(
+        &self,
+        live: &mut Islands<A::State>,
+        generation: usize,
+        backend: &mut dyn Backend,
+    ) -> Result<Vec<Snapshot<A::State>>, BackendError> {
+        let cx = self.context();
+        loop {
+            live.submit_ready(&cx, backend)?;
+            if let Some(snapshots) = live.take_generation(generation) {
+                return Ok(snapshots);
+            }
+            let arrived = backend.next_results()?;
+            if arrived.is_empty() {
+                return Err(BackendError::Failed(format!(
+                    "the backend has no result for {} outstanding evaluations",
+                    live.outstanding()
+                )));
+            }
+            for (ticket, evaluation) in arrived {
+                live.place(&cx, ticket, evaluation);
+            }
         }
-        (genomes, owners)
+    }
+
+    /// Makes `snapshots` (every island after `generation`) the search's state; the report.
+    fn absorb(
+        &mut self,
+        generation: usize,
+        snapshots: Vec<Snapshot<A::State>>,
+    ) -> GenerationReport {
+        let mut evaluated = Vec::new();
+        let (mut islands, mut states, mut rngs) = (Vec::new(), Vec::new(), Vec::new());
+        for (island, s) in snapshots.into_iter().enumerate() {
+            evaluated.extend(s.evaluated.into_iter().map(|ind| (island, ind)));
+            islands.push(s.population);
+            states.push(s.state);
+            rngs.push(s.rng);
+        }
+        self.state.islands = islands;
+        self.state.island_states = states;
+        self.state.rngs = rngs;
+        self.state
+            .archive
+            .insert_all(evaluated.iter().map(|(_, i)| i));
+        self.state.evaluations += evaluated.len() as u64;
+        self.state.generation = Some(generation);
+        let migrated = self.context().migrates(generation);
+        self.report(generation, evaluated, migrated)
     }
 
     fn report(
@@ -514,66 +554,15 @@ impl<A: Algorithm> Evolution<A> {
 
 impl<A: Algorithm> Search for Evolution<A> {
     fn step(&mut self, backend: &mut dyn Backend) -> Result<GenerationReport, BackendError> {
-        let mut rng = self.rng.clone();
-        let (genomes, owners) = match self.state.generation {
-            None => self.initial_genomes(&mut rng),
-            Some(_) => self.offspring_genomes(&mut rng),
-        };
-        let evaluations = backend.evaluate_batch(&genomes)?;
-        if evaluations.len() != genomes.len() {
-            return Err(BackendError::Failed(format!(
-                "backend answered {} of {} genomes",
-                evaluations.len(),
-                genomes.len()
-            )));
-        }
-        let k = self.config.islands;
-        let mut offspring: Vec<Vec<Individual>> = vec![Vec::new(); k];
-        let mut evaluated = Vec::with_capacity(genomes.len());
-        for ((genes, evaluation), &island) in genomes.into_iter().zip(evaluations).zip(&owners) {
-            let ind = self.problem.individual(genes, evaluation);
-            evaluated.push((island, ind.clone()));
-            offspring[island].push(ind);
-        }
-        let generation = match self.state.generation {
-            None => {
-                self.state.island_states = offspring
-                    .iter()
-                    .map(|pop| self.algorithm.start(pop))
-                    .collect();
-                self.state.islands = offspring;
-                0
-            }
-            Some(g) => {
-                let parents = std::mem::take(&mut self.state.islands);
-                let states = self.state.island_states.iter_mut();
-                self.state.islands = parents
-                    .into_iter()
-                    .zip(offspring)
-                    .zip(states)
-                    .map(|((p, o), state)| self.algorithm.survive(p, o, state))
-                    .collect();
-                g + 1
-            }
-        };
-        let m = &self.config.migration;
-        let migrated = generation > 0 && k > 1 && m.interval > 0 && generation % m.interval == 0;
-        if migrated {
-            let algorithm = &self.algorithm;
-            island::migrate(
-                m,
-                &mut self.state.islands,
-                |pop| algorithm.order(pop),
-                &mut rng,
-            );
-        }
-        self.state
-            .archive
-            .insert_all(evaluated.iter().map(|(_, i)| i));
-        self.state.evaluations += evaluated.len() as u64;
-        self.state.generation = Some(generation);
-        self.rng = rng;
-        Ok(self.report(generation, evaluated, migrated))
+        let generation = self.state.generation.map_or(0, |g| g + 1);
+        let mut live = self
+            .live
+            .take()
+            .unwrap_or_else(|| Islands::from_state(&self.state, self.config.generations));
+        // On an error `live` is dropped: the next step starts again from `state`.
+        let snapshots = self.run_to(&mut live, generation, backend)?;
+        self.live = Some(live);
+        Ok(self.absorb(generation, snapshots))
     }
 
     fn generation(&self) -> Option<usize> {
@@ -607,7 +596,7 @@ impl<A: Algorithm> Search for Evolution<A> {
             evaluations: s.evaluations,
             islands: s.islands.clone(),
             archive: s.archive.clone(),
-            rng: RngState::of(&self.rng),
+            rngs: s.rngs.clone(),
             island_states: bincode::serde::encode_to_vec(&s.island_states, config)
                 .expect("an algorithm's state is always encodable"),
         }
@@ -672,6 +661,7 @@ fn summarise<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::Rng;
 
     #[test]
     fn rng_state_continues_the_stream_exactly() {

@@ -2,8 +2,9 @@
 //! topology (one-way ring, two-way ring, fully connected). Every `interval`
 //! generations each island sends copies of `migrants` emigrants (its best, or
 //! random ones) to each neighbour; the immigrants replace the worst or random
-//! residents. Emigrants are chosen from the populations as they were before
-//! this migration, so the outcome does not depend on the order of islands.
+//! residents. Emigrants are chosen from an island's population before its
+//! immigrants arrive, by the island's own stream, so the outcome does not
+//! depend on the order in which islands get there (`live`).
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -86,7 +87,10 @@ pub(crate) fn in_degree(topology: Topology, k: usize) -> usize {
         .count()
 }
 
-/// Migrates between `islands`. `order(pop)` lists an island's indices from best to worst.
+/// Migrates between `islands` all at once (every island's emigrants picked
+/// before any immigrant arrives), each island drawing from `rng`.
+/// `order(pop)` lists an island's indices from best to worst.
+#[cfg(test)]
 pub(crate) fn migrate(
     config: &MigrationConfig,
     islands: &mut [Vec<Individual>],
@@ -97,33 +101,51 @@ pub(crate) fn migrate(
     if k < 2 || config.migrants == 0 {
         return;
     }
-    // Emigrants per source island, picked from the pre-migration populations.
-    let emigrants: Vec<Vec<Individual>> = islands
+    let sent: Vec<Vec<Individual>> = islands
         .iter()
-        .map(|pop| {
-            let count = config.migrants.min(pop.len());
-            let picks: Vec<usize> = match config.selection {
-                EmigrantSelection::Best => order(pop).into_iter().take(count).collect(),
-                EmigrantSelection::Random => distinct(pop.len(), count, rng),
-            };
-            picks.into_iter().map(|i| pop[i].clone()).collect()
-        })
+        .map(|pop| emigrants(config, pop, &order, rng))
         .collect();
-    let mut incoming: Vec<Vec<Individual>> = vec![Vec::new(); k];
-    for (src, group) in emigrants.iter().enumerate() {
-        for dst in destinations(config.topology, src, k) {
-            incoming[dst].extend(group.iter().cloned());
-        }
+    for (i, pop) in islands.iter_mut().enumerate() {
+        let arrivals: Vec<Individual> = (0..k)
+            .filter(|&src| destinations(config.topology, src, k).contains(&i))
+            .flat_map(|src| sent[src].iter().cloned())
+            .collect();
+        immigrate(config, pop, arrivals, &order, rng);
     }
-    for (pop, arrivals) in islands.iter_mut().zip(incoming) {
-        let count = arrivals.len().min(pop.len());
-        let slots: Vec<usize> = match config.replacement {
-            Replacement::Worst => order(pop).into_iter().rev().take(count).collect(),
-            Replacement::Random => distinct(pop.len(), count, rng),
-        };
-        for (slot, ind) in slots.into_iter().zip(arrivals) {
-            pop[slot] = ind;
-        }
+}
+
+/// Copies of the emigrants an island sends to each of its destinations: its
+/// best, or random ones. `order(pop)` lists its indices from best to worst.
+pub(crate) fn emigrants(
+    config: &MigrationConfig,
+    pop: &[Individual],
+    order: impl Fn(&[Individual]) -> Vec<usize>,
+    rng: &mut ChaCha8Rng,
+) -> Vec<Individual> {
+    let count = config.migrants.min(pop.len());
+    let picks: Vec<usize> = match config.selection {
+        EmigrantSelection::Best => order(pop).into_iter().take(count).collect(),
+        EmigrantSelection::Random => distinct(pop.len(), count, rng),
+    };
+    picks.into_iter().map(|i| pop[i].clone()).collect()
+}
+
+/// Puts `arrivals` (in the order of their source islands) in place of an
+/// island's worst or random residents.
+pub(crate) fn immigrate(
+    config: &MigrationConfig,
+    pop: &mut [Individual],
+    arrivals: Vec<Individual>,
+    order: impl Fn(&[Individual]) -> Vec<usize>,
+    rng: &mut ChaCha8Rng,
+) {
+    let count = arrivals.len().min(pop.len());
+    let slots: Vec<usize> = match config.replacement {
+        Replacement::Worst => order(pop).into_iter().rev().take(count).collect(),
+        Replacement::Random => distinct(pop.len(), count, rng),
+    };
+    for (slot, ind) in slots.into_iter().zip(arrivals) {
+        pop[slot] = ind;
     }
 }
 

@@ -7,6 +7,7 @@ pub(crate) mod engine;
 pub(crate) mod ga;
 pub(crate) mod hypervolume;
 pub(crate) mod island;
+pub(crate) mod live;
 pub(crate) mod moga;
 pub(crate) mod nsga2;
 pub(crate) mod operators;

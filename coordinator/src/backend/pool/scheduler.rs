@@ -135,43 +135,58 @@ struct Worker {
     answered_in_batch: usize,
 }
 
-/// One job of the current batch.
+/// One job submitted to the scheduler; its index in [`Work::jobs`] is its ticket.
 #[derive(Debug, Clone)]
 struct Job {
+    /// Its genes; emptied once it has its final result.
+    genome: Vec<f64>,
     /// Tries charged so far (crashes, hangs, garbage while running it).
     tries: u32,
     /// External kills of the workers running it so far.
     kills: u32,
     /// Given up: its result is `Error(Failed)`.
     lost: bool,
-    result: Option<Evaluation>,
+    /// Has its final result (answered or lost).
+    done: bool,
 }
 
-/// The state of one batch.
-struct Batch<'a> {
-    genomes: &'a [Vec<f64>],
+/// Every job submitted so far: those queued, those out with workers, and
+/// the final results not yet handed out.
+#[derive(Default)]
+struct Work {
     jobs: Vec<Job>,
     queue: VecDeque<usize>,
     /// Jobs without a final result.
     remaining: usize,
+    /// Final results not yet handed out, by ticket.
+    ready: Vec<(usize, Evaluation)>,
 }
 
-impl<'a> Batch<'a> {
-    fn new(genomes: &'a [Vec<f64>]) -> Self {
-        Batch {
-            genomes,
-            jobs: vec![
-                Job {
-                    tries: 0,
-                    kills: 0,
-                    lost: false,
-                    result: None,
-                };
-                genomes.len()
-            ],
-            queue: (0..genomes.len()).collect(),
-            remaining: genomes.len(),
+impl Work {
+    /// Queues `genomes`; the ticket of the first (the others follow).
+    fn submit(&mut self, genomes: Vec<Vec<f64>>) -> usize {
+        let first = self.jobs.len();
+        for genome in genomes {
+            self.queue.push_back(self.jobs.len());
+            self.jobs.push(Job {
+                genome,
+                tries: 0,
+                kills: 0,
+                lost: false,
+                done: false,
+            });
+            self.remaining += 1;
         }
+        first
+    }
+
+    /// Gives job `job` its final result.
+    fn finish(&mut self, job: usize, evaluation: Evaluation) {
+        let j = &mut self.jobs[job];
+        j.done = true;
+        j.genome = Vec::new();
+        self.remaining -= 1;
+        self.ready.push((job, evaluation));
     }
 }
 
@@ -202,9 +217,11 @@ pub(crate) struct Scheduler<T: Transport> {
     stats: BackendStats,
     /// Reused buffer of [`Transport::receive`].
     events: Vec<Event>,
-    /// Each host's part in the last batch (see [`HostUsage`]).
-    last_hosts: Vec<HostUsage>,
-    /// Jobs of the current batch answered by workers retired during it, by host.
+    /// The jobs submitted (taken out while a call works on them).
+    work: Work,
+    /// When liveness was last checked.
+    last_liveness: Instant,
+    /// Jobs answered since the hosts were last taken by workers retired since, by host.
     retired_answers: Vec<(String, usize)>,
     closed: bool,
 }
@@ -218,6 +235,7 @@ impl<T: Transport> Scheduler<T> {
         task: &TaskSpec,
         config: SchedulerConfig,
     ) -> Result<Scheduler<T>, PoolError> {
+        let now = transport.now();
         let mut scheduler = Scheduler {
             transport,
             config,
@@ -230,7 +248,8 @@ impl<T: Transport> Scheduler<T> {
             timeout: JobTimeout::new(config.job_timeout),
             stats: BackendStats::default(),
             events: Vec::new(),
-            last_hosts: Vec::new(),
+            work: Work::default(),
+            last_liveness: now,
             retired_answers: Vec::new(),
             closed: false,
         };
@@ -238,7 +257,7 @@ impl<T: Transport> Scheduler<T> {
             scheduler.spawn()?;
         }
         let deadline = scheduler.transport.now() + config.startup_timeout;
-        let mut nothing = Batch::new(&[]);
+        let mut nothing = Work::default();
         while scheduler
             .workers
             .iter()
@@ -269,14 +288,18 @@ impl<T: Transport> Scheduler<T> {
     /// Waits until at least `n` workers that joined on their own are in
     /// service (or a stop is requested).
     pub(crate) fn await_joined(&mut self, n: usize) -> Result<(), PoolError> {
-        let mut nothing = Batch::new(&[]);
-        while self.workers.iter().filter(|w| w.joined).count() < n {
-            self.check_stop()?;
-            self.take_events(&mut nothing)?;
-            self.check_liveness(&mut nothing)?;
-            self.wait(LIVENESS_TICK)?;
-        }
-        Ok(())
+        let mut work = std::mem::take(&mut self.work);
+        let result = (|| {
+            while self.workers.iter().filter(|w| w.joined).count() < n {
+                self.check_stop()?;
+                self.take_events(&mut work)?;
+                self.check_liveness(&mut work)?;
+                self.wait(LIVENESS_TICK)?;
+            }
+            Ok(())
+        })();
+        self.work = work;
+        result
     }
 
     /// The transport underneath.
@@ -289,14 +312,10 @@ impl<T: Transport> Scheduler<T> {
         self.stats
     }
 
-    /// Each host's part in the last batch: the local host first, then by name.
-    pub(crate) fn last_batch_hosts(&self) -> Vec<HostUsage> {
-        self.last_hosts.clone()
-    }
-
-    /// Sums up each host's part in the batch that just ended and clears the
-    /// workers' counts for the next.
-    fn close_batch_usage(&mut self) {
+    /// Each host's part since the last call (its workers in service now,
+    /// those that answered, the jobs they answered): the local host first,
+    /// then by name. Clears the counts.
+    pub(crate) fn take_hosts(&mut self) -> Vec<HostUsage> {
         let mut hosts: Vec<HostUsage> = Vec::new();
         let entry = |hosts: &mut Vec<HostUsage>, host: &str| -> usize {
             match hosts.iter().position(|h| h.host == host) {
@@ -321,14 +340,14 @@ impl<T: Transport> Scheduler<T> {
             }
             w.answered_in_batch = 0;
         }
-        for (host, answered) in self.retired_answers.drain(..) {
+        for (host, answered) in std::mem::take(&mut self.retired_answers) {
             let i = entry(&mut hosts, &host);
             hosts[i].used += 1;
             hosts[i].evaluations += answered;
         }
         hosts.retain(|h| h.connected > 0 || h.used > 0);
         hosts.sort_by(|a, b| (a.host != LOCAL_HOST, &a.host).cmp(&(b.host != LOCAL_HOST, &b.host)));
-        self.last_hosts = hosts;
+        hosts
     }
 
     /// The per-job timeout in force now.
@@ -347,60 +366,94 @@ impl<T: Transport> Scheduler<T> {
     }
 
     /// Evaluates one batch: the i-th result belongs to the i-th genome.
+    #[cfg(test)]
     pub(crate) fn run_batch(&mut self, genomes: &[Vec<f64>]) -> Result<Vec<Evaluation>, PoolError> {
         self.run_batch_counted(genomes, &mut |_| {})
     }
 
     /// [`Scheduler::run_batch`], telling `finished` how many jobs have a
-    /// final result (answered or lost) each time that number grows.
+    /// final result (answered or lost) each time that number grows. Results
+    /// of jobs submitted before are dropped.
     pub(crate) fn run_batch_counted(
         &mut self,
         genomes: &[Vec<f64>],
         finished: Finished<'_>,
     ) -> Result<Vec<Evaluation>, PoolError> {
+        let first = self.submit(genomes.to_vec())?;
+        let mut results: Vec<Option<Evaluation>> = vec![None; genomes.len()];
+        let mut told = 0;
+        while told < genomes.len() {
+            let done = self.next_results()?;
+            if done.is_empty() {
+                return Err(PoolError::Config("jobs of the batch went missing".into()));
+            }
+            for (ticket, evaluation) in done {
+                if let Some(slot @ None) =
+                    ticket.checked_sub(first).and_then(|i| results.get_mut(i))
+                {
+                    *slot = Some(evaluation);
+                    told += 1;
+                }
+            }
+            finished(told);
+        }
+        Ok(results
+            .into_iter()
+            .map(|r| r.expect("every job is answered"))
+            .collect())
+    }
+
+    /// Queues `genomes` for evaluation; the ticket of the first, the others
+    /// following it. They go out to workers on the next [`Scheduler::next_results`].
+    pub(crate) fn submit(&mut self, genomes: Vec<Vec<f64>>) -> Result<usize, PoolError> {
         if self.closed {
             return Err(PoolError::Config("the pool is shut down".into()));
         }
         if let Some(g) = genomes.iter().find(|g| g.len() > MAX_GENES) {
             return Err(PoolError::TooManyGenes(g.len()));
         }
-        let mut batch = Batch::new(genomes);
-        for w in &mut self.workers {
-            w.answered_in_batch = 0;
+        Ok(self.work.submit(genomes))
+    }
+
+    /// Waits until at least one submitted job has its final result (at once
+    /// when none is outstanding) and hands out every final result not yet
+    /// handed out, with its ticket. Jobs still queued go out to the workers
+    /// before it returns.
+    pub(crate) fn next_results(&mut self) -> Result<Vec<(usize, Evaluation)>, PoolError> {
+        if self.closed {
+            return Err(PoolError::Config("the pool is shut down".into()));
         }
-        self.retired_answers.clear();
-        let mut last_liveness = self.transport.now();
-        let mut told = 0;
+        let mut work = std::mem::take(&mut self.work);
+        let result = self.serve(&mut work);
+        self.work = work;
+        result
+    }
+
+    /// [`Scheduler::next_results`] on `work`, taken out of the scheduler.
+    fn serve(&mut self, work: &mut Work) -> Result<Vec<(usize, Evaluation)>, PoolError> {
         self.check_stop()?;
-        while batch.remaining > 0 {
+        loop {
             if crate::interrupt::requested() {
                 return Err(PoolError::Interrupted);
             }
-            self.take_events(&mut batch)?;
-            if self.transport.now().duration_since(last_liveness) >= LIVENESS_TICK {
-                last_liveness = self.transport.now();
+            self.take_events(work)?;
+            if self.transport.now().duration_since(self.last_liveness) >= LIVENESS_TICK {
+                self.last_liveness = self.transport.now();
                 // iceoryx2's handler swallows SIGINT/SIGTERM outside a wait; its flag is read here.
                 self.check_stop()?;
-                self.check_liveness(&mut batch)?;
+                self.check_liveness(work)?;
             }
-            let done = batch.jobs.len() - batch.remaining;
-            if done > told {
-                told = done;
-                finished(done);
-            }
-            self.fill(&mut batch)?;
-            if batch.remaining == 0 {
-                break;
+            self.fill(work)?;
+            if !work.ready.is_empty() || work.remaining == 0 {
+                let ready = std::mem::take(&mut work.ready);
+                self.stats.evaluations += ready
+                    .iter()
+                    .filter(|(job, _)| !work.jobs[*job].lost)
+                    .count() as u64;
+                return Ok(ready);
             }
             self.wait(LIVENESS_TICK)?;
         }
-        self.stats.evaluations += batch.jobs.iter().filter(|j| !j.lost).count() as u64;
-        self.close_batch_usage();
-        Ok(batch
-            .jobs
-            .into_iter()
-            .map(|j| j.result.expect("every job is answered"))
-            .collect())
     }
 
     /// Fails if a stop was requested (Ctrl-C, SIGTERM, or the transport's report of one).
@@ -483,7 +536,7 @@ impl<T: Transport> Scheduler<T> {
     }
 
     /// Takes every event that arrived; retires workers that answered garbage.
-    fn take_events(&mut self, batch: &mut Batch) -> Result<(), PoolError> {
+    fn take_events(&mut self, batch: &mut Work) -> Result<(), PoolError> {
         let mut events = std::mem::take(&mut self.events);
         events.clear();
         self.transport.receive(&mut events)?;
@@ -554,7 +607,7 @@ impl<T: Transport> Scheduler<T> {
     }
 
     /// Places one reply; the fault, if it is garbage.
-    fn reply(&mut self, id: WorkerId, reply: &Reply, batch: &mut Batch) -> Option<Fault> {
+    fn reply(&mut self, id: WorkerId, reply: &Reply, batch: &mut Work) -> Option<Fault> {
         let now = self.transport.now();
         let Some(worker) = self.workers.iter_mut().find(|w| w.id == id) else {
             tracing::debug!("pool: a reply of retired evaluator {id} ignored");
@@ -605,17 +658,15 @@ impl<T: Transport> Scheduler<T> {
         }
         worker.answered.push_back(reply.job_id);
         self.timeout.record(reply.eval_time_s);
-        let job = &mut batch.jobs[flight.job];
-        if job.result.is_none() {
-            job.result = Some(evaluation);
-            batch.remaining -= 1;
+        if !batch.jobs[flight.job].done {
+            batch.finish(flight.job, evaluation);
             worker.answered_in_batch += 1;
         }
         None
     }
 
     /// Finds workers that exited, hung or never started, and retires them.
-    fn check_liveness(&mut self, batch: &mut Batch) -> Result<(), PoolError> {
+    fn check_liveness(&mut self, batch: &mut Work) -> Result<(), PoolError> {
         let mut exited: Vec<(WorkerId, Exit)> = Vec::new();
         for i in 0..self.workers.len() {
             let id = self.workers[i].id;
@@ -651,7 +702,7 @@ impl<T: Transport> Scheduler<T> {
 
     /// Kills worker `id`, charges a try to the job it was running (failing it
     /// when out of tries), re-queues the others, and starts a replacement.
-    fn retire(&mut self, id: WorkerId, fault: Fault, batch: &mut Batch) -> Result<(), PoolError> {
+    fn retire(&mut self, id: WorkerId, fault: Fault, batch: &mut Work) -> Result<(), PoolError> {
         let Some(i) = self.workers.iter().position(|w| w.id == id) else {
             return Ok(());
         };
@@ -696,7 +747,7 @@ impl<T: Transport> Scheduler<T> {
         self.transport.kill(worker.id);
         for flight in worker.in_flight.iter().rev() {
             let job = &mut batch.jobs[flight.job];
-            if job.result.is_some() {
+            if job.done {
                 continue;
             }
             if Some(flight.job_id) == culprit {
@@ -714,14 +765,14 @@ impl<T: Transport> Scheduler<T> {
                         job.tries + job.kills,
                         job.tries,
                         job.kills,
-                        batch.genomes[flight.job]
+                        job.genome
                     );
-                    job.result = Some(Evaluation::rejected(
+                    job.lost = true;
+                    let rejected = Evaluation::rejected(
                         Status::Error(ErrorKind::Failed),
                         self.objective_count,
-                    ));
-                    job.lost = true;
-                    batch.remaining -= 1;
+                    );
+                    batch.finish(flight.job, rejected);
                     self.stats.lost_evaluations += 1;
                     continue;
                 }
@@ -747,7 +798,7 @@ impl<T: Transport> Scheduler<T> {
     }
 
     /// Sends queued jobs to ready workers with room; a suspect job goes alone.
-    fn fill(&mut self, batch: &mut Batch) -> Result<(), PoolError> {
+    fn fill(&mut self, batch: &mut Work) -> Result<(), PoolError> {
         let limit = self.config.in_flight;
         for i in 0..self.workers.len() {
             if batch.queue.is_empty() {
@@ -773,7 +824,7 @@ impl<T: Transport> Scheduler<T> {
                 batch.queue.pop_front();
                 let job_id = self.next_job_id;
                 self.next_job_id += 1;
-                let request = Request::new(job_id, self.task_hash, &batch.genomes[job])
+                let request = Request::new(job_id, self.task_hash, &batch.jobs[job].genome)
                     .expect("gene count checked");
                 self.transport.send(id, &request)?;
                 let now = self.transport.now();
@@ -1236,10 +1287,16 @@ mod tests {
             .with_joiner(Joiner::default())
             .with_joiner(Joiner::default());
         let mut s = start(fake, &task, config(2, 2));
-        assert!(s.last_batch_hosts().is_empty(), "nothing before a batch");
         s.await_joined(2).unwrap();
+        let idle = s.take_hosts();
+        assert_eq!(idle.len(), 2, "{idle:?}");
+        assert!(
+            idle.iter()
+                .all(|h| h.connected == 2 && h.used == 0 && h.evaluations == 0),
+            "before any job: {idle:?}"
+        );
         s.run_batch(&batch).unwrap();
-        let hosts = s.last_batch_hosts();
+        let hosts = s.take_hosts();
         let names: Vec<&str> = hosts.iter().map(|h| h.host.as_str()).collect();
         assert_eq!(names, [LOCAL_HOST, "remote"], "the local host first");
         for h in &hosts {
@@ -1256,7 +1313,7 @@ mod tests {
         assert_eq!(hosts[1].evaluations, sent_remote);
         // A second batch counts afresh.
         s.run_batch(&batch[..10]).unwrap();
-        let again = s.last_batch_hosts();
+        let again = s.take_hosts();
         assert_eq!(again.iter().map(|h| h.evaluations).sum::<usize>(), 10);
     }
 
@@ -1272,7 +1329,7 @@ mod tests {
         let mut s = start(fake, &task, config(1, 2));
         s.await_joined(1).unwrap();
         s.run_batch(&batch).unwrap();
-        let hosts = s.last_batch_hosts();
+        let hosts = s.take_hosts();
         let remote = hosts
             .iter()
             .find(|h| h.host == "remote")
@@ -1300,11 +1357,12 @@ mod tests {
     #[test]
     fn a_joined_worker_that_leaves_loses_nothing_and_is_not_replaced() {
         // One try only: had its leaving charged a try, its jobs would be lost.
+        // It leaves mid-batch: the batch starts about 120 ms in (virtual time).
         let task = zdt();
         let batch = genomes(40, 30, 21);
         let fake = FakeTransport::new(&task).with_joiner(Joiner {
             after: Duration::ZERO,
-            leaves_after: Some(Duration::from_millis(35)),
+            leaves_after: Some(Duration::from_millis(160)),
             fault: None,
         });
         let mut cfg = config(1, 3);
@@ -1397,8 +1455,21 @@ mod tests {
             self.0.stats()
         }
 
-        fn last_batch_hosts(&self) -> Vec<HostUsage> {
-            self.0.last_batch_hosts()
+        fn submit(&mut self, genomes: Vec<Vec<f64>>) -> Result<u64, crate::backend::BackendError> {
+            Ok(self.0.submit(genomes)? as u64)
+        }
+
+        fn next_results(&mut self) -> Result<Vec<(u64, Evaluation)>, crate::backend::BackendError> {
+            Ok(self
+                .0
+                .next_results()?
+                .into_iter()
+                .map(|(t, e)| (t as u64, e))
+                .collect())
+        }
+
+        fn take_hosts(&mut self) -> Vec<HostUsage> {
+            self.0.take_hosts()
         }
     }
 
@@ -1443,7 +1514,7 @@ mod tests {
         let mut calm = ThreadsBackend::new(task.clone(), 2).unwrap();
         execute(&root.join("calm"), &mut calm);
         let mut fake = FakeTransport::new(&task).with_start(3, StartFault::NeverStarts);
-        for (n, fault) in [
+        let storm = [
             (2, JobFault::Die),
             (20, JobFault::DropReply),
             (40, JobFault::Duplicate),
@@ -1452,14 +1523,19 @@ mod tests {
             (100, JobFault::BadStatus),
             (120, JobFault::WrongTaskHash),
             (140, JobFault::Die),
-        ] {
+        ];
+        for (n, fault) in storm {
             fake = fake.with(Trigger::Request(n), fault);
         }
         let mut stormy = FakePool(start(fake, &task, config(3, 2)));
         let summary = execute(&root.join("stormy"), &mut stormy);
         let (lost, retried, restarts) = faults(&stormy.0);
         assert_eq!(lost, 0);
-        assert!(retried >= 7 && restarts >= 7, "{:?}", stormy.0.stats());
+        // Every fault struck. Seven of them end their worker, but two can
+        // strike one worker before it is retired (a worker whose reply was
+        // dropped goes on answering its other jobs until the timeout).
+        assert_eq!(stormy.0.transport().log.faults, storm.to_vec());
+        assert!(retried >= 6 && restarts >= 6, "{:?}", stormy.0.stats());
         assert_eq!(summary.evaluations, 2 * 12 * 9);
         let front = |run: &str| std::fs::read(root.join(run).join("front.json")).unwrap();
         assert_eq!(front("stormy"), front("calm"));
