@@ -99,7 +99,7 @@ impl Backend for ThreadsBackend {
         let first = loop {
             if crate::interrupt::requested() {
                 tracing::info!(
-                    "threads: stop requested; the generation is dropped, resume re-runs it"
+                    "threads: stop requested; the batch is dropped, resume re-runs it"
                 );
                 return Err(BackendError::Interrupted);
             }
@@ -122,7 +122,7 @@ impl Backend for ThreadsBackend {
             }
         }
         if stopped || crate::interrupt::requested() {
-            tracing::info!("threads: stop requested; the generation is dropped, resume re-runs it");
+            tracing::info!("threads: stop requested; the batch is dropped, resume re-runs it");
             return Err(BackendError::Interrupted);
         }
         Ok(arrived)
