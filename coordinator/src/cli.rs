@@ -252,6 +252,16 @@ pub struct RunArgs {
     /// Run directory (default: runs/<task>-<algorithm>-<timestamp>).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub remote: ListenArgs,
+    /// Stop (as if interrupted, after the checkpoint) once generation G is done; for tests of resume.
+    #[arg(long, value_name = "G", hide = true)]
+    pub stop_after: Option<usize>,
+}
+
+/// Remote evaluators, for `run` and `resume`.
+#[derive(Debug, Args)]
+pub struct ListenArgs {
     /// Also accept remote evaluators (`hoap-evaluator --connect`) on this zenoh
     /// endpoint, tcp/ADDR:PORT; the local pool keeps running. The run's token is
     /// printed on stderr. A non-loopback ADDR needs `[remote] auth_dictionary`
@@ -264,9 +274,6 @@ pub struct RunArgs {
     /// With --listen: also write the run's token into FILE (mode 0600; removed at the end of the run).
     #[arg(long, value_name = "FILE", requires = "listen")]
     pub token_file: Option<PathBuf>,
-    /// Stop (as if interrupted, after the checkpoint) once generation G is done; for tests of resume.
-    #[arg(long, value_name = "G", hide = true)]
-    pub stop_after: Option<usize>,
 }
 
 #[derive(Debug, Args)]
@@ -279,6 +286,8 @@ pub struct ResumeArgs {
     /// from the start); written to DIR/config.toml.
     #[arg(long)]
     pub generations: Option<usize>,
+    #[command(flatten)]
+    pub remote: ListenArgs,
 }
 
 #[derive(Debug, Args)]

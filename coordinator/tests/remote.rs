@@ -856,3 +856,51 @@ fn a_remote_evaluator_stops_on_sigterm_and_the_run_goes_on() {
     }
     let _ = std::fs::remove_dir_all(&base);
 }
+
+#[test]
+fn a_stopped_run_resumed_with_listen_takes_remote_evaluators_and_ends_as_a_straight_run() {
+    let base = temp_dir("remote", "resume");
+    std::fs::create_dir_all(&base).unwrap();
+    let straight = base.join("straight");
+    let args = |out: &Path| run_args(out).iter().map(String::from).collect::<Vec<_>>();
+    let out = hoap_evo(
+        &args(&straight)
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>(),
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+
+    let resumed = base.join("resumed");
+    let mut first = args(&resumed);
+    first.extend(["--stop-after".to_string(), "2".to_string()]);
+    let out = hoap_evo(&first.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
+
+    let connect = format!("tcp/127.0.0.1:{}", free_port());
+    let token_file = base.join("token");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_hoap-evo"));
+    cmd.args(["--json", "resume"])
+        .arg(&resumed)
+        .args(["--listen", &connect, "--await-remote", "1", "--token-file"])
+        .arg(&token_file);
+    let mut coordinator = Guard::spawn(&mut cmd);
+    wait_for_file(&token_file, Duration::from_secs(60));
+    let token_arg = token_file.display().to_string();
+    let mut remote = Guard::spawn(&mut evaluator(&connect, &["--token-file", &token_arg]));
+    let run = coordinator.wait(Duration::from_secs(180), "the resumed coordinator");
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let o = remote.wait(Duration::from_secs(30), "the remote evaluator");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        answered(&o) > 0,
+        "the remote evaluator got no work: {}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read(straight.join("front.json")).unwrap(),
+        std::fs::read(resumed.join("front.json")).unwrap(),
+        "the resumed run's front is the straight run's"
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -98,9 +98,7 @@ impl Backend for ThreadsBackend {
         }
         let first = loop {
             if crate::interrupt::requested() {
-                tracing::info!(
-                    "threads: stop requested; the batch is dropped, resume re-runs it"
-                );
+                tracing::info!("threads: stop requested; the batch is dropped, resume re-runs it");
                 return Err(BackendError::Interrupted);
             }
             match self.receiver.recv_timeout(STOP_POLL) {

@@ -40,9 +40,11 @@ pub(crate) fn run(args: &BenchmarkArgs, ctx: Context) -> Result<(), Failure> {
                 backend: args.backend,
                 seed: Some(seed),
                 out: None,
-                listen: None,
-                await_remote: None,
-                token_file: None,
+                remote: crate::cli::ListenArgs {
+                    listen: None,
+                    await_remote: None,
+                    token_file: None,
+                },
                 stop_after: None,
             };
             let (config, source) = RunConfig::load(&run_args).input()?;

@@ -10,7 +10,7 @@ use super::Context;
 use crate::backend::Backend;
 use crate::backend::pool::{PoolConfig, ProcessPool, RemoteConfig};
 use crate::backend::threads::ThreadsBackend;
-use crate::cli::RunArgs;
+use crate::cli::{ListenArgs, RunArgs};
 use crate::error::{Failure, ResultExt};
 use crate::run::config::{BackendKind, RunConfig};
 use crate::run::observer::Outcome;
@@ -21,7 +21,7 @@ pub(crate) fn run(args: &RunArgs, ctx: Context) -> Result<(), Failure> {
     crate::interrupt::install_handler();
     let (config, source) = RunConfig::load(args).input()?;
     let task = build_task(&config)?;
-    let remote = remote_config(args, &config)?;
+    let remote = remote_config(&args.remote, &config)?;
     let dir = args.out.clone().unwrap_or_else(|| default_run_dir(&config));
     let mut backend = make_backend_listening(&config, &task, remote.as_ref())?;
     let options = SessionOptions {
@@ -58,7 +58,10 @@ pub(crate) fn make_backend(
 /// What `--listen` (and `--token-file`) ask for, checked: a zenoh TCP
 /// endpoint of an IP address and port, on loopback unless the config file
 /// sets `[remote] auth_dictionary`, with the process pool.
-fn remote_config(args: &RunArgs, config: &RunConfig) -> Result<Option<RemoteConfig>, Failure> {
+pub(crate) fn remote_config(
+    args: &ListenArgs,
+    config: &RunConfig,
+) -> Result<Option<RemoteConfig>, Failure> {
     let Some(listen) = &args.listen else {
         return Ok(None);
     };
@@ -105,7 +108,7 @@ fn remote_config(args: &RunArgs, config: &RunConfig) -> Result<Option<RemoteConf
 }
 
 /// [`make_backend`], the pool also accepting remote evaluators as `remote` says.
-fn make_backend_listening(
+pub(crate) fn make_backend_listening(
     config: &RunConfig,
     task: &TaskSpec,
     remote: Option<&RemoteConfig>,

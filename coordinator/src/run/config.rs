@@ -529,9 +529,11 @@ mod tests {
             backend: None,
             seed: None,
             out: None,
-            listen: None,
-            await_remote: None,
-            token_file: None,
+            remote: crate::cli::ListenArgs {
+                listen: None,
+                await_remote: None,
+                token_file: None,
+            },
             stop_after: None,
         }
     }
