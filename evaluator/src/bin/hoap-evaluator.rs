@@ -181,9 +181,13 @@ fn init_logging() {
     use tracing_subscriber::EnvFilter;
     let filter = EnvFilter::try_from_default_env()
         .unwrap_or_else(|_| EnvFilter::new("warn,hoap_evaluator=info,iceoryx2=error,zenoh=warn"));
+    use std::io::IsTerminal;
+    // Colours only on a terminal (a remote evaluator's log is often a file), as hoap-evo does.
+    let ansi = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
     let _ = tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
         .with_target(false)
+        .with_ansi(ansi)
         .try_init();
 }
