@@ -33,7 +33,7 @@ use iceoryx2::prelude::*;
 /// Version of everything in this crate as it appears on the wire. Bump it on
 /// any change of a wire type's layout or meaning, and the `vN` suffix of the
 /// type names with it.
-pub const WIRE_VERSION: u32 = 3;
+pub const WIRE_VERSION: u32 = 4;
 
 /// Most genes a [`Request`] carries. The real tasks have well under 64 genes
 /// (a kick has a few keyframes of a dozen joints); ZDT uses 30.
@@ -51,7 +51,7 @@ pub const COORDINATOR_NODE_NAME: &str = "hoap-coordinator";
 
 /// One evaluation job, coordinator to evaluator.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("hoap_evo.Request.v3")]
+#[type_name("hoap_evo.Request.v4")]
 #[repr(C)]
 pub struct Request {
     /// Unique within a run; a re-sent job gets a new id.
@@ -140,7 +140,7 @@ impl RefusalCode {
 
 /// The answer to one [`Request`], evaluator to coordinator.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("hoap_evo.Reply.v3")]
+#[type_name("hoap_evo.Reply.v4")]
 #[repr(C)]
 pub struct Reply {
     /// The `job_id` of the request answered.

@@ -15,7 +15,9 @@ mod simulation;
 pub use episode::{Simulated, hoap1, simulate};
 pub use fall::{FallCause, FallParams};
 pub use robot::{BodyError, BodyModel};
-pub use scene::{BallParams, BallProfile, BoxParams, FloorParams, Props, SceneParams, StepParams};
+pub use scene::{
+    BallParams, BallProfile, BoxParams, FloorParams, MassMatrix, Props, SceneParams, StepParams,
+};
 pub use servo::{ServoCommand, ServoControl, ServoParams, ServoProfile};
 pub use simulation::{
     BALL_MOVING_MPS, BallContact, BallEnd, RollParams, SEATED_HOLD_S, SEATED_MAX_SPEED_MPS,

@@ -13,7 +13,7 @@ use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::convert::{iso_to_rapier, mat_to_rapier, vec_to_rapier};
-use super::scene::groups;
+use super::scene::{MassMatrix, groups};
 use super::servo::{ServoControl, ServoParams};
 
 /// Which collision family a link belongs to.
@@ -225,11 +225,13 @@ pub(crate) const LINK_FRICTION: f64 = 1.0;
 
 impl SimRobot {
     /// Builds the robot in `world` with its root at `root` and joints at `q`,
-    /// lifted or lowered along z so that its lowest sole point touches z = 0.
+    /// lifted or lowered along z so that its lowest sole point touches z = 0;
+    /// its multibody builds its mass matrix as `mass_matrix` says.
     pub fn insert(
         world: &mut PhysicsWorld,
         plan: &BodyModel,
         servo: &ServoParams,
+        mass_matrix: MassMatrix,
         root: &Isometry3<f64>,
         q: &[f64],
     ) -> Result<SimRobot, BodyError> {
@@ -322,6 +324,7 @@ impl SimRobot {
                 .get_mut(first)
                 .expect("just inserted");
             mb.damping_mut().fill(0.0);
+            mb.set_mass_matrix_mode(mass_matrix.rapier_mode());
             let mut disp: Vec<Real> = vec![0.0; mb.ndofs()];
             for j in 0..joints.len() {
                 let link_id = world_link_id(mb, bodies[plan.joints[j].child]);

@@ -65,6 +65,50 @@ pub struct StepParams {
     /// sending the ball 0.07 m (the toy ball's 0.44 m is unchanged), so the
     /// kick results would move; that is for the kick's owner to decide.
     pub contact_recycling: bool,
+    /// How rapier assembles and factorises the robot's mass matrix each
+    /// substep (the vendored rapier's `MassMatrixMode`, documented and
+    /// measured in `vendor/rapier3d/PATCHES.md`). See [`MassMatrix`].
+    pub mass_matrix: MassMatrix,
+}
+
+/// How rapier builds and solves the robot's mass matrix, where rapier 0.36.1
+/// spent two thirds of a kick's CPU (README, "Where a kick evaluation's CPU
+/// goes"). Measured side by side in one process on the seed kick
+/// (`cargo run --release -p hoap-tasks --example bench_modes`, 2 vCPU AMD
+/// EPYC shared with another build, so ratios only), and on 54 kicks against
+/// `Reference` (`evaluator/tasks/tests/mass_matrix_modes.rs`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MassMatrix {
+    /// rapier 0.36.1's code: dense `J^T M J` over all 26 DOFs for each of
+    /// the 21 links, dense LU. The arithmetic every README result was made
+    /// with.
+    Reference,
+    /// The same products restricted to each link's ancestor DOFs (at most 12
+    /// of 26) with the same arithmetic, and one solve per servo for its limit
+    /// and motor constraints: **bit-identical** to `Reference` (every status,
+    /// objective, metric and step count of the 54 kicks), about 1.6x faster
+    /// (CPU per kick 0.386 s against 0.586 s, medians of 6 alternating
+    /// rounds). The default.
+    #[default]
+    Sparse,
+    /// `Sparse`, and the mass matrices factorised along the kinematic tree
+    /// (Featherstone's LTDL) in place of the dense LU. Not bit-identical,
+    /// and the kick is chaotic, so the other rounding grows: the same
+    /// status for all 54 kicks (2 falls), but r differs by more than 2 % on
+    /// 12 (up to 18.6 %) and V_max by up to 16 %; and at 26 DOFs it is no
+    /// faster than `Sparse` (1.65x against 1.62x). Kept for measurement.
+    Tree,
+}
+
+impl MassMatrix {
+    /// The vendored rapier's setting.
+    pub(crate) fn rapier_mode(self) -> MassMatrixMode {
+        match self {
+            MassMatrix::Reference => MassMatrixMode::Reference,
+            MassMatrix::Sparse => MassMatrixMode::Sparse,
+            MassMatrix::Tree => MassMatrixMode::Tree,
+        }
+    }
 }
 
 impl Default for StepParams {
@@ -75,6 +119,7 @@ impl Default for StepParams {
             pgs_iterations: 4,
             friction_in_bias_pass: true,
             contact_recycling: true,
+            mass_matrix: MassMatrix::default(),
         }
     }
 }

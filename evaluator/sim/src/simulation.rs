@@ -82,7 +82,14 @@ impl Simulation {
     ) -> Result<Simulation, BodyError> {
         let mut world = scene::new_world(&settings.scene.step);
         let floor = scene::insert_floor(&mut world, &settings.scene.floor);
-        let robot = SimRobot::insert(&mut world, plan, &settings.servo, root, q)?;
+        let robot = SimRobot::insert(
+            &mut world,
+            plan,
+            &settings.servo,
+            settings.scene.step.mass_matrix,
+            root,
+            q,
+        )?;
         let mut ball = None;
         let mut box_collider = None;
         match settings.scene.props {
