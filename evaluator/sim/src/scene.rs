@@ -95,8 +95,10 @@ pub enum MassMatrix {
     /// (Featherstone's LTDL) in place of the dense LU. Not bit-identical,
     /// and the kick is chaotic, so the other rounding grows: the same
     /// status for all 54 kicks (2 falls), but r differs by more than 2 % on
-    /// 12 (up to 18.6 %) and V_max by up to 16 %; and at 26 DOFs it is no
-    /// faster than `Sparse` (1.65x against 1.62x). Kept for measurement.
+    /// 12 (up to 18.6 %) and V_max by up to 16 %, about what a change of the
+    /// servo damping by one part in a million does to `Reference` itself (9
+    /// of 54 beyond 2 %, up to 56 %); and at 26 DOFs it is no faster than
+    /// `Sparse` (1.53-1.65x against 1.54-1.62x). Kept for measurement.
     Tree,
 }
 

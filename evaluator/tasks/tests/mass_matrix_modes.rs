@@ -17,8 +17,10 @@
 //! default, `Sparse`, is documented as bit-identical, so that is asserted
 //! too (`Evaluation::same_result`). The differences are printed, with V_max's.
 //!
-//! The `Tree` mode's differences are measured by the ignored test (it is not
-//! within 2 %: the kick is chaotic and any change of rounding grows):
+//! The `Tree` mode's differences are measured by an ignored test (it is not
+//! within 2 %: the kick is chaotic and any change of rounding grows; another
+//! ignored test measures how much a millionth of the servo damping moves the
+//! same kicks):
 //! `cargo test --release -p hoap-tasks --test mass_matrix_modes -- --ignored --nocapture`.
 
 use hoap_pipeline::Motion;
@@ -75,20 +77,27 @@ fn cases() -> Vec<Case> {
     cases
 }
 
-fn evaluate(case: &Case, mass_matrix: MassMatrix) -> Evaluation {
+/// A change of the task's settings.
+type Setting = fn(&mut KickTask);
+
+fn evaluate(case: &Case, setting: Setting) -> Evaluation {
     let mut task = KickTask::builtin();
     if let Case::Motion(_, servo) = case {
         task = task.with_models(*servo, BallProfile::Toy);
     }
-    task.settings.scene.step.mass_matrix = mass_matrix;
+    setting(&mut task);
     match case {
         Case::Genome(g) => TaskSpec::Kick(task).evaluate(g),
         Case::Motion(name, _) => task.evaluate_motion(&motion(name), false).evaluation,
     }
 }
 
+fn reference(task: &mut KickTask) {
+    task.settings.scene.step.mass_matrix = MassMatrix::Reference;
+}
+
 /// Every case evaluated with `Reference` and with `fast`, on two threads.
-fn pairs(fast: MassMatrix) -> Vec<(Evaluation, Evaluation)> {
+fn pairs(fast: Setting) -> Vec<(Evaluation, Evaluation)> {
     let cases = cases();
     let half = cases.len().div_ceil(2);
     std::thread::scope(|s| {
@@ -97,7 +106,7 @@ fn pairs(fast: MassMatrix) -> Vec<(Evaluation, Evaluation)> {
             .map(|part| {
                 s.spawn(move || {
                     part.iter()
-                        .map(|c| (evaluate(c, MassMatrix::Reference), evaluate(c, fast)))
+                        .map(|c| (evaluate(c, reference), evaluate(c, fast)))
                         .collect::<Vec<_>>()
                 })
             })
@@ -114,7 +123,7 @@ fn same_kind(a: &Status, b: &Status) -> bool {
 }
 
 /// Prints the comparison; returns the cases out of tolerance (index, why).
-fn compare(fast: MassMatrix, pairs: &[(Evaluation, Evaluation)]) -> Vec<(usize, String)> {
+fn compare(fast: &str, pairs: &[(Evaluation, Evaluation)]) -> Vec<(usize, String)> {
     let mut bad = Vec::new();
     let (mut simulated, mut falls, mut identical) = (0, 0, 0);
     let (mut worst_r, mut worst_r_at, mut worst_v) = (0.0f64, 0, 0.0f64);
@@ -155,7 +164,7 @@ fn compare(fast: MassMatrix, pairs: &[(Evaluation, Evaluation)]) -> Vec<(usize, 
         worst_v = worst_v.max((v1 - v0).abs() / v0.max(1e-9));
     }
     eprintln!(
-        "{fast:?} against Reference: {} cases, {simulated} simulated ({falls} falls), \
+        "{fast} against Reference: {} cases, {simulated} simulated ({falls} falls), \
          {identical} bit-identical; largest r difference {:.3} % of max(r, 0.25 m) (case \
          {worst_r_at}), largest V_max difference {:.3} %; {} out of tolerance",
         pairs.len(),
@@ -169,8 +178,9 @@ fn compare(fast: MassMatrix, pairs: &[(Evaluation, Evaluation)]) -> Vec<(usize, 
 #[test]
 fn the_default_mass_matrix_gives_the_reference_kicks() {
     let fast = StepParams::default().mass_matrix;
-    let pairs = pairs(fast);
-    let bad = compare(fast, &pairs);
+    let pairs =
+        pairs(|task| task.settings.scene.step.mass_matrix = StepParams::default().mass_matrix);
+    let bad = compare(&format!("{fast:?}"), &pairs);
     assert!(bad.is_empty(), "{bad:?}");
     // Some kicks simulated and one fell, or the comparison is hollow.
     assert!(pairs.iter().filter(|(r, _)| r.sim_steps > 0).count() >= 50);
@@ -194,8 +204,8 @@ fn the_default_mass_matrix_gives_the_reference_kicks() {
 #[test]
 #[ignore = "a measurement of the Tree mode, about a minute in release"]
 fn the_tree_factorisation_against_the_reference() {
-    let pairs = pairs(MassMatrix::Tree);
-    let bad = compare(MassMatrix::Tree, &pairs);
+    let pairs = pairs(|task| task.settings.scene.step.mass_matrix = MassMatrix::Tree);
+    let bad = compare("Tree", &pairs);
     for (i, why) in &bad {
         eprintln!("  case {i}: {why}");
     }
@@ -203,4 +213,22 @@ fn the_tree_factorisation_against_the_reference() {
         bad.iter().all(|(_, why)| !why.starts_with("status")),
         "{bad:?}"
     );
+}
+
+/// How chaotic the kicks are: `Reference` against itself with the servos'
+/// damping gain changed by one part in a million (about 8 units in the last
+/// place of rapier's f32), a change of rounding as small as `Tree`'s. Prints
+/// the differences; asserts only that the change reached the results.
+#[test]
+#[ignore = "a measurement of the kicks' sensitivity, about a minute in release"]
+fn a_millionth_of_the_servo_damping_moves_the_kicks() {
+    let pairs = pairs(|task| {
+        reference(task);
+        task.settings.servo.damping *= 1.0 + 1e-6;
+    });
+    let bad = compare("Reference with damping x (1 + 1e-6)", &pairs);
+    for (i, why) in &bad {
+        eprintln!("  case {i}: {why}");
+    }
+    assert!(pairs.iter().any(|(a, b)| !a.same_result(b)));
 }
