@@ -87,8 +87,9 @@ pub enum MassMatrix {
     /// of 26) with the same arithmetic, and one solve per servo for its limit
     /// and motor constraints: **bit-identical** to `Reference` (every status,
     /// objective, metric and step count of the 54 kicks), about 1.6x faster
-    /// (CPU per kick 0.270 s against 0.441 s, medians of 10 alternating
-    /// rounds; 1.54-1.62x in noisier runs). The default.
+    /// (1.69x: CPU per kick 0.263 s against 0.443 s, medians of 10
+    /// alternating rounds; 1.54-1.62x in noisier runs of earlier code). The
+    /// default.
     #[default]
     Sparse,
     /// `Sparse`, and the mass matrices factorised along the kinematic tree
@@ -98,7 +99,7 @@ pub enum MassMatrix {
     /// 12 (up to 18.6 %) and V_max by up to 16 %, about what a change of the
     /// servo damping by one part in a million does to `Reference` itself (9
     /// of 54 beyond 2 %, up to 56 %); and at 26 DOFs it is barely faster
-    /// than `Sparse` (1.72x against 1.63x in the steadiest measurement,
+    /// than `Sparse` (1.75x against 1.69x in the steadiest measurement,
     /// 1.53x against 1.54x in others). Kept for measurement.
     Tree,
 }
