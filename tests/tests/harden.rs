@@ -42,18 +42,20 @@ fn kick(backend: &str, generations: usize) -> RunFlags<'_> {
     }
 }
 
-/// Generations of the stormy run: enough for it to last about 45 s at this
+/// Generations of the stormy run: enough for it to last about 60 s at this
 /// machine's speed (measured by a 1-generation run), so that kills every
-/// 1-3 s number at least 20 on a fast machine and a slow one alike; kills
-/// only slow the run down further.
+/// 1-3 s (2 s on average) number at least 20 on a fast machine and a slow
+/// one alike, with a margin: the 1-generation probe's fixed start-up cost
+/// makes it overstate an evaluation's cost, and islands without a barrier
+/// lose less time to a kill. Kills only slow the run down further.
 fn storm_generations(root: &Path) -> usize {
     let t = Instant::now();
     let probe =
         Background::start(&kick("threads", 1).args(&root.join("probe")), root, "probe").finish();
     assert_eq!(probe.code, Some(0), "{probe}");
     let per_evaluation = t.elapsed().as_secs_f64() / 16.0;
-    let evaluations = 45.0 / per_evaluation;
-    ((evaluations / 8.0).ceil() as usize).clamp(3, 60)
+    let evaluations = 60.0 / per_evaluation;
+    ((evaluations / 8.0).ceil() as usize).clamp(3, 80)
 }
 
 #[test]

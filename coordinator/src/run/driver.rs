@@ -135,9 +135,14 @@ impl Backend for Counted<'_> {
 
     fn next_results(&mut self) -> Result<Vec<(u64, Evaluation)>, BackendError> {
         let arrived = self.inner.next_results()?;
-        if !arrived.is_empty() && self.batch > 0 {
-            self.finished = (self.finished + arrived.len()).min(self.batch - 1);
-            (self.tell)(self.finished, self.batch);
+        // One report per evaluation, as the pool's own progress does: a
+        // burst of results still shows the first one (the progress line is
+        // rate-limited, so this costs nothing).
+        if self.batch > 0 {
+            for _ in &arrived {
+                self.finished = (self.finished + 1).min(self.batch - 1);
+                (self.tell)(self.finished, self.batch);
+            }
         }
         Ok(arrived)
     }

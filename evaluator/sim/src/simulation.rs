@@ -400,8 +400,7 @@ pub fn run<'a>(
             }
             None => break,
         };
-        let targets = targets.to_vec();
-        match sim.step(&targets) {
+        match sim.step(targets) {
             Ok(r) => {
                 // The first step's finite difference starts from rest.
                 out.chest_vmax_mps = out.chest_vmax_mps.max(r.chest_velocity.norm());
@@ -412,7 +411,7 @@ pub fn run<'a>(
                 let q = sim.robot.joint_angles(&sim.world);
                 let error = q
                     .iter()
-                    .zip(&targets)
+                    .zip(targets)
                     .map(|(q, t)| (q - t).abs())
                     .fold(0.0, f64::max);
                 out.max_tracking_error_rad = out.max_tracking_error_rad.max(error);
