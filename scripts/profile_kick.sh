@@ -32,20 +32,24 @@ python3 - "$work/kick.folded" "$cpu" > "${out%.svg}.md" <<'PY'
 import re, sys
 # Parts, most specific first: a sample is charged to the first part whose pattern matches a
 # frame, looking from the leaf up; phases outside the stepping loop are matched anywhere.
+STARTUP = "start-up, model loading, output"
 PHASES = [
+    # The task's own base motion, planned once when the task is made (not per evaluation).
+    (STARTUP, r"^hoap_tasks::(kick::KickTask|sit::SitTask)::(builtin|from_motion)"),
     ("pipeline (pose -> ZMP-balanced trajectory)", r"^hoap_pipeline::"),
     ("building the rapier world", r"^hoap_sim::(simulation::Simulation::new|robot::SimRobot::insert|scene::(insert_|new_world))"),
     ("the ball rolled to rest", r"roll_to_rest"),
 ]
 STEP_PARTS = [
-    ("mass matrix (J^T M J, update_mass_matrix)", r"update_mass_matrix"),
-    ("LU factorisation and solves", r"linalg::lu::"),
-    ("forward kinematics, Jacobians, accelerations", r"forward_kinematics|fill_jacobians|update_acceleration|body_to_parent|update_dynamics"),
+    ("mass matrix (J^T M J, update_mass_matrix)", r"update_mass_matrix|sparse_quadform"),
+    ("mass matrix factorisation and solves (M^-1 J^T)", r"linalg::lu::|MassMatrixFactor::|TreeFactor::"),
+    ("forward kinematics, Jacobians, accelerations", r"forward_kinematics|fill_jacobians|update_body_jacobians|update_acceleration|body_to_parent|update_dynamics"),
     ("contacts (narrow phase, contact constraints)", r"contact|narrow_phase|broad_phase|parry3d"),
     ("joints and servo motors (constraints)", r"joint_constraint|velocity_constraints|JointGeneric|unit_multibody_joint"),
-    ("the rest of rapier's step", r"^rapier3d::"),
-    ("our per-step code (servo commands, sensors, fall checks)", r"^hoap_sim::|^hoap_tasks::"),
 ]
+# Within a step, samples no part above claims anywhere in their stack: rapier's, or ours.
+REST = ("the rest of rapier's step", r"^rapier3d::")
+OURS = "our per-step code (servo commands, sensors, fall checks)"
 folded, cpu = sys.argv[1], sys.argv[2]
 totals, all_samples = {}, 0
 for line in open(folded):
@@ -56,15 +60,15 @@ for line in open(folded):
     part = next((name for name, pat in PHASES if any(re.search(pat, f) for f in frames)), None)
     if part is None:
         if not any("Simulation::step" in f or "simulation::run" in f for f in frames):
-            part = "start-up, model loading, output"
+            part = STARTUP
         else:
             part = next((name for f in reversed(frames) for name, pat in STEP_PARTS if re.search(pat, f)),
-                        "our per-step code (servo commands, sensors, fall checks)")
+                        REST[0] if any(re.search(REST[1], f) for f in frames) else OURS)
     totals[part] = totals.get(part, 0) + n
 print(f"One kick evaluation, `hoap-evo evaluate models/motions/kick.toml`, on {cpu}: "
       f"share of the CPU samples (perf, 4 kHz, DWARF stacks) by part.\n")
 print("| part | share |\n|---|---:|")
-order = [n for n, _ in PHASES] + [n for n, _ in STEP_PARTS] + ["start-up, model loading, output"]
+order = [n for n, _ in PHASES[1:]] + [n for n, _ in STEP_PARTS] + [REST[0], OURS, STARTUP]
 for name in order:
     print(f"| {name} | {100 * totals.get(name, 0) / all_samples:.1f} % |")
 PY

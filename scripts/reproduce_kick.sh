@@ -10,7 +10,7 @@
 # A stopped run (Ctrl-C, reboot) is resumed where it stopped by running the same
 # command again. Prints the run's summary and the figures' numbers; writes
 # RUN_DIR/summary.json and RUN_DIR/figures/ (SVGs, fig17_fitness.csv, figures.json).
-# About 3,600 kick evaluations: an hour on 2 cores, proportionally less on more.
+# About 3,500 kick evaluations: 12.5 minutes on 2 cores (AMD EPYC), proportionally less on more.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 profile=${1:-paper}
