@@ -220,8 +220,12 @@ fn remote_evaluators_over_zenoh_write_the_front_of_the_local_pool_alone() {
         remote_jobs += jobs;
     }
     assert!(remote_jobs < 2 * 12 * 7, "the local evaluator worked too");
-    // Every generation used the local evaluator and both remote ones (the
-    // first batch fills every evaluator's credit at once) ...
+    // The column counts the evaluators that answered a job of each row: 1 to 3
+    // here, and all 3 in some row. Which evaluators take a given island's
+    // generation depends on timing (islands without a barrier; on a loaded
+    // machine a remote evaluator may sit out a generation), so no row is
+    // pinned; the exact counting is unit-tested on the fake transport
+    // (scheduler.rs, each_host_is_told_apart_with_its_evaluators_and_answers) ...
     let mut reader = csv::Reader::from_path(mixed.join("generations.csv")).unwrap();
     let column = reader
         .headers()
@@ -233,7 +237,15 @@ fn remote_evaluators_over_zenoh_write_the_front_of_the_local_pool_alone() {
         .records()
         .map(|r| r.unwrap()[column].to_string())
         .collect();
-    assert_eq!(in_use, vec!["3"; 2 * 7], "evaluators in use per row");
+    assert_eq!(in_use.len(), 2 * 7, "rows: {in_use:?}");
+    assert!(
+        in_use.iter().all(|n| ["1", "2", "3"].contains(&n.as_str())),
+        "evaluators in use per row: {in_use:?}"
+    );
+    assert!(
+        in_use.iter().any(|n| n == "3"),
+        "no row used all three evaluators: {in_use:?}"
+    );
     // ... and the progress names each host, its evaluators and its rate.
     let host = std::fs::read_to_string("/proc/sys/kernel/hostname").unwrap();
     let log = stderr(&run);
