@@ -55,6 +55,40 @@ pub enum BackendError {
 /// grows (for progress only: it never changes a result).
 pub type Finished<'a> = &'a mut dyn FnMut(usize);
 
+/// The results of `count` genomes submitted under the tickets `first..`, in
+/// their order, pulled from `next` (a backend's `next_results`) until all
+/// are in, telling `finished` each time one arrives; results of other
+/// tickets are dropped. `missing(done)` is the error when `next` returns
+/// nothing while some are still out. One loop for every backend (and the
+/// pool's scheduler in its tests).
+pub(crate) fn collect_batch<E>(
+    first: u64,
+    count: usize,
+    mut next: impl FnMut() -> Result<Vec<(u64, Evaluation)>, E>,
+    missing: impl FnOnce(usize) -> E,
+    finished: Finished<'_>,
+) -> Result<Vec<Evaluation>, E> {
+    let mut results: Vec<Option<Evaluation>> = vec![None; count];
+    let mut done = 0;
+    while done < count {
+        let arrived = next()?;
+        if arrived.is_empty() {
+            return Err(missing(done));
+        }
+        for (ticket, evaluation) in arrived {
+            let slot = ticket
+                .checked_sub(first)
+                .and_then(|i| results.get_mut(usize::try_from(i).ok()?));
+            if let Some(slot @ None) = slot {
+                *slot = Some(evaluation);
+                done += 1;
+                finished(done);
+            }
+        }
+    }
+    Ok(results.into_iter().flatten().collect())
+}
+
 /// Scores genomes for one task: genomes are submitted as they are bred and
 /// their results come back as they finish, so that a caller (the search's
 /// islands) can keep the backend busy without waiting for a whole batch.
@@ -83,28 +117,18 @@ pub trait Backend {
         finished: Finished<'_>,
     ) -> Result<Vec<Evaluation>, BackendError> {
         let first = self.submit(genomes.to_vec())?;
-        let mut results: Vec<Option<Evaluation>> = vec![None; genomes.len()];
-        let mut done = 0;
-        while done < genomes.len() {
-            let arrived = self.next_results()?;
-            if arrived.is_empty() {
-                return Err(BackendError::Failed(format!(
+        collect_batch(
+            first,
+            genomes.len(),
+            || self.next_results(),
+            |done| {
+                BackendError::Failed(format!(
                     "the backend returned {done} of {} results",
                     genomes.len()
-                )));
-            }
-            for (ticket, evaluation) in arrived {
-                let slot = ticket
-                    .checked_sub(first)
-                    .and_then(|i| results.get_mut(usize::try_from(i).ok()?));
-                if let Some(slot @ None) = slot {
-                    *slot = Some(evaluation);
-                    done += 1;
-                    finished(done);
-                }
-            }
-        }
-        Ok(results.into_iter().flatten().collect())
+                ))
+            },
+            finished,
+        )
     }
 
     /// Counters so far.

@@ -46,7 +46,7 @@ use self::iceoryx2::Iceoryx2Transport;
 use self::mixed::MixedTransport;
 pub use self::zenoh::RemoteConfig;
 use self::zenoh::ZenohTransport;
-use super::{Backend, BackendError, BackendStats, Finished, HostUsage};
+use super::{Backend, BackendError, BackendStats, HostUsage};
 pub use runtime_dir::shm_files;
 use scheduler::{Scheduler, SchedulerConfig};
 pub use timeout::TimeoutPolicy;
@@ -296,16 +296,6 @@ impl Backend for ProcessPool {
             .into_iter()
             .map(|(ticket, e)| (ticket as u64, e))
             .collect())
-    }
-
-    fn evaluate_batch_counted(
-        &mut self,
-        genomes: &[Vec<f64>],
-        finished: Finished<'_>,
-    ) -> Result<Vec<Evaluation>, BackendError> {
-        self.scheduler
-            .run_batch_counted(genomes, finished)
-            .map_err(BackendError::from)
     }
 
     fn stats(&self) -> BackendStats {

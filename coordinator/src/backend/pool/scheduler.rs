@@ -49,7 +49,7 @@ use hoap_tasks::{ErrorKind, Evaluation, Status, TaskSpec};
 use super::timeout::{JobTimeout, TimeoutPolicy};
 use super::transport::{Event, Exit, LOCAL_HOST, Transport, WorkerId};
 use super::{PoolConfig, PoolError};
-use crate::backend::{BackendStats, Finished, HostUsage};
+use crate::backend::{BackendStats, HostUsage};
 
 /// How often the scheduler checks its workers and timeouts while waiting.
 pub(crate) const LIVENESS_TICK: Duration = Duration::from_millis(100);
@@ -374,33 +374,23 @@ impl<T: Transport> Scheduler<T> {
     /// [`Scheduler::run_batch`], telling `finished` how many jobs have a
     /// final result (answered or lost) each time that number grows. Results
     /// of jobs submitted before are dropped.
+    #[cfg(test)]
     pub(crate) fn run_batch_counted(
         &mut self,
         genomes: &[Vec<f64>],
-        finished: Finished<'_>,
+        finished: crate::backend::Finished<'_>,
     ) -> Result<Vec<Evaluation>, PoolError> {
         let first = self.submit(genomes.to_vec())?;
-        let mut results: Vec<Option<Evaluation>> = vec![None; genomes.len()];
-        let mut told = 0;
-        while told < genomes.len() {
-            let done = self.next_results()?;
-            if done.is_empty() {
-                return Err(PoolError::Config("jobs of the batch went missing".into()));
-            }
-            for (ticket, evaluation) in done {
-                if let Some(slot @ None) =
-                    ticket.checked_sub(first).and_then(|i| results.get_mut(i))
-                {
-                    *slot = Some(evaluation);
-                    told += 1;
-                }
-            }
-            finished(told);
-        }
-        Ok(results
-            .into_iter()
-            .map(|r| r.expect("every job is answered"))
-            .collect())
+        crate::backend::collect_batch(
+            first as u64,
+            genomes.len(),
+            || {
+                let done = self.next_results()?;
+                Ok(done.into_iter().map(|(t, e)| (t as u64, e)).collect())
+            },
+            |_| PoolError::Config("jobs of the batch went missing".into()),
+            finished,
+        )
     }
 
     /// Queues `genomes` for evaluation; the ticket of the first, the others
