@@ -10,7 +10,7 @@
 //! Randomization"; Collins et al. name friction and actuator speed as the
 //! parameters that matter most), the floor's tilt, a control latency, and
 //! random pushes, which Valassakis et al. 2020 found as good as randomising
-//! the dynamics. Not modelled: backlash.
+//! the dynamics, and the backlash of the servos' gears.
 //!
 //! A sample is a pure function of (distribution, nominal robot, seed,
 //! index): robot `k` of a run is the same on every evaluator and after a
@@ -22,8 +22,11 @@ use serde::{Deserialize, Serialize};
 use crate::instance::{Push, RobotInstance};
 
 /// How far robots stray from the nominal one. Every range is uniform and
-/// independent; 0 (or an empty range) leaves the parameter nominal.
+/// independent; 0 (or an empty range) leaves the parameter nominal. As a
+/// table (`[robots.ranges]` of a run configuration) a field left out keeps
+/// its default.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct RobotDistribution {
     /// Each link's mass and inertia scaled by a factor in [1 - s, 1 + s].
     /// Assumed: 0.10.
@@ -34,6 +37,9 @@ pub struct RobotDistribution {
     /// Each joint's zero offset within ± this [rad] (a servo's calibration).
     /// Assumed: 0.01 (0.6°).
     pub zero_offset_rad: f64,
+    /// Each joint's backlash drawn from [0, this] [rad] (the play of a
+    /// hobby-servo gear train). Assumed: 0.01 (0.6°).
+    pub backlash_rad: f64,
     /// The servos' stiffness and damping each scaled by a factor in
     /// [1 - s, 1 + s] (the same for every joint of a robot). Assumed: 0.2.
     pub gain_spread: f64,
@@ -58,6 +64,7 @@ impl Default for RobotDistribution {
             mass_spread: 0.10,
             com_shift_m: 0.005,
             zero_offset_rad: 0.01,
+            backlash_rad: 0.01,
             gain_spread: 0.2,
             sole_friction: [0.7, 1.0],
             floor_tilt_rad: 0.02,
@@ -105,6 +112,52 @@ impl SplitMix64 {
 }
 
 impl RobotDistribution {
+    /// No spread at all: every sample is the nominal robot on a level floor.
+    pub fn none() -> RobotDistribution {
+        RobotDistribution {
+            mass_spread: 0.0,
+            com_shift_m: 0.0,
+            zero_offset_rad: 0.0,
+            backlash_rad: 0.0,
+            gain_spread: 0.0,
+            sole_friction: [crate::NOMINAL_SOLE_FRICTION; 2],
+            floor_tilt_rad: 0.0,
+            max_latency_steps: 0,
+            push_n: 0.0,
+            push_s: 0.0,
+        }
+    }
+
+    /// Every range times `factor` (0: [`Self::none`]; 2: twice as wide): the
+    /// spreads, shifts, offsets, backlash, tilt and push force scale, the
+    /// friction range keeps its upper end and stretches down from it (not
+    /// below 0), the latency rounds to whole steps. The push lasts as long.
+    ///
+    /// ```
+    /// use hoap_sim::RobotDistribution;
+    /// let d = RobotDistribution::default();
+    /// let twice = d.scaled(2.0);
+    /// assert_eq!(twice.mass_spread, 2.0 * d.mass_spread);
+    /// assert_eq!(twice.sole_friction, [0.4, 1.0]);
+    /// assert_eq!(twice.max_latency_steps, 10);
+    /// assert_eq!(d.scaled(1.0), d);
+    /// ```
+    pub fn scaled(&self, factor: f64) -> RobotDistribution {
+        let [lo, hi] = self.sole_friction;
+        RobotDistribution {
+            mass_spread: self.mass_spread * factor,
+            com_shift_m: self.com_shift_m * factor,
+            zero_offset_rad: self.zero_offset_rad * factor,
+            backlash_rad: self.backlash_rad * factor,
+            gain_spread: self.gain_spread * factor,
+            sole_friction: [(hi - (hi - lo) * factor).max(0.0), hi],
+            floor_tilt_rad: self.floor_tilt_rad * factor,
+            max_latency_steps: (self.max_latency_steps as f64 * factor).round() as usize,
+            push_n: self.push_n * factor,
+            push_s: self.push_s,
+        }
+    }
+
     /// Robot `index` of the sample drawn with `seed` around `nominal`; its
     /// push falls within the first `motion_s` seconds.
     ///
@@ -164,6 +217,10 @@ impl RobotDistribution {
                 ],
             });
         }
+        // Drawn last, so that the other parameters keep their draws.
+        for b in &mut robot.backlash_rad {
+            *b = rng.between(0.0, self.backlash_rad);
+        }
         RobotSample {
             robot,
             floor_tilt_rad,
@@ -184,6 +241,7 @@ impl RobotDistribution {
         for (name, v, max) in [
             ("com_shift_m", self.com_shift_m, 0.05),
             ("zero_offset_rad", self.zero_offset_rad, 0.5),
+            ("backlash_rad", self.backlash_rad, crate::MAX_BACKLASH_RAD),
             ("floor_tilt_rad", self.floor_tilt_rad, 0.5),
             ("push_n", self.push_n, 1000.0),
             ("push_s", self.push_s, 10.0),

@@ -16,6 +16,9 @@ use crate::servo::ServoParams;
 /// Longest control latency a robot may have [steps] (0.2 s at 2 ms).
 pub const MAX_LATENCY_STEPS: usize = 100;
 
+/// Largest backlash of a joint [rad] (about 6°).
+pub const MAX_BACKLASH_RAD: f64 = 0.1;
+
 /// Sole friction coefficient of the nominal HOAP-1 (rubber pads), and the
 /// friction of every other link's colliders.
 pub const NOMINAL_SOLE_FRICTION: f64 = 1.0;
@@ -104,8 +107,13 @@ pub struct RobotInstance {
     /// [rad]: the servo drives the joint to `command + offset` and reports the
     /// angle less the offset. Nominal: 0.
     pub zero_offsets_rad: Vec<f64>,
-    /// Friction coefficient of the sole (foot) colliders (combined with the
-    /// floor's by rapier's average rule). Nominal: [`NOMINAL_SOLE_FRICTION`].
+    /// For every joint, in joint order, the backlash of its gear train [rad]:
+    /// the motor turns this far before a reversal reaches the joint (a play
+    /// operator on the servo's target). Nominal: 0.
+    pub backlash_rad: Vec<f64>,
+    /// Friction coefficient of the sole (foot) colliders; a sole on the
+    /// floor has the lesser of this and the floor's. Nominal:
+    /// [`NOMINAL_SOLE_FRICTION`].
     pub sole_friction: f64,
     /// Where it stands. Nominal: the world's origin, facing +x.
     pub placement: Placement,
@@ -132,6 +140,7 @@ impl RobotInstance {
             body,
             servo: ServoParams::default(),
             zero_offsets_rad: vec![0.0; joints],
+            backlash_rad: vec![0.0; joints],
             sole_friction: NOMINAL_SOLE_FRICTION,
             placement: Placement::default(),
             latency_steps: 0,
@@ -172,6 +181,21 @@ impl RobotInstance {
         }
         if self.zero_offsets_rad.iter().any(|o| !o.is_finite()) {
             return Err(BodyError::Instance("a zero offset is not finite".into()));
+        }
+        if self.backlash_rad.len() != joints {
+            return Err(BodyError::Instance(format!(
+                "{} backlash values for {joints} joints",
+                self.backlash_rad.len()
+            )));
+        }
+        if self
+            .backlash_rad
+            .iter()
+            .any(|b| !(b.is_finite() && (0.0..=MAX_BACKLASH_RAD).contains(b)))
+        {
+            return Err(BodyError::Instance(format!(
+                "a backlash is not a number in [0, {MAX_BACKLASH_RAD}] rad"
+            )));
         }
         if !(self.sole_friction.is_finite() && self.sole_friction >= 0.0) {
             return Err(BodyError::Instance(format!(

@@ -19,7 +19,9 @@ mod simulation;
 pub use distribution::{RobotDistribution, RobotSample};
 pub use episode::{RobotMotion, Simulated, simulate};
 pub use fall::{FallCause, FallParams};
-pub use instance::{MAX_LATENCY_STEPS, NOMINAL_SOLE_FRICTION, Placement, Push, RobotInstance};
+pub use instance::{
+    MAX_BACKLASH_RAD, MAX_LATENCY_STEPS, NOMINAL_SOLE_FRICTION, Placement, Push, RobotInstance,
+};
 pub use robot::{BodyError, BodyModel};
 pub use scene::{
     BallParams, BallProfile, BoxParams, FloorParams, MassMatrix, Props, SceneParams, StepParams,

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use super::convert::{iso_to_rapier, mat_to_rapier, vec_to_rapier};
 use super::instance::{NOMINAL_SOLE_FRICTION, RobotInstance};
 use super::scene::{MassMatrix, groups};
-use super::servo::{ServoControl, ServoParams};
+use super::servo::{ServoCommand, ServoControl, ServoParams};
 
 /// Which collision family a link belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -214,6 +214,11 @@ pub struct SimRobot {
     pub zero_offsets: Vec<f64>,
     /// The angle last commanded to every joint [rad].
     pub command: Vec<f64>,
+    /// Every joint's backlash ([`RobotInstance::backlash_rad`]) [rad].
+    pub backlash: Vec<f64>,
+    /// Where every joint's gear output stands within its backlash: the
+    /// command after the play (the servo's target) [rad].
+    pub played: Vec<f64>,
 }
 
 /// The collision groups of a link of family `group` on robot `index` of its
@@ -288,10 +293,14 @@ impl SimRobot {
                 .build();
             let handle = world.insert_body(body);
             let (membership, filter) = link_filter(link.group, index);
-            let friction = if plan.feet.contains(&bodies.len()) {
-                instance.sole_friction
+            // A sole's friction is the pair's: the lesser of the sole's and
+            // the floor's (rapier's `Min` rule outranks the floor's
+            // `Average`), so a worn sole is as slippery as it says. Equal
+            // coefficients give the same number under either rule.
+            let (friction, rule) = if plan.feet.contains(&bodies.len()) {
+                (instance.sole_friction, CoefficientCombineRule::Min)
             } else {
-                NOMINAL_SOLE_FRICTION
+                (NOMINAL_SOLE_FRICTION, CoefficientCombineRule::Average)
             };
             let mut handles = Vec::new();
             for b in &link.boxes {
@@ -300,6 +309,7 @@ impl SimRobot {
                     .position(iso_to_rapier(&b.origin))
                     .density(0.0)
                     .friction(friction as Real)
+                    .friction_combine_rule(rule)
                     .collision_groups(InteractionGroups::new(
                         membership,
                         filter,
@@ -372,7 +382,35 @@ impl SimRobot {
             servo: instance.servo,
             zero_offsets: offsets.clone(),
             command: q.iter().zip(offsets).map(|(q, o)| q - o).collect(),
+            backlash: instance.backlash_rad.clone(),
+            played: q.iter().zip(offsets).map(|(q, o)| q - o).collect(),
         })
+    }
+
+    /// The command of joint `j` through its backlash, modelled as a play
+    /// operator (a dead band of the backlash's width that the motor must
+    /// cross before the output moves): the output follows the motor once
+    /// the motor has taken up the slack, and holds while the motor turns
+    /// within it. No backlash leaves the command as it is.
+    fn through_backlash(&mut self, j: usize, cmd: ServoCommand) -> ServoCommand {
+        let b = self.backlash.get(j).copied().unwrap_or(0.0);
+        if b <= 0.0 {
+            return cmd;
+        }
+        let half = 0.5 * b;
+        let held = self.played[j];
+        let position = if cmd.position > held + half {
+            cmd.position - half
+        } else if cmd.position < held - half {
+            cmd.position + half
+        } else {
+            held
+        };
+        self.played[j] = position;
+        ServoCommand {
+            position,
+            velocity: if position == held { 0.0 } else { cmd.velocity },
+        }
     }
 
     /// Sends the next trajectory angles to the servos (slew-limited to the
@@ -388,6 +426,7 @@ impl SimRobot {
         for (j, &target) in targets.iter().enumerate().take(self.joints.len()) {
             let cmd = self.servo.slew(self.command[j], target, dt);
             self.command[j] = cmd.position;
+            let cmd = self.through_backlash(j, cmd);
             if let Some(link) = mb.link_mut(self.link_ids[j]) {
                 let offset = self.zero_offsets[j];
                 let (position, velocity, stiffness) = match self.servo.control {

@@ -373,3 +373,83 @@ fn a_tilted_floor_shifts_the_centre_of_pressure() {
     eprintln!("centre of pressure x: level {level} m, 0.05 rad {tilted} m");
     assert!(tilted - level > 0.005, "{level} {tilted}");
 }
+
+/// The root's horizontal travel over a robot's recorded run [m].
+fn root_travel(outcome: &RobotOutcome) -> f64 {
+    let first = outcome.trace.first().unwrap().root.translation.vector;
+    let last = outcome.trace.last().unwrap().root.translation.vector;
+    (last - first).xy().norm()
+}
+
+/// On a floor pitched 0.1 rad, a robot with frictionless soles slides
+/// downhill; one with the nominal soles stands where it stood.
+#[test]
+fn a_robot_with_frictionless_soles_slides_on_a_slope() {
+    let q = bent_knees(0.2);
+    let mut slippery = RobotInstance::hoap1().placed(Placement::new(0.0, 1.0, 0.0));
+    slippery.sole_friction = 0.0;
+    let mut settings = SimSettings {
+        robots: vec![
+            RobotInstance::hoap1().placed(Placement::new(0.0, -1.0, 0.0)),
+            slippery,
+        ],
+        hold_s: 0.0,
+        ..SimSettings::new(SceneParams::plain())
+    };
+    settings.scene.floor.tilt_rad = [0.0, 0.1];
+    let steps = (1.0 / settings.scene.step.dt).round() as usize;
+    let frames = vec![q; steps];
+    let root = Isometry3::identity();
+    let motion = RobotMotion {
+        root: &root,
+        q0: &q,
+        frames: &frames,
+    };
+    let s = hoap_sim::simulate(&settings, &[motion, motion], true).unwrap();
+    let [grip, slide] = [0, 1].map(|k| root_travel(&s.outcome.robots[k]));
+    eprintln!(
+        "root travel in 1 s on a 0.1 rad slope: nominal soles {grip} m, frictionless {slide} m"
+    );
+    // g sin(0.1) = 0.98 m/s^2: half a metre in a second, friction-free.
+    assert!(slide > 0.2, "{slide}");
+    assert!(grip < 0.01, "{grip}");
+}
+
+/// A joint's backlash: after the motor has moved one way, the joint stops
+/// half the backlash short of where the motor stands (the play operator),
+/// on the same robot in the same pose.
+#[test]
+fn a_joint_with_backlash_stops_short_by_half_its_play() {
+    let start = bent_knees(0.2);
+    let mut target = start;
+    target[6] -= 0.3; // right shoulder pitch
+    let mut loose = RobotInstance::hoap1().placed(Placement::new(0.0, 1.0, 0.0));
+    loose.backlash_rad[6] = 0.08;
+    let settings = SimSettings {
+        robots: vec![
+            RobotInstance::hoap1().placed(Placement::new(0.0, -1.0, 0.0)),
+            loose,
+        ],
+        hold_s: 0.0,
+        ..SimSettings::new(SceneParams::plain())
+    };
+    let frames = vec![target; 400];
+    let root = Isometry3::identity();
+    let motion = RobotMotion {
+        root: &root,
+        q0: &start,
+        frames: &frames,
+    };
+    let s = hoap_sim::simulate(&settings, &[motion, motion], true).unwrap();
+    let end = |k: usize| s.outcome.robots[k].trace.last().unwrap().q[6];
+    let short = end(1) - end(0);
+    eprintln!(
+        "shoulder after 0.8 s: tight {}, loose {}; short by {short}",
+        end(0),
+        end(1)
+    );
+    assert!((short - 0.04).abs() < 0.005, "{short}");
+    let mut bad = RobotInstance::hoap1();
+    bad.backlash_rad[0] = -0.01;
+    assert!(bad.validate().unwrap_err().to_string().contains("backlash"));
+}
