@@ -180,6 +180,36 @@ pub struct EvaluateArgs {
     /// [default: toy].
     #[arg(long, value_parser = ball_profile)]
     pub ball: Option<BallProfile>,
+    /// Play the motion on N robots drawn from the default distribution of
+    /// robots that differ (docs/robots.md) and report how many stand, the
+    /// quantiles of each objective and the worst robot (kick and dance).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_POPULATION as i64))]
+    pub robots: Option<u32>,
+    /// The seed the robots are drawn with (with --robots) [default: 0].
+    #[arg(long, value_name = "S", requires = "robots")]
+    pub seed: Option<u64>,
+    /// Every range of the distribution times X, 0 to 10 (with --robots)
+    /// [default: 1].
+    #[arg(long, value_name = "X", requires = "robots", value_parser = robots_scale)]
+    pub scale: Option<f64>,
+}
+
+/// Most robots `evaluate --robots` plays a motion on.
+pub const MAX_POPULATION: u32 = 100_000;
+
+/// A distribution scale named on the command line.
+fn robots_scale(text: &str) -> Result<f64, String> {
+    let x: f64 = text
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number"))?;
+    if x.is_finite() && (0.0..=hoap_tasks::MAX_ROBOTS_SCALE).contains(&x) {
+        Ok(x)
+    } else {
+        Err(format!(
+            "{x} is not in [0, {}]",
+            hoap_tasks::MAX_ROBOTS_SCALE
+        ))
+    }
 }
 
 /// A servo profile named on the command line.

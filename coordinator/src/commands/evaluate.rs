@@ -88,6 +88,18 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         return run_genes(args, ctx);
     }
     let servo = args.servo.unwrap_or_default();
+    if args.robots.is_some() {
+        if args.task == MotionTask::Sit {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--robots: the sit task is scored on the nominal robot only (robots: kick, dance)"
+            )));
+        }
+        if args.trace.is_some() {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--trace records one robot: leave out --robots"
+            )));
+        }
+    }
     let motion = Motion::load(&args.motion).input()?;
     if let Some(dir) = &args.trace {
         super::writable_dir(dir, "--trace")?;
@@ -110,6 +122,9 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         TaskSpec::Dance(dance) => TaskSpec::Dance(dance.with_servo(servo)),
         other => other,
     };
+    if let Some(n) = args.robots {
+        return super::population::run(args, &spec, &motion, n as usize, servo, ball, ctx);
+    }
     let Some((report, _)) = spec.evaluate_motion(&motion, record) else {
         unreachable!("every motion task plays keyframe motions")
     };
@@ -152,6 +167,11 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
 /// task scores it.
 fn run_genes(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     let what = args.motion.display();
+    if args.robots.is_some() {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "--robots: {what} is a sit genome, scored on the nominal robot only"
+        )));
+    }
     if args.task != MotionTask::Sit {
         return Err(Failure::Input(anyhow::anyhow!(
             "{what}: a genes file is a sit genome: use --task sit"

@@ -8,6 +8,7 @@ pub(crate) mod export;
 pub(crate) mod extract;
 pub(crate) mod figures;
 pub(crate) mod model;
+pub(crate) mod population;
 pub(crate) mod resume;
 pub(crate) mod run;
 pub(crate) mod sit_figures;

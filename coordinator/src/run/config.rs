@@ -477,12 +477,16 @@ impl RunConfig {
         }
         self.tasks
             .validate(self.task)
-            .map_err(|e| source.invalid(e.field, e.message))
+            .map_err(|e| source.invalid(&e.field, e.message))
     }
 
-    /// The task this configuration runs, built from its tables.
+    /// The task this configuration runs, built from its tables; a sample of
+    /// robots (`[robots] count` > 1) without a seed of its own is drawn with
+    /// the run's.
     pub fn build_task(&self) -> Result<TaskSpec, TaskError> {
-        TaskSpec::build(self.task, &self.tasks)
+        let mut tables = self.tasks.clone();
+        tables.robots.seed.get_or_insert(self.seed);
+        TaskSpec::build(self.task, &tables)
     }
 
     /// The search core's part.

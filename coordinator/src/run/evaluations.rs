@@ -7,6 +7,10 @@
 //! 20.58 over 4.5`, the joint by its index in the robot's joint order), `fitness` (if the task has one), then the genes by name
 //! (`k2.ankle_x`), the objectives by name, and the other metrics the task
 //! measures (`TaskDescription::metrics`); a ZDT run has no robot columns.
+//! A task scored on K robots (`[robots] count = K`) adds every robot's own
+//! values, `robot0.ball_distance_m` ... `robot{K-1}.fell`
+//! (`TaskDescription::robot_values`: each robot's objectives, then 1 if it
+//! fell, else 0); the objective columns hold the aggregate.
 //! Missing values (the objectives of a lethal genome) are empty cells.
 //!
 //! Rows are serialised by the `csv` crate, one generation at a time, flushed
@@ -142,6 +146,14 @@ impl Columns {
                 .iter()
                 .map(|&i| self.task.metrics[i].name.clone()),
         );
+        for k in 0..self.task.robot_count {
+            names.extend(
+                self.task
+                    .robot_values
+                    .iter()
+                    .map(|v| format!("robot{k}.{}", v.name)),
+            );
+        }
         names
     }
 }
@@ -227,6 +239,11 @@ fn row<'a>(
             .iter()
             .map(|&i| Cell::Number(e.metrics.get(i).copied().filter(|_| simulated))),
     );
+    let values = log.task.robot_values.len();
+    for k in 0..log.task.robot_count {
+        let robot = e.robots.get(k).filter(|_| simulated);
+        cells.extend((0..values).map(|i| Cell::Number(robot.and_then(|r| r.get(i).copied()))));
+    }
 }
 
 /// The `status` and `reason` cells of an evaluation; a lethal reason with

@@ -83,6 +83,62 @@ pub struct RobotSample {
     pub floor_tilt_rad: [f64; 2],
 }
 
+/// A sampled robot's parameters against the nominal robot, as a person
+/// reads them: factors, the largest deviation of each kind, the draws.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RobotParameters {
+    /// Total mass over the nominal's.
+    pub mass_factor: f64,
+    /// The largest shift of a link's centre of mass along an axis [m].
+    pub max_com_shift_m: f64,
+    /// The largest |zero offset| of a joint [rad].
+    pub max_zero_offset_rad: f64,
+    /// The largest backlash of a joint [rad].
+    pub max_backlash_rad: f64,
+    /// Servo stiffness and damping over the nominal's.
+    pub stiffness_factor: f64,
+    pub damping_factor: f64,
+    pub sole_friction: f64,
+    /// Roll and pitch of the floor [rad].
+    pub floor_tilt_rad: [f64; 2],
+    pub latency_steps: usize,
+    /// The pushes on its chest.
+    pub pushes: Vec<Push>,
+}
+
+impl RobotSample {
+    /// Its parameters against `nominal` (the robot it was drawn around).
+    pub fn parameters(&self, nominal: &RobotInstance) -> RobotParameters {
+        let r = &self.robot;
+        let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let com_shift = r
+            .body
+            .links
+            .iter()
+            .zip(&nominal.body.links)
+            .flat_map(|(a, b)| (a.com - b.com).iter().map(|d| d.abs()).collect::<Vec<_>>())
+            .fold(0.0f64, f64::max);
+        let offsets: Vec<f64> = r
+            .zero_offsets_rad
+            .iter()
+            .zip(&nominal.zero_offsets_rad)
+            .map(|(a, b)| a - b)
+            .collect();
+        RobotParameters {
+            mass_factor: r.body.total_mass() / nominal.body.total_mass(),
+            max_com_shift_m: com_shift,
+            max_zero_offset_rad: max_abs(&offsets),
+            max_backlash_rad: max_abs(&r.backlash_rad),
+            stiffness_factor: r.servo.stiffness / nominal.servo.stiffness,
+            damping_factor: r.servo.damping / nominal.servo.damping,
+            sole_friction: r.sole_friction,
+            floor_tilt_rad: self.floor_tilt_rad,
+            latency_steps: r.latency_steps,
+            pushes: r.pushes.clone(),
+        }
+    }
+}
+
 /// SplitMix64: a stream of 64-bit numbers from a seed.
 struct SplitMix64(u64);
 

@@ -16,7 +16,7 @@ mod sensors;
 mod servo;
 mod simulation;
 
-pub use distribution::{RobotDistribution, RobotSample};
+pub use distribution::{RobotDistribution, RobotParameters, RobotSample};
 pub use episode::{RobotMotion, Simulated, simulate};
 pub use fall::{FallCause, FallParams};
 pub use instance::{

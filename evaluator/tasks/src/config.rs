@@ -8,12 +8,13 @@
 
 use std::path::{Path, PathBuf};
 
-use hoap_sim::{BallProfile, ServoProfile};
+use hoap_sim::{BallProfile, RobotDistribution, ServoProfile};
 use serde::{Deserialize, Serialize};
 
 use crate::dance::DanceTask;
 use crate::dtlz::{self, DtlzTask};
 use crate::kick::{self, KickTask};
+use crate::robust::Aggregate;
 use crate::sit::SitTask;
 use crate::zdt::{self, Zdt, ZdtTask};
 use crate::{TaskError, TaskSpec};
@@ -182,6 +183,151 @@ impl LimitsOptions {
     }
 }
 
+/// Most robots a genome is scored on in a run: what one evaluation carries
+/// back over the process pool's wire (`hoap_protocol::MAX_ROBOTS`).
+pub const MAX_TRAINING_ROBOTS: usize = 16;
+
+/// Largest `[robots] scale`.
+pub const MAX_ROBOTS_SCALE: f64 = 10.0;
+
+/// `[robots]`: the robots a genome of a robot task (kick, dance) is scored
+/// on. One robot, the default, is the nominal HOAP-1 and leaves every result
+/// as it was; `count = K` (2 to [`MAX_TRAINING_ROBOTS`]) scores each genome
+/// on K robots drawn from `ranges` (times `scale`) with `seed`, and combines
+/// their objectives by `aggregate`.
+///
+/// ```
+/// use hoap_tasks::{TaskKind, TaskSpec, TaskTables};
+/// let text = "[robots]\ncount = 4\nseed = 3\naggregate = \"quantile\"\nquantile = 0.75\n";
+/// let tables: TaskTables = toml::from_str(text).unwrap();
+/// tables.validate(TaskKind::Kick).unwrap();
+/// let TaskSpec::Kick(kick) = TaskSpec::build(TaskKind::Kick, &tables).unwrap() else { panic!() };
+/// assert_eq!(kick.robustness.unwrap().robots.len(), 4);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RobotsOptions {
+    /// K, the robots each genome is scored on; 1: the nominal robot alone.
+    pub count: usize,
+    /// The sample's seed; absent: the run's seed (0 outside a run).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// How the robots' objectives combine: `worst` (the default), `mean`, or
+    /// `quantile` (the value a share `quantile` of the robots reach).
+    pub aggregate: AggregateKind,
+    /// q of `aggregate = "quantile"`, in (0, 1]. Default 0.9.
+    pub quantile: f64,
+    /// Every range of `ranges` times this ([`RobotDistribution::scaled`]);
+    /// 0 draws the nominal robot K times. Default 1.
+    pub scale: f64,
+    /// How far robots stray from the nominal one (`[robots.ranges]`); the
+    /// defaults are [`RobotDistribution::default`]'s, every one an assumption.
+    pub ranges: RobotDistribution,
+}
+
+/// The aggregate's name in `[robots] aggregate`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AggregateKind {
+    #[default]
+    Worst,
+    Mean,
+    Quantile,
+}
+
+impl Default for RobotsOptions {
+    fn default() -> Self {
+        RobotsOptions {
+            count: 1,
+            seed: None,
+            aggregate: AggregateKind::Worst,
+            quantile: 0.9,
+            scale: 1.0,
+            ranges: RobotDistribution::default(),
+        }
+    }
+}
+
+impl RobotsOptions {
+    fn is_default(&self) -> bool {
+        *self == RobotsOptions::default()
+    }
+
+    /// The aggregate these options name.
+    pub fn aggregate(&self) -> Aggregate {
+        match self.aggregate {
+            AggregateKind::Worst => Aggregate::Worst,
+            AggregateKind::Mean => Aggregate::Mean,
+            AggregateKind::Quantile => Aggregate::Quantile(self.quantile),
+        }
+    }
+
+    /// The distribution robots are drawn from: `ranges` times `scale`.
+    pub fn distribution(&self) -> RobotDistribution {
+        self.ranges.scaled(self.scale)
+    }
+
+    /// Whether the genomes are scored on a sample (K > 1).
+    pub fn sampled(&self) -> bool {
+        self.count > 1
+    }
+
+    /// The sample's seed: `seed`, or 0.
+    pub fn seed_or_default(&self) -> u64 {
+        self.seed.unwrap_or(0)
+    }
+
+    /// Checks the values; an error names the field (`robots.ranges.push_n`).
+    fn validate(&self, task: TaskKind) -> Result<(), OptionError> {
+        let bad = |field: &str, message: String| {
+            Err(OptionError {
+                field: field.to_string(),
+                message,
+            })
+        };
+        if !(1..=MAX_TRAINING_ROBOTS).contains(&self.count) {
+            return bad(
+                "robots.count",
+                format!(
+                    "{} is not in 1..={MAX_TRAINING_ROBOTS} (the robots one evaluation carries)",
+                    self.count
+                ),
+            );
+        }
+        if self.sampled() && !matches!(task, TaskKind::Kick | TaskKind::Dance) {
+            return bad(
+                "robots.count",
+                format!(
+                    "the {} task is scored on the nominal robot only; count must be 1",
+                    task.name()
+                ),
+            );
+        }
+        if !(self.quantile > 0.0 && self.quantile <= 1.0) {
+            return bad(
+                "robots.quantile",
+                format!("{} is not in (0, 1]", self.quantile),
+            );
+        }
+        if !(self.scale.is_finite() && (0.0..=MAX_ROBOTS_SCALE).contains(&self.scale)) {
+            return bad(
+                "robots.scale",
+                format!("{} is not in [0, {MAX_ROBOTS_SCALE}]", self.scale),
+            );
+        }
+        if let Err((field, message)) = self.ranges.validate() {
+            return bad(&format!("robots.ranges.{field}"), message);
+        }
+        if let Err((field, message)) = self.distribution().validate() {
+            return bad(
+                &format!("robots.ranges.{field}"),
+                format!("times scale {}: {message}", self.scale),
+            );
+        }
+        Ok(())
+    }
+}
+
 /// Most decision variables of a ZDT or DTLZ problem (the literature uses 30
 /// for ZDT1-3, 10 for ZDT4 and ZDT6, 12 for DTLZ2; the process pool's wire
 /// carries at most `hoap_protocol::MAX_GENES`).
@@ -229,27 +375,30 @@ pub struct TaskTables {
     /// `[limits]`, shared by the robot tasks; written only when set.
     #[serde(skip_serializing_if = "LimitsOptions::is_default")]
     pub limits: LimitsOptions,
+    /// `[robots]`, shared by the robot tasks; written only when set.
+    #[serde(skip_serializing_if = "RobotsOptions::is_default")]
+    pub robots: RobotsOptions,
 }
 
 /// An option out of its range: the dotted field (`zdt.genes`) and why.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("{field}: {message}")]
 pub struct OptionError {
-    pub field: &'static str,
+    pub field: String,
     pub message: String,
 }
 
 impl TaskTables {
     /// The top-level tables of a run configuration that are the tasks' (the
     /// fields of [`TaskTables`], in order).
-    pub const NAMES: &'static [&'static str] = &["kick", "sit", "zdt", "dance", "limits"];
+    pub const NAMES: &'static [&'static str] = &["kick", "sit", "zdt", "dance", "limits", "robots"];
 
     /// Checks the options' values for a run of `task`; an error names the
     /// field (`zdt.genes`).
     pub fn validate(&self, task: TaskKind) -> Result<(), OptionError> {
-        let bad = |field, message: &str| {
+        let bad = |field: &str, message: &str| {
             Err(OptionError {
-                field,
+                field: field.to_string(),
                 message: message.to_string(),
             })
         };
@@ -273,7 +422,7 @@ impl TaskTables {
         if !(self.limits.share > 0.0 && self.limits.share <= 1.0) {
             return bad("limits.share", "must lie in (0, 1]");
         }
-        Ok(())
+        self.robots.validate(task)
     }
 
     /// Every file path of the tables, by its dotted field name, for the
@@ -320,11 +469,11 @@ impl TaskSpec {
                     None => KickTask::builtin(),
                     Some(path) => KickTask::from_motion_file(path)?,
                 };
-                TaskSpec::Kick(
-                    task.with_v_limit(options.kick.v_limit_mps)
-                        .with_models(options.kick.servo, options.kick.ball)
-                        .with_limits(options.limits.joint_limits()),
-                )
+                let task = task
+                    .with_v_limit(options.kick.v_limit_mps)
+                    .with_models(options.kick.servo, options.kick.ball)
+                    .with_limits(options.limits.joint_limits());
+                TaskSpec::Kick(task).with_robots(&options.robots)
             }
             TaskKind::Sit => TaskSpec::Sit(
                 match &options.sit.motion {
@@ -341,8 +490,30 @@ impl TaskSpec {
                 }
                 .with_servo(options.dance.servo)
                 .with_limits(options.limits.joint_limits()),
-            ),
+            )
+            .with_robots(&options.robots),
         })
+    }
+}
+
+impl TaskSpec {
+    /// A robot task scored on the robots of `robots` (unchanged when it
+    /// names the nominal robot alone, and for every other task).
+    fn with_robots(self, robots: &RobotsOptions) -> TaskSpec {
+        if !robots.sampled() {
+            return self;
+        }
+        let (d, seed, k, a) = (
+            robots.distribution(),
+            robots.seed_or_default(),
+            robots.count,
+            robots.aggregate(),
+        );
+        match self {
+            TaskSpec::Kick(t) => TaskSpec::Kick(t.with_robustness(&d, seed, k, a)),
+            TaskSpec::Dance(t) => TaskSpec::Dance(t.with_robustness(&d, seed, k, a)),
+            other => other,
+        }
     }
 }
 

@@ -13,7 +13,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::kick::{Measured, MotionReport, evaluate_motion_with, motion_metrics};
+use super::kick::{Measured, MotionReport, evaluate_motion_with, motion_metrics, robot_values};
+use super::robust::{Aggregate, Robustness};
 use super::simulate::genome_ok;
 use super::{Better, Headline, Objective, Quantity, Sense, TaskDescription};
 use crate::cpu::thread_cpu_seconds;
@@ -55,6 +56,8 @@ pub struct DanceTask {
     pub settings: SimSettings,
     /// The joint speed and torque a plan may ask for (`[limits]`).
     pub limits: Option<hoap_pipeline::JointLimits>,
+    /// The robots a genome is scored on (`[robots]`); `None`: the nominal one.
+    pub robustness: Option<Robustness>,
 }
 
 impl DanceTask {
@@ -65,6 +68,7 @@ impl DanceTask {
                 .expect("the built-in dance.toml parses"),
             settings: SimSettings::new(SceneParams::plain()),
             limits: None,
+            robustness: None,
         }
     }
 
@@ -81,6 +85,27 @@ impl DanceTask {
     /// The task with its plans held to `limits` (`None`: unlimited).
     pub fn with_limits(self, limits: Option<hoap_pipeline::JointLimits>) -> DanceTask {
         DanceTask { limits, ..self }
+    }
+
+    /// The task scored on `k` robots drawn with `seed` from `distribution`
+    /// around its scene's robot (set the servos first), combined by
+    /// `aggregate`; their pushes fall within the base dance.
+    pub fn with_robustness(
+        mut self,
+        distribution: &hoap_sim::RobotDistribution,
+        seed: u64,
+        k: usize,
+        aggregate: Aggregate,
+    ) -> DanceTask {
+        self.robustness = Some(Robustness::sample(
+            distribution,
+            self.settings.robot(),
+            seed,
+            k,
+            self.base.duration(),
+            aggregate,
+        ));
+        self
     }
 
     /// The base dance itself.
@@ -114,7 +139,8 @@ impl DanceTask {
                 ),
             ],
             metrics: motion_metrics(),
-            robot_values: Vec::new(),
+            robot_values: robot_values(self.robustness.as_ref(), OBJECTIVES),
+            robot_count: self.robustness.as_ref().map_or(0, |r| r.robots.len()),
         }
     }
 
@@ -172,7 +198,7 @@ impl DanceTask {
         evaluate_motion_with(
             &self.settings,
             self.limits,
-            None,
+            self.robustness.as_ref(),
             motion,
             record,
             OBJECTIVES,

@@ -161,6 +161,10 @@ pub struct TaskDescription {
     /// What the task reports per robot of its scene, in the order of each
     /// robot's values in `Evaluation::robots`.
     pub robot_values: Vec<MetricSpec>,
+    /// How many robots a genome is scored on, each with `robot_values` (0:
+    /// the nominal robot alone, which reports none).
+    #[serde(default)]
+    pub robot_count: usize,
 }
 
 impl TaskDescription {

@@ -62,6 +62,7 @@ impl DtlzTask {
             headlines: Vec::new(),
             metrics: Vec::new(),
             robot_values: Vec::new(),
+            robot_count: 0,
         }
     }
 

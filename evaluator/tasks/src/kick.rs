@@ -207,6 +207,7 @@ impl KickTask {
             ],
             metrics: kick_metrics(),
             robot_values: robot_values(self.robustness.as_ref(), OBJECTIVES),
+            robot_count: self.robustness.as_ref().map_or(0, |r| r.robots.len()),
         }
     }
 

@@ -13,6 +13,7 @@ mod genome;
 mod genome_file;
 mod kick;
 mod null;
+mod population;
 mod robust;
 mod simulate;
 mod sit;
@@ -20,8 +21,9 @@ pub mod stability;
 mod zdt;
 
 pub use config::{
-    DanceOptions, JointLimitsProfile, KickOptions, LimitsOptions, MAX_V_LIMIT_MPS, MAX_ZDT_GENES,
-    OptionError, SitOptions, TaskKind, TaskTables, ZdtOptions,
+    AggregateKind, DanceOptions, JointLimitsProfile, KickOptions, LimitsOptions, MAX_ROBOTS_SCALE,
+    MAX_TRAINING_ROBOTS, MAX_V_LIMIT_MPS, MAX_ZDT_GENES, OptionError, RobotsOptions, SitOptions,
+    TaskKind, TaskTables, ZdtOptions,
 };
 pub use cpu::thread_cpu_seconds;
 pub use dance::DanceTask;
@@ -32,9 +34,10 @@ pub use dtlz::{DTLZ2_REFERENCE, DtlzTask};
 pub use error::TaskError;
 pub use genome_file::{GenomeFile, SitGenesFile};
 pub use hoap_evaluation::{ErrorKind, Evaluation, LethalDetail, LethalReason, Status};
-pub use hoap_sim::{BallProfile, RobotDistribution, ServoProfile};
+pub use hoap_sim::{BallProfile, RobotDistribution, RobotParameters, RobotSample, ServoProfile};
 pub use kick::{KickTask, MotionReport};
 pub use null::NullTask;
+pub use population::{ObjectiveSpread, PopulationSummary, QUANTILES};
 pub use robust::{Aggregate, Robustness};
 pub use simulate::{plan_motion, simulation_inputs};
 pub use sit::{Interpolation, SitGenome, SitTask};
@@ -180,6 +183,33 @@ impl TaskSpec {
             TaskSpec::Kick(t) => Some((t.evaluate_motion(motion, record), t.settings.scene)),
             TaskSpec::Dance(t) => Some((t.evaluate_motion(motion, record), t.settings.scene)),
             TaskSpec::Sit(t) => Some((t.evaluate_motion(motion, record), t.settings.scene)),
+            TaskSpec::Zdt(_) | TaskSpec::Dtlz(_) | TaskSpec::Null(_) => None,
+        }
+    }
+
+    /// The robot task scored on the robots of `robustness` instead of its
+    /// own (the kick and the dance); `None` for the other tasks.
+    pub fn on_robots(&self, robustness: Robustness) -> Option<TaskSpec> {
+        match self {
+            TaskSpec::Kick(t) => Some(TaskSpec::Kick(KickTask {
+                robustness: Some(robustness),
+                ..t.clone()
+            })),
+            TaskSpec::Dance(t) => Some(TaskSpec::Dance(DanceTask {
+                robustness: Some(robustness),
+                ..t.clone()
+            })),
+            TaskSpec::Sit(_) | TaskSpec::Zdt(_) | TaskSpec::Dtlz(_) | TaskSpec::Null(_) => None,
+        }
+    }
+
+    /// The robot a robot task's scene starts from (robots are drawn around
+    /// it); `None` for the tasks without one.
+    pub fn nominal_robot(&self) -> Option<&hoap_sim::RobotInstance> {
+        match self {
+            TaskSpec::Kick(t) => Some(t.settings.robot()),
+            TaskSpec::Dance(t) => Some(t.settings.robot()),
+            TaskSpec::Sit(t) => Some(t.settings.robot()),
             TaskSpec::Zdt(_) | TaskSpec::Dtlz(_) | TaskSpec::Null(_) => None,
         }
     }

@@ -35,6 +35,7 @@ impl NullTask {
             headlines: Vec::new(),
             metrics: Vec::new(),
             robot_values: Vec::new(),
+            robot_count: 0,
         }
     }
 

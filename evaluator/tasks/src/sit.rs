@@ -237,6 +237,7 @@ impl SitTask {
                 motion_metric("planned_max_joint_torque_nm"),
             ],
             robot_values: Vec::new(),
+            robot_count: 0,
         }
     }
 

@@ -87,6 +87,7 @@ impl ZdtTask {
             headlines: Vec::new(),
             metrics: Vec::new(),
             robot_values: Vec::new(),
+            robot_count: 0,
         }
     }
 
