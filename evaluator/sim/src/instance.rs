@@ -111,9 +111,11 @@ pub struct RobotInstance {
     /// the motor turns this far before a reversal reaches the joint (a play
     /// operator on the servo's target). Nominal: 0.
     pub backlash_rad: Vec<f64>,
-    /// Friction coefficient of the sole (foot) colliders; a sole on the
-    /// floor has the lesser of this and the floor's. Nominal:
-    /// [`NOMINAL_SOLE_FRICTION`].
+    /// Friction coefficient of the soles on the floor, relative to
+    /// [`NOMINAL_SOLE_FRICTION`]: a sole's contacts with the floor have the
+    /// nominal pair's coefficient times `sole_friction / NOMINAL_SOLE_FRICTION`
+    /// (0: frictionless); its contacts with anything else are the nominal
+    /// foot's. Nominal: [`NOMINAL_SOLE_FRICTION`].
     pub sole_friction: f64,
     /// Where it stands. Nominal: the world's origin, facing +x.
     pub placement: Placement,

@@ -9,6 +9,7 @@ mod convert;
 mod distribution;
 mod episode;
 mod fall;
+mod grip;
 mod instance;
 mod robot;
 mod scene;

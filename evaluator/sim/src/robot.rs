@@ -293,29 +293,32 @@ impl SimRobot {
                 .build();
             let handle = world.insert_body(body);
             let (membership, filter) = link_filter(link.group, index);
-            // A sole's friction is the pair's: the lesser of the sole's and
-            // the floor's (rapier's `Min` rule outranks the floor's
-            // `Average`), so a worn sole is as slippery as it says. Equal
-            // coefficients give the same number under either rule.
-            let (friction, rule) = if plan.feet.contains(&bodies.len()) {
-                (instance.sole_friction, CoefficientCombineRule::Min)
-            } else {
-                (NOMINAL_SOLE_FRICTION, CoefficientCombineRule::Average)
-            };
+            // Every collider has the nominal friction; a sole that differs
+            // scales its contacts with the floor (`SoleGrip`), and only those.
+            let grip = plan.feet.contains(&bodies.len())
+                && instance.sole_friction != NOMINAL_SOLE_FRICTION;
             let mut handles = Vec::new();
             for b in &link.boxes {
                 let h = b.half_extents;
                 let collider = ColliderBuilder::cuboid(h.x as Real, h.y as Real, h.z as Real)
                     .position(iso_to_rapier(&b.origin))
                     .density(0.0)
-                    .friction(friction as Real)
-                    .friction_combine_rule(rule)
+                    .friction(NOMINAL_SOLE_FRICTION as Real)
                     .collision_groups(InteractionGroups::new(
                         membership,
                         filter,
                         InteractionTestMode::And,
-                    ))
-                    .build();
+                    ));
+                let collider = if grip {
+                    collider
+                        .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
+                        .user_data(crate::grip::sole_data(
+                            instance.sole_friction / NOMINAL_SOLE_FRICTION,
+                        ))
+                } else {
+                    collider
+                }
+                .build();
                 handles.push(world.insert_collider(collider, Some(handle)));
             }
             bodies.push(handle);

@@ -218,7 +218,8 @@ impl Simulation {
         if let (Some((b, _)), Props::Ball(ball)) = (self.ball, self.settings.scene.props) {
             scene::apply_rolling_resistance(&mut self.world, b, &ball, dt);
         }
-        self.world.step();
+        self.world
+            .step_with_events(&crate::grip::SoleGrip { floor: self.floor }, &());
         self.steps += 1;
         self.time_s = self.steps as f64 * dt;
         let ball = self.ball.map(|(b, _)| {
