@@ -388,6 +388,17 @@ pub struct ViewArgs {
     /// Scene a motion file is simulated in.
     #[arg(long, value_enum, default_value = "kick")]
     pub task: MotionTask,
+    /// Also play a motion file on N robots that differ (docs/robots.md) and
+    /// show the worst of them beside the nominal robot (kick and dance).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_POPULATION as i64))]
+    pub robots: Option<u32>,
+    /// The seed the robots are drawn with (with --robots) [default: 0].
+    #[arg(long, value_name = "S", requires = "robots")]
+    pub seed: Option<u64>,
+    /// Every range of the distribution times X, 0 to 10 (with --robots)
+    /// [default: 1].
+    #[arg(long, value_name = "X", requires = "robots", value_parser = robots_scale)]
+    pub scale: Option<f64>,
 }
 
 #[derive(Debug, Args)]

@@ -108,6 +108,40 @@ fn robots_are_the_same_on_every_evaluator_and_after_a_resume() {
         }
     }
     assert!(ok > 0, "no genome stood on all three robots");
+
+    // `evaluate --robots 3 --seed 4` of the run's best motion plays it on
+    // the run's own three robots: their values are the best row's.
+    let mut csv = csv::Reader::from_path(threads.join("evaluations.csv")).unwrap();
+    let best = csv
+        .records()
+        .map(Result::unwrap)
+        .filter(|r| &r[col("status")] == "ok")
+        .max_by(|a, b| {
+            let f = |r: &csv::StringRecord| r[col("fitness")].parse::<f64>().unwrap();
+            f(a).total_cmp(&f(b))
+        })
+        .unwrap();
+    let o = output(
+        hoap_evo()
+            .args(["--json", "evaluate"])
+            .arg(threads.join("best.motion.toml"))
+            .args(["--robots", "3", "--seed", "4"]),
+    );
+    assert!(o.status.success(), "{}", describe(&o));
+    let e: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in 0..3 {
+        for (i, v) in ["ball_distance_m", "chest_vmax_mps", "fell"]
+            .iter()
+            .enumerate()
+        {
+            let want: f64 = best[col(&format!("robot{k}.{v}"))].parse().unwrap();
+            let got = e["per_robot"][k][i].as_f64().unwrap();
+            assert!(
+                (got - want).abs() < 1e-6,
+                "robot {k} {v}: evaluate {got}, the run {want}"
+            );
+        }
+    }
     let config_toml = std::fs::read_to_string(threads.join("config.toml")).unwrap();
     assert!(config_toml.contains("[robots]") && config_toml.contains("count = 3"));
     let _ = std::fs::remove_dir_all(&root);

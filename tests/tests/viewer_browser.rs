@@ -74,7 +74,7 @@ fn wait_for(tab: &Tab, secs: u64, what: &str, ok: impl Fn(&Value) -> bool) -> Va
 
 fn brief(s: &Value) -> String {
     let mut s = s.clone();
-    for k in ["planned", "simulated"] {
+    for k in ["planned", "simulated", "beside"] {
         if let Some(o) = s.get_mut(k).and_then(Value::as_object_mut) {
             o.remove("q");
         }
@@ -92,9 +92,14 @@ struct Viewer {
 
 impl Viewer {
     fn start(target: &Path) -> Viewer {
+        Viewer::start_with(target, &[])
+    }
+
+    fn start_with(target: &Path, extra: &[&str]) -> Viewer {
         let mut child = hoap_evo()
             .args(["view", "--no-open", "--port", "0"])
             .arg(target)
+            .args(extra)
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .spawn()
@@ -343,6 +348,64 @@ fn motion_view_shows_exports_joints_and_the_traces_simulation() {
     check_simulated(&tab2, &trace, &SIM_TIMES);
     check_planned(&tab2, &joints, &PLANNED_TIMES[..3]);
     trace_viewer.stop();
+    viewer.stop();
+}
+
+/// `view MOTION --robots N`: the worst of N robots that differ plays in
+/// red beside the nominal robot, the one `evaluate --robots` names.
+#[test]
+fn motion_view_plays_the_worst_robot_beside_the_nominal_one() {
+    let o = output(
+        hoap_evo()
+            .args(["--json", "evaluate"])
+            .arg(kick_motion())
+            .args(["--robots", "6", "--seed", "3"]),
+    );
+    assert!(o.status.success(), "evaluate: {}", describe(&o));
+    let population: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let worst = population["worst"].as_u64().unwrap();
+
+    let viewer = Viewer::start_with(&kick_motion(), &["--robots", "6", "--seed", "3"]);
+    let b = browser("beside", false);
+    let tab = open(&b, &viewer.url);
+    wait_for(&tab, 180, "both robots drawn", |s| {
+        s["robot_drawn"] == true && s["simulated"].is_object() && s["beside"].is_object()
+    });
+    let s = js(&tab, "window.hoapViewer.seek(1.6)");
+    let beside = &s["beside"];
+    assert_eq!(beside["visible"], true, "{}", brief(&s));
+    let label = beside["label"].as_str().unwrap();
+    assert!(
+        label.contains("worst of 6 robots") && label.contains(&format!("#{worst} ")),
+        "{label} (evaluate --robots names #{worst})"
+    );
+    // Drawn 0.35 m to the nominal robot's left, in its own pose.
+    let (a, r) = (floats(&s["simulated"]["root"]), floats(&beside["root"]));
+    assert!((r[1] - a[1] - 0.35).abs() < 0.05, "{a:?} {r:?}");
+    let (qa, qr) = (floats(&s["simulated"]["q"]), floats(&beside["q"]));
+    let apart = qa
+        .iter()
+        .zip(&qr)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(apart > 1e-4, "the robots differ: {apart}");
+    // The planned mode hides both simulated robots.
+    let s = js(&tab, "window.hoapViewer.setMode('planned')");
+    assert_eq!(s["beside"]["visible"], false);
+    js(&tab, "window.hoapViewer.setMode('both')");
+    js(&tab, "window.hoapViewer.seek(1.6)");
+    std::thread::sleep(Duration::from_millis(300));
+    let numbers = js(&tab, "document.getElementById('numbers').innerText");
+    let numbers = numbers.as_str().unwrap_or_default();
+    for want in [
+        "Beside, in red",
+        "worst of 6 robots",
+        "sole friction",
+        "Chest speed",
+    ] {
+        assert!(numbers.contains(want), "{want:?} not in {numbers:?}");
+    }
+    screenshot(&tab, "motion_robots.png");
     viewer.stop();
 }
 

@@ -1,7 +1,9 @@
 //! `hoap-evo evaluate MOTION --robots N [--seed S] [--scale X]`: one motion
 //! played on N robots drawn from the distribution of robots that differ
 //! (`hoap_sim::RobotDistribution::default`, its ranges times X), each in a
-//! world of its own. The motion is planned once per part of the population
+//! world of its own: robot k is robot k of a run's `[robots]` sample with
+//! the same seed and ranges (pushes are timed within the task's built-in base
+//! motion, as a run's are within its base motion). The motion is planned once per part of the population
 //! (one part per worker thread and a few more, for progress); the per-robot
 //! values do not depend on the parts. Reports how many stand, each
 //! objective's quantiles, and the worst robot with its parameters.
@@ -10,8 +12,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use hoap_pipeline::Motion;
 use hoap_tasks::{
-    Aggregate, BallProfile, PopulationSummary, RobotDistribution, Robustness, ServoProfile, Status,
-    TaskSpec, thread_cpu_seconds,
+    Aggregate, BallProfile, PopulationSummary, RobotDistribution, RobotParameters, Robustness,
+    ServoProfile, Status, TaskSpec, thread_cpu_seconds,
 };
 use rayon::prelude::*;
 use serde::Serialize;
@@ -44,17 +46,29 @@ struct PopulationReport {
     cpu_s: f64,
 }
 
-pub(crate) fn run(
-    args: &EvaluateArgs,
+/// A population's play of one motion.
+pub(crate) struct Played {
+    /// The robots, in order.
+    pub population: Robustness,
+    /// "ok" if the motion was played, else "lethal" or "error".
+    pub status: &'static str,
+    pub detail: String,
+    pub value_names: Vec<String>,
+    pub per_robot: Vec<Vec<f64>>,
+    pub summary: Option<PopulationSummary>,
+    pub plans: usize,
+    pub cpu_s: f64,
+}
+
+/// Plays `motion` in `spec`'s scene on `n` robots drawn with `seed` from the
+/// default ranges times `scale`, split over the cores.
+pub(crate) fn play(
     spec: &TaskSpec,
     motion: &Motion,
     n: usize,
-    servo: ServoProfile,
-    ball: Option<BallProfile>,
-    ctx: Context,
-) -> Result<(), Failure> {
-    let seed = args.seed.unwrap_or(0);
-    let scale = args.scale.unwrap_or(1.0);
+    seed: u64,
+    scale: f64,
+) -> Result<Played, Failure> {
     let nominal = spec
         .nominal_robot()
         .expect("evaluate's tasks have a robot")
@@ -65,17 +79,19 @@ pub(crate) fn run(
             "--scale {scale}: the distribution's {field} {message}"
         )));
     }
-    let population = Robustness::sample(
-        &distribution,
-        &nominal,
-        seed,
-        n,
-        motion.duration(),
-        Aggregate::Worst,
-    );
+    // The robots a run's `[robots]` table draws with this seed: robot k here
+    // is robot k there.
+    let population = spec
+        .robot_sample(&distribution, seed, n, Aggregate::Worst)
+        .ok_or_else(|| {
+            Failure::Input(anyhow::anyhow!(
+                "--robots: the {} task is scored on the nominal robot only (robots: kick, dance)",
+                spec.name()
+            ))
+        })?;
     let parts = population.split(4 * rayon::current_num_threads());
     let done = AtomicUsize::new(0);
-    tracing::info!("evaluate: {n} robots in {} parts", parts.len());
+    tracing::info!("{n} robots in {} parts", parts.len());
     let results: Vec<_> = parts
         .par_iter()
         .map(|part| {
@@ -83,7 +99,7 @@ pub(crate) fn run(
             let task = spec.on_robots(part.clone()).expect("a robot task");
             let (report, _) = task.evaluate_motion(motion, false).expect("a motion task");
             let played = done.fetch_add(part.robots.len(), Ordering::Relaxed) + part.robots.len();
-            tracing::info!("evaluate: {played}/{n} robots played");
+            tracing::info!("{played}/{n} robots played");
             (report.evaluation, thread_cpu_seconds() - cpu0)
         })
         .collect();
@@ -114,6 +130,30 @@ pub(crate) fn run(
         ),
     };
     let summary = PopulationSummary::of(&description, &population, &nominal, &per_robot);
+    Ok(Played {
+        population,
+        status,
+        detail,
+        value_names,
+        per_robot,
+        summary,
+        plans: parts.len(),
+        cpu_s,
+    })
+}
+
+pub(crate) fn run(
+    args: &EvaluateArgs,
+    spec: &TaskSpec,
+    motion: &Motion,
+    n: usize,
+    servo: ServoProfile,
+    ball: Option<BallProfile>,
+    ctx: Context,
+) -> Result<(), Failure> {
+    let seed = args.seed.unwrap_or(0);
+    let scale = args.scale.unwrap_or(1.0);
+    let played = play(spec, motion, n, seed, scale)?;
     let report = PopulationReport {
         motion: args.motion.display().to_string(),
         task: spec.name(),
@@ -121,13 +161,13 @@ pub(crate) fn run(
         ball: ball.map(BallProfile::name),
         seed,
         scale,
-        status,
-        detail,
-        value_names,
-        summary,
-        per_robot,
-        plans: parts.len(),
-        cpu_s,
+        status: played.status,
+        detail: played.detail,
+        value_names: played.value_names,
+        summary: played.summary,
+        per_robot: played.per_robot,
+        plans: played.plans,
+        cpu_s: played.cpu_s,
     };
     if ctx.json {
         return super::print_json(&report);
@@ -173,7 +213,6 @@ fn print_text(r: &PopulationReport) {
             println!("{:<18}{}", "  standing", row(&o.standing));
         }
     }
-    let p = &s.worst_parameters;
     println!(
         "worst robot       #{}: {}",
         s.worst,
@@ -184,8 +223,15 @@ fn print_text(r: &PopulationReport) {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    println!(
-        "  its parameters  mass x{:.3}, CoM shift {:.4} m, zero offset {:.4} rad, backlash {:.4} rad, stiffness x{:.3}, damping x{:.3}, sole friction {:.3}, floor tilt ({:.4}, {:.4}) rad, latency {} steps",
+    println!("  its parameters  {}", parameters_line(&s.worst_parameters));
+    println!("plans             {}", r.plans);
+    println!("cpu_s             {:.3}", r.cpu_s);
+}
+
+/// A robot's parameters on one line, as a person reads them.
+pub(crate) fn parameters_line(p: &RobotParameters) -> String {
+    let mut line = format!(
+        "mass x{:.3}, CoM shift {:.4} m, zero offset {:.4} rad, backlash {:.4} rad, stiffness x{:.3}, damping x{:.3}, sole friction {:.3}, floor tilt ({:.4}, {:.4}) rad, latency {} steps",
         p.mass_factor,
         p.max_com_shift_m,
         p.max_zero_offset_rad,
@@ -199,15 +245,14 @@ fn print_text(r: &PopulationReport) {
     );
     for push in &p.pushes {
         let f = push.force_n;
-        println!(
-            "  pushed          {:.2} N ({:.2}, {:.2}) at {:.3} s for {:.3} s",
+        line.push_str(&format!(
+            ", pushed {:.2} N ({:.2}, {:.2}) at {:.3} s for {:.3} s",
             (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt(),
             f[0],
             f[1],
             push.at_s,
             push.duration_s
-        );
+        ));
     }
-    println!("plans             {}", r.plans);
-    println!("cpu_s             {:.3}", r.cpu_s);
+    line
 }

@@ -27,10 +27,11 @@ use hoap_sim::{Props, SceneParams, TraceRow};
 use hoap_tasks::TaskSpec;
 use hoap_tasks::{Better, Quantity, TaskDescription};
 use hoap_tasks::{DanceTask, SitTask};
-use hoap_tasks::{KickTask, MotionReport};
+use hoap_tasks::{KickTask, MotionReport, Robustness};
 use hoap_web::{
-    ApiError, Ball, BoxProp, FrontMember, GenerationRow, HeadlineInfo, Metric, Model, MotionData,
-    Planned, RunData, Scene, ServeOptions, Simulated, Source, SupportSpan, ViewInfo, ViewKind,
+    ApiError, Ball, Beside, BoxProp, FrontMember, GenerationRow, HeadlineInfo, Metric, Model,
+    MotionData, Planned, RunData, Scene, ServeOptions, Simulated, Source, SupportSpan, ViewInfo,
+    ViewKind,
 };
 use nalgebra::Isometry3;
 
@@ -42,7 +43,7 @@ use crate::interrupt;
 use crate::run::{checkpoint, outputs, session};
 
 pub(crate) fn run(args: &ViewArgs, _ctx: Context) -> Result<(), Failure> {
-    let source = open(&args.target, args.task)?;
+    let source = open(args)?;
     if let Some(out) = &args.html {
         return write_html(source.as_ref(), out);
     }
@@ -132,14 +133,24 @@ fn api_failure(e: ApiError) -> Failure {
 }
 
 /// Opens TARGET as a motion file, a run directory or a trace directory.
-fn open(target: &Path, task: MotionTask) -> Result<Arc<dyn Source>, Failure> {
+fn open(args: &ViewArgs) -> Result<Arc<dyn Source>, Failure> {
+    let (target, task) = (&args.target, args.task);
     let name = target.display().to_string();
     let meta = fs::metadata(target)
         .map_err(|e| anyhow!("{name}: {e}"))
         .input()?;
+    if args.robots.is_some() && !meta.is_file() {
+        return Err(Failure::Input(anyhow!(
+            "--robots: {name} is not a motion file (only a motion file is played on robots that differ)"
+        )));
+    }
     if meta.is_file() {
         let motion = Motion::load(target).input()?;
-        let data = simulate_motion(&motion, task, &name);
+        let mut data = simulate_motion(&motion, task, &name);
+        if let Some(n) = args.robots {
+            let seed = args.seed.unwrap_or(0);
+            data.beside = worst_beside(&motion, task, n as usize, seed, args.scale.unwrap_or(1.0))?;
+        }
         return Ok(Arc::new(MotionSource::new(name, data)));
     }
     if target.join(outputs::CONFIG_FILE).is_file() {
@@ -153,6 +164,45 @@ fn open(target: &Path, task: MotionTask) -> Result<Arc<dyn Source>, Failure> {
         "{name}: neither a motion file, nor a run directory (no {}), nor an `evaluate --trace` directory (no {TRACE_FILE})",
         outputs::CONFIG_FILE
     )))
+}
+
+/// How far to the left of the nominal robot the worst one is drawn [m].
+const BESIDE_OFFSET_M: f64 = 0.35;
+
+/// `motion` played on `n` robots that differ, and the worst of them
+/// simulated again with its trace recorded, to be drawn beside the nominal
+/// robot; `None` if the motion is infeasible (no robot plays it).
+fn worst_beside(
+    motion: &Motion,
+    task: MotionTask,
+    n: usize,
+    seed: u64,
+    scale: f64,
+) -> Result<Option<Beside>, Failure> {
+    let spec = motion_task(task);
+    let played = super::population::play(&spec, motion, n, seed, scale)?;
+    let Some(summary) = &played.summary else {
+        return Ok(None);
+    };
+    let worst = played.population.robots[summary.worst].clone();
+    let one = Robustness {
+        robots: vec![worst],
+        aggregate: played.population.aggregate,
+    };
+    let robot_task = spec.on_robots(one).expect("a robot task");
+    let (report, scene) = robot_task
+        .evaluate_motion(motion, true)
+        .expect("a motion task");
+    let e = &report.evaluation;
+    Ok(Some(Beside {
+        label: format!(
+            "worst of {n} robots (seed {seed}, ranges x {scale}): #{} · {} of {n} stand",
+            summary.worst, summary.standing
+        ),
+        offset_m: [0.0, BESIDE_OFFSET_M],
+        parameters: super::population::parameters_line(&summary.worst_parameters),
+        simulated: simulated(&report.trace, &scene, e),
+    }))
 }
 
 pub(crate) fn model() -> Model {
@@ -270,6 +320,7 @@ fn motion_data(
         planned,
         simulated,
         metrics: metrics(description, e),
+        beside: None,
     }
 }
 
@@ -570,6 +621,7 @@ fn read_trace(dir: &Path) -> anyhow::Result<MotionData> {
         planned: plan.as_ref().map(|p| planned(&p.trajectory)),
         simulated: Some(sim),
         metrics: Vec::new(),
+        beside: None,
     })
 }
 

@@ -141,6 +141,22 @@ pub struct MotionData {
     pub infeasible: Option<String>,
     pub simulated: Option<Simulated>,
     pub metrics: Vec<Metric>,
+    /// Another robot's play of the same plan, drawn beside the simulated one
+    /// (`view MOTION --robots N`: the worst of N robots that differ).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beside: Option<Beside>,
+}
+
+/// A second robot's simulation of a motion, shown beside the first.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Beside {
+    /// What it is ("worst of 200 robots (seed 0): #17").
+    pub label: String,
+    /// Where it is drawn, relative to its own world [m] (x, y).
+    pub offset_m: [f64; 2],
+    /// Its parameters, as `evaluate --robots` reports them.
+    pub parameters: String,
+    pub simulated: Simulated,
 }
 
 /// One line of generations.csv: one island in one generation.

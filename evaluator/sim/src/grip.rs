@@ -36,7 +36,11 @@ impl PhysicsHooks for SoleGrip {
         } else {
             return;
         };
-        let Some(ratio) = context.colliders.get(other).and_then(|c| ratio_of(c.user_data)) else {
+        let Some(ratio) = context
+            .colliders
+            .get(other)
+            .and_then(|c| ratio_of(c.user_data))
+        else {
             return;
         };
         if let Some(manifold) = context.rigid_mut() {

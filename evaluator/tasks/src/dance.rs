@@ -97,15 +97,26 @@ impl DanceTask {
         k: usize,
         aggregate: Aggregate,
     ) -> DanceTask {
-        self.robustness = Some(Robustness::sample(
+        self.robustness = Some(self.robot_sample(distribution, seed, k, aggregate));
+        self
+    }
+
+    /// The `k` robots [`Self::with_robustness`] scores on.
+    pub fn robot_sample(
+        &self,
+        distribution: &hoap_sim::RobotDistribution,
+        seed: u64,
+        k: usize,
+        aggregate: Aggregate,
+    ) -> Robustness {
+        Robustness::sample(
             distribution,
             self.settings.robot(),
             seed,
             k,
             self.base.duration(),
             aggregate,
-        ));
-        self
+        )
     }
 
     /// The base dance itself.

@@ -162,19 +162,30 @@ impl KickTask {
         k: usize,
         aggregate: Aggregate,
     ) -> KickTask {
+        self.robustness = Some(self.robot_sample(distribution, seed, k, aggregate));
+        self
+    }
+
+    /// The `k` robots [`Self::with_robustness`] scores on.
+    pub fn robot_sample(
+        &self,
+        distribution: &hoap_sim::RobotDistribution,
+        seed: u64,
+        k: usize,
+        aggregate: Aggregate,
+    ) -> Robustness {
         let motion_s = self
             .genome
             .decode(&self.genome.seed())
             .map_or(0.0, |m| m.duration());
-        self.robustness = Some(Robustness::sample(
+        Robustness::sample(
             distribution,
             self.settings.robot(),
             seed,
             k,
             motion_s,
             aggregate,
-        ));
-        self
+        )
     }
 
     /// r maximised, V_max minimised against V_limit; eq. 3; best r and least V_max.

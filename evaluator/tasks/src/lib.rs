@@ -203,6 +203,24 @@ impl TaskSpec {
         }
     }
 
+    /// The `k` robots drawn with `seed` from `distribution` that `[robots]`
+    /// would score this robot task's genomes on (their pushes timed within
+    /// the task's base motion), combined by `aggregate`; `None` for the
+    /// tasks scored on the nominal robot only.
+    pub fn robot_sample(
+        &self,
+        distribution: &RobotDistribution,
+        seed: u64,
+        k: usize,
+        aggregate: Aggregate,
+    ) -> Option<Robustness> {
+        match self {
+            TaskSpec::Kick(t) => Some(t.robot_sample(distribution, seed, k, aggregate)),
+            TaskSpec::Dance(t) => Some(t.robot_sample(distribution, seed, k, aggregate)),
+            TaskSpec::Sit(_) | TaskSpec::Zdt(_) | TaskSpec::Dtlz(_) | TaskSpec::Null(_) => None,
+        }
+    }
+
     /// The robot a robot task's scene starts from (robots are drawn around
     /// it); `None` for the tasks without one.
     pub fn nominal_robot(&self) -> Option<&hoap_sim::RobotInstance> {

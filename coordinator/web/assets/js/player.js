@@ -154,6 +154,10 @@ export class Player {
     this.scene.setMode(this.mode, !!(s && si >= 0));
     const simShown = s && si >= 0 && this.mode !== 'planned';
     this.scene.setBall(simShown ? s.ball[si] : null);
+    const b = m.beside;
+    const bi = b && si >= 0 && this.mode !== 'planned' ? Math.min(si, b.simulated.time.length - 1) : -1;
+    if (bi >= 0) this.scene.setBeside(b.simulated.q[bi], b.simulated.root[bi], b.offset_m, this.names, b.simulated.ball[bi]);
+    else this.scene.setBeside(null);
     const span = p ? p.support.find((sp) => pi >= sp.from && pi < sp.to) : null;
     this.scene.setSupport(span ? span.polygon : null);
     this.scene.showHistory(this.mode !== 'simulated' ? pi : -1, this.mode !== 'planned' ? si : -1, p, s);
@@ -202,8 +206,23 @@ export class Player {
     const table = (title, list, cls) => (list.length
       ? `<tr class="group ${cls}"><th colspan="2">${title}</th></tr>${list.map(([k, v]) => `<tr><td>${k}</td><td>${v}</td></tr>`).join('')}`
       : '');
+    let besideRows = [];
+    const b = m.beside;
+    if (b && si >= 0) {
+      const bs = b.simulated; const bi = Math.min(si, bs.time.length - 1);
+      let ball = null;
+      if (bs.ball[bi] && bs.ball[0]) ball = Math.hypot(bs.ball[bi][0] - bs.ball[0][0], bs.ball[bi][1] - bs.ball[0][1]);
+      besideRows = [
+        ['Robot', b.label],
+        ['Its parameters', b.parameters],
+        ['Chest speed', `${fmt(bs.chest_speed_mps[bi], 3)} m/s`],
+        ['Tilt', `${fmt(bs.tilt_rad[bi], 1, 180 / Math.PI)}°`],
+        ['Ball moved', `${fmt(ball, 3)} m`],
+      ];
+    }
     this.el.numbers.innerHTML = table('Cursor', rows, '') + table('Planned (pipeline)', plannedRows, 'planned')
-      + table(s ? `Simulated (rapier) · ${s.status}` : 'Simulated', simRows, 'simulated');
+      + table(s ? `Simulated (rapier) · ${s.status}` : 'Simulated', simRows, 'simulated')
+      + table(b ? `Beside, in red · ${b.simulated.status}` : '', besideRows, 'beside');
     this.el.time.textContent = `${this.time.toFixed(3)} / ${this.duration().toFixed(3)} s`;
   }
 
@@ -296,6 +315,7 @@ export class Player {
       motion_title: m ? m.title : null,
       planned: m && m.planned ? { frame: pi, frame_time: m.planned.time[pi], visible: this.scene.planned.visible, ...read(this.scene.planned) } : null,
       simulated: m && m.simulated && si >= 0 ? { frame: si, frame_time: m.simulated.time[si], visible: this.scene.simulated.visible, ...read(this.scene.simulated) } : null,
+      beside: m && m.beside ? { label: m.beside.label, visible: this.scene.beside.visible, ...read(this.scene.beside) } : null,
     };
   }
 }

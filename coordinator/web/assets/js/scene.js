@@ -1,5 +1,6 @@
 // The 3D view: floor, the task's ball and box, the robot twice (the
-// pipeline's kinematic trajectory and the rapier simulation), and on the
+// pipeline's kinematic trajectory and the rapier simulation; a third, red,
+// beside them when the motion is also played on robots that differ), and on the
 // floor the support polygon, the desired and computed ZMP, the simulation's
 // centre of pressure, with their histories. World frame: z up, x forward.
 
@@ -13,6 +14,7 @@ export const COLORS = {
   cop: 0xff8a3d,
   support: 0x5ad17a,
   sim: 0xff9d5c,
+  beside: 0xe0525e,
   ball: 0xe8e8e8,
   box: 0x8a6a4a,
 };
@@ -129,6 +131,8 @@ export class Scene3D {
     this.box = null;
     this.planned = null;
     this.simulated = null;
+    this.beside = null;
+    this.besideBall = null;
     this.layers = { zmp: true, cop: true, support: true };
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
@@ -161,12 +165,32 @@ export class Scene3D {
     // 0.237 m below the waist), the simulated robot hidden.
     this.planned.position.z = 0.237;
     this.simulated.visible = false;
-    this.scene.add(this.planned, this.simulated);
+    // A second simulated robot (red), drawn beside the first when a motion
+    // is also played on robots that differ (the worst of them).
+    this.beside = parseRobot(urdf);
+    this.beside.traverse((o) => {
+      if (o.isMesh) {
+        o.material = new THREE.MeshStandardMaterial({ color: COLORS.beside, roughness: 0.55, metalness: 0.05 });
+      }
+    });
+    this.beside.visible = false;
+    this.scene.add(this.planned, this.simulated, this.beside);
+  }
+
+  /** Poses the robot beside at `q`, `root` moved by `offset` (x, y), or hides it. */
+  setBeside(q, root, offset, names, ball) {
+    const shown = !!q;
+    this.beside.visible = shown;
+    if (this.besideBall) this.besideBall.visible = shown && !!ball;
+    if (!shown) return;
+    Scene3D.pose(this.beside, q, [root[0] + offset[0], root[1] + offset[1], ...root.slice(2)], names);
+    if (this.besideBall && ball) this.besideBall.position.set(ball[0] + offset[0], ball[1] + offset[1], ball[2]);
   }
 
   /** The task's props. */
   setProps(props) {
     if (this.ball) { this.scene.remove(this.ball); this.ball = null; }
+    if (this.besideBall) { this.scene.remove(this.besideBall); this.besideBall = null; }
     if (this.box) { this.scene.remove(this.box); this.box = null; }
     if (props && props.ball) {
       const b = props.ball;
@@ -176,6 +200,10 @@ export class Scene3D {
       this.ballStart = b.centre;
       this.ball.position.set(...b.centre);
       this.scene.add(this.ball);
+      this.besideBall = this.ball.clone();
+      this.besideBall.material = new THREE.MeshStandardMaterial({ color: COLORS.beside, roughness: 0.4 });
+      this.besideBall.visible = false;
+      this.scene.add(this.besideBall);
     }
     if (props && props.box) {
       const b = props.box;
