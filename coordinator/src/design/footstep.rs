@@ -6,15 +6,19 @@
 //! user clicks it inside this area and drags the footprint for φ.
 //!
 //! The area comes from the pipeline itself: r ranges over the motion files'
-//! valid range of `landing.r_m`, θ over its range, and each grid point is
-//! feasible when the pipeline converts the motion so far plus a standing
-//! probe keyframe that lands there (IK reach, joint limits, the feet not
-//! overlapping, the ZMP inside the support polygon). Along each ray the
-//! limit is the largest r up to which every grid point is feasible; between
+//! valid range of `landing.r_m`, θ over its range, and a grid point is
+//! feasible when the pipeline converts the motion so far plus a probe
+//! keyframe that lands there (IK reach, joint limits, the feet not
+//! overlapping, the ZMP inside the support polygon) for some φ and some
+//! waist placement of the probe (`Session::probe`: poses the next keyframe
+//! can take, not only the standing one). Along each ray the limit is the
+//! largest r up to which every grid point is feasible; the points beyond the
+//! first infeasible one cannot be in the area and are not planned. Between
 //! rays the limit is interpolated linearly in θ (the page draws the same).
 
 use hoap_models::Side;
 use hoap_pipeline::{Landing, RANGES, WAIST_WIDTH_M};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Rays of the grid (θ from -90° to 90° in 15° steps).
@@ -31,8 +35,14 @@ pub(crate) struct LandingArea {
     pub(crate) thetas: Vec<f64>,
     /// r of each grid point [m].
     pub(crate) radii: Vec<f64>,
-    /// Feasibility of each grid point, `[ray][radius]`.
+    /// Feasibility of each grid point, `[ray][radius]` (false beyond a
+    /// ray's first infeasible point: not planned).
     pub(crate) feasible: Vec<Vec<bool>>,
+    /// The landing direction φ with which each grid point was found
+    /// feasible (the first that was, see `Session::PROBE_PHIS`), `[ray][radius]`;
+    /// null where infeasible or not planned.
+    #[serde(default)]
+    pub(crate) phi: Vec<Vec<Option<f64>>>,
     /// Per ray, the largest r up to which every grid point is feasible (null: not even r = 0).
     pub(crate) r_limit: Vec<Option<f64>>,
     /// The offset origin on the floor (x, y) [m].
@@ -58,11 +68,13 @@ fn range(name: &str) -> (f64, f64) {
 
 impl LandingArea {
     /// The area for `foot` landing relative to the previous support sole
-    /// `(x, y, yaw)`; `feasible(landing)` plans the probe motion.
+    /// `(x, y, yaw)`; `feasible(r, θ)` plans the probe motions of that
+    /// landing point and gives the φ of the first feasible one. The rays are
+    /// planned in parallel; each ray stops at its first infeasible point.
     pub(crate) fn compute(
         foot: Side,
         support_sole: [f64; 3],
-        mut feasible: impl FnMut(&Landing) -> bool,
+        feasible: impl Fn(f64, f64) -> Option<f64> + Sync,
     ) -> LandingArea {
         let (t0, t1) = range("landing.theta_rad");
         let (_, r1) = range("landing.r_m");
@@ -71,23 +83,30 @@ impl LandingArea {
             .collect();
         let n = (r1 / R_STEP_M).round() as usize + 1;
         let radii: Vec<f64> = (0..n).map(|i| (i as f64 * R_STEP_M).min(r1)).collect();
-        let mut grid = Vec::with_capacity(RAYS);
-        let mut r_limit = Vec::with_capacity(RAYS);
-        for &theta in &thetas {
-            let row: Vec<bool> = radii
-                .iter()
-                .map(|&r| {
-                    feasible(&Landing {
-                        r_m: r,
-                        theta_rad: theta,
-                        phi_rad: 0.0,
-                    })
-                })
-                .collect();
-            let limit = row.iter().take_while(|&&ok| ok).count();
-            r_limit.push((limit > 0).then(|| radii[limit - 1]));
-            grid.push(row);
-        }
+        let phi: Vec<Vec<Option<f64>>> = thetas
+            .par_iter()
+            .map(|&theta| {
+                let mut row = vec![None; radii.len()];
+                for (slot, &r) in row.iter_mut().zip(&radii) {
+                    *slot = feasible(r, theta);
+                    if slot.is_none() {
+                        break;
+                    }
+                }
+                row
+            })
+            .collect();
+        let grid: Vec<Vec<bool>> = phi
+            .iter()
+            .map(|row| row.iter().map(Option::is_some).collect())
+            .collect();
+        let r_limit = grid
+            .iter()
+            .map(|row| {
+                let limit = row.iter().take_while(|&&ok| ok).count();
+                (limit > 0).then(|| radii[limit - 1])
+            })
+            .collect();
         let [x, y, yaw] = support_sole;
         let sign = foot.sign();
         let forward = [yaw.cos(), yaw.sin()];
@@ -97,6 +116,7 @@ impl LandingArea {
             thetas,
             radii,
             feasible: grid,
+            phi,
             r_limit,
             origin: [
                 x + outward[0] * WAIST_WIDTH_M,
@@ -128,6 +148,19 @@ impl LandingArea {
             return None;
         }
         Some(a.unwrap_or(0.0) * (1.0 - f) + b.unwrap_or(0.0) * f)
+    }
+
+    /// The φ with which the grid point nearest to (r, θ) at or beyond r (on
+    /// the nearest ray) was found feasible, if it was.
+    pub(crate) fn phi_near(&self, r: f64, theta: f64) -> Option<f64> {
+        let ray = self
+            .thetas
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1 - theta).abs().total_cmp(&(b.1 - theta).abs()))?
+            .0;
+        let j = self.radii.iter().position(|&x| x >= r - 1e-9)?;
+        self.phi.get(ray)?.get(j).copied().flatten()
     }
 
     /// Why `landing` is outside the area, if it is.
@@ -169,18 +202,34 @@ mod tests {
 
     #[test]
     fn the_limit_is_the_feasible_prefix_of_each_ray_interpolated_in_theta() {
-        // Feasible for r <= 0.05 forward (θ > 0), r <= 0.02 backward, and a hole at r = 0.08 forward.
-        let area = LandingArea::compute(Side::Right, [0.0, 0.039, 0.0], |l| {
-            if l.theta_rad > 0.0 {
-                l.r_m <= 0.05 + 1e-9 || (l.r_m - 0.09).abs() < 1e-9
+        // Feasible for r <= 0.05 forward (θ > 0; with φ = -0.5 from r = 0.03 on),
+        // r <= 0.02 backward, and a point at r = 0.09 forward, behind a gap.
+        let calls = std::sync::atomic::AtomicUsize::new(0);
+        let area = LandingArea::compute(Side::Right, [0.0, 0.039, 0.0], |r, theta| {
+            calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let ok = if theta > 0.0 {
+                r <= 0.05 + 1e-9 || (r - 0.09).abs() < 1e-9
             } else {
-                l.r_m <= 0.02 + 1e-9
-            }
+                r <= 0.02 + 1e-9
+            };
+            ok.then_some(if r > 0.025 { -0.5 } else { 0.0 })
         });
         assert_eq!(area.foot, "right");
         assert_eq!(area.thetas.len(), RAYS);
         assert_eq!(area.r_limit[RAYS - 1], Some(0.05));
         assert_eq!(area.r_limit[0], Some(0.02));
+        // each ray stops at its first infeasible point: r = 0.09 is not planned
+        assert!(!area.feasible[RAYS - 1][9]);
+        let forward = RAYS / 2 + 1..RAYS; // θ > 0
+        let per_ray = |limit: usize| limit + 2; // feasible points, then one infeasible
+        let want = forward.len() * per_ray(5) + (RAYS - forward.len()) * per_ray(2);
+        assert_eq!(calls.into_inner(), want);
+        assert_eq!(area.phi[RAYS - 1][2], Some(0.0));
+        assert_eq!(area.phi[RAYS - 1][4], Some(-0.5));
+        assert_eq!(area.phi[RAYS - 1][6], None);
+        assert_eq!(area.phi_near(0.035, 1.5), Some(-0.5));
+        assert_eq!(area.phi_near(0.015, 1.5), Some(0.0));
+        assert_eq!(area.phi_near(0.07, 1.5), None);
         let half = |t: f64| Landing {
             r_m: 0.045,
             theta_rad: t,

@@ -30,8 +30,28 @@ const DT_RANGE_S: (f64, f64) = (0.3, 3.0);
 const DRAWS_PER_CANDIDATE: usize = 30;
 /// Tournament size of the parents' selection.
 pub(super) const TOURNAMENT: usize = 3;
-/// Time of the standing probe keyframe that tests a landing point [s].
+/// Time of the probe keyframe that tests a landing point [s].
 const PROBE_DT_S: f64 = 1.0;
+/// Waist placements of the probe keyframe (double support, the standing
+/// pose's arms), tried in order until one is feasible: height [m], roll
+/// toward the previous support foot [rad], pitch [rad]. Each is inside the
+/// genes' ranges, so a feasible probe is a keyframe the GA can draw: the
+/// standing pose's waist; lowered and leaning toward the previous support
+/// (the farthest forward and back); leaning and pitched forward, standing
+/// and lowered (sideways with φ, and back). Chosen by planning each of the
+/// 27 placements {0.195, 0.215, 0.225} m × {-0.08, 0, 0.08} rad × {-0.08, 0,
+/// 0.25} rad alone on 8 random left-support poses (docs/design.md, "Steps").
+const PROBE_WAISTS: [(f64, f64, f64); 4] = [
+    (0.215, 0.0, 0.0),
+    (0.195, 0.08, 0.0),
+    (0.215, 0.08, 0.25),
+    (0.195, 0.08, 0.25),
+];
+/// Landing directions φ the area tries at each grid point, in order [rad]:
+/// straight, toes inward (turning the foot moves the leg's sideways tilt
+/// from the ankle roll, HOAP-1's ±18°, into the ankle pitch: the farthest
+/// sideways), toes outward.
+pub(super) const PROBE_PHIS: [f64; 3] = [0.0, -0.5, 0.5];
 /// Every `SAMPLE`-th 2 ms frame is sent to the page (20 ms).
 const SAMPLE: usize = 10;
 const FORMAT: u32 = 1;
@@ -532,21 +552,40 @@ impl Session {
         plan(&self.robot, &Motion { keyframes }, &self.settings)
     }
 
-    /// Plans the kept motion plus a standing keyframe landing at `landing`.
+    /// Plans the kept motion plus a probe keyframe landing at `landing`: a
+    /// double-support keyframe after `PROBE_DT_S` with the standing pose's
+    /// arms and each of `PROBE_WAISTS` in turn, whose desired ZMP (and so its
+    /// waist, by the balance) is over the middle of the new support polygon.
+    /// The first feasible plan, or the standing waist's reason (the probe
+    /// that the area was once judged by alone).
     fn probe(
         &self,
         kept: &[Keyframe],
+        foot: Side,
         landing: &Landing,
     ) -> Result<Plan, hoap_pipeline::Infeasible> {
         let last = kept.last().expect("a design has a keyframe");
-        let mut pose = Pose::upright();
-        pose.landing = *landing;
-        let mut keyframes = kept.to_vec();
-        keyframes.push(Keyframe {
-            time_s: last.time_s + PROBE_DT_S,
-            pose,
-        });
-        plan(&self.robot, &Motion { keyframes }, &self.settings)
+        let mut first_error = None;
+        for &(height, lean, pitch) in &PROBE_WAISTS {
+            let mut pose = Pose::upright();
+            pose.landing = *landing;
+            pose.waist.height_m = height;
+            // toward the previous support foot: the landing foot's opposite side
+            pose.waist.roll_rad = lean * foot.sign();
+            pose.waist.pitch_rad = pitch;
+            let mut keyframes = kept.to_vec();
+            keyframes.push(Keyframe {
+                time_s: last.time_s + PROBE_DT_S,
+                pose,
+            });
+            match plan(&self.robot, &Motion { keyframes }, &self.settings) {
+                Ok(p) => return Ok(p),
+                Err(e) => {
+                    first_error.get_or_insert(e);
+                }
+            }
+        }
+        Err(first_error.expect("a waist placement was tried"))
     }
 
     /// The landing area of the foot that is in the air in the last kept keyframe.
@@ -562,8 +601,15 @@ impl Session {
             let t = s.translation.vector;
             Some([t.x, t.y, s.rotation.euler_angles().2])
         })?;
-        Some(LandingArea::compute(foot, sole, |l| {
-            self.probe(kept, l).is_ok()
+        Some(LandingArea::compute(foot, sole, |r_m, theta_rad| {
+            PROBE_PHIS.into_iter().find(|&phi_rad| {
+                let l = Landing {
+                    r_m,
+                    theta_rad,
+                    phi_rad,
+                };
+                self.probe(kept, foot, &l).is_ok()
+            })
         }))
     }
 
@@ -686,13 +732,23 @@ impl Session {
                         foot.name()
                     )));
                 }
-                if let Err(e) = self.probe(&kept, &l) {
+                if let Err(e) = self.probe(&kept, foot, &l) {
+                    let hint = match area.phi_near(l.r_m, l.theta_rad) {
+                        Some(phi) if (phi - l.phi_rad).abs() > 1e-9 => {
+                            format!(
+                                " (the area found the point there feasible with φ = {phi:.3} rad)"
+                            )
+                        }
+                        _ => String::new(),
+                    };
                     return Err(DesignError::BadRequest(format!(
-                        "the {} foot cannot land at r = {:.3} m, θ = {:.3} rad, φ = {:.3} rad: {e}",
+                        "the {} foot cannot land at r = {:.3} m, θ = {:.3} rad, φ = {:.3} rad \
+                         with any of the {} waist placements tried: {e}{hint}",
                         foot.name(),
                         l.r_m,
                         l.theta_rad,
-                        l.phi_rad
+                        l.phi_rad,
+                        PROBE_WAISTS.len()
                     )));
                 }
                 l

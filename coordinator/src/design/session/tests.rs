@@ -422,3 +422,100 @@ fn the_scene_is_stored_and_resumed_and_old_designs_are_the_kicks() {
     assert_eq!(Session::resume(&dir).unwrap().scene(), Scene::Kick);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn steps_of_5_cm_forward_and_3_cm_sideways_land_after_a_left_support_pose() {
+    use hoap_pipeline::LethalReason;
+    let dir = scratch("steps");
+    let mut s = Session::create(&dir, None, 9, 3, Breeding::Model, Scene::Kick).unwrap();
+    s.add_keyframe(&left(1.0)).unwrap();
+    s.keep(&Keep {
+        generation: 0,
+        candidate: 0,
+        ratings: None,
+    })
+    .unwrap();
+    let area = s.view().area.expect("the right foot lands next");
+    let ray = |deg: f64| {
+        area.thetas
+            .iter()
+            .position(|t| (t.to_degrees() - deg).abs() < 1e-9)
+            .expect("a ray")
+    };
+    let (forward, outward) = (ray(90.0), ray(0.0));
+    assert!(area.r_limit[forward] >= Some(0.05), "{:?}", area.r_limit);
+    assert!(area.r_limit[outward] >= Some(0.03), "{:?}", area.r_limit);
+    // 3 cm sideways is feasible with the toes turned in, and not with the
+    // standing probe alone (the area once judged by it): the search matters
+    let phi = area.phi[outward][3].expect("r = 0.03 sideways is feasible");
+    assert_eq!(phi, -0.5);
+    let kept = s.design.kept();
+    let standing = |l: Landing| {
+        let mut pose = Pose::upright();
+        pose.landing = l;
+        let mut k = kept.clone();
+        k.push(Keyframe {
+            time_s: kept.last().unwrap().time_s + PROBE_DT_S,
+            pose,
+        });
+        plan(&s.robot, &Motion { keyframes: k }, &s.settings)
+    };
+    let sideways = Landing {
+        r_m: 0.03,
+        theta_rad: 0.0,
+        phi_rad: 0.0,
+    };
+    let e = standing(sideways).unwrap_err();
+    assert!(
+        matches!(
+            e.reason,
+            LethalReason::JointLimit | LethalReason::IkUnreachable
+        ),
+        "{e}"
+    );
+    // the user's φ is kept: at φ = 0 the point is refused, naming the φ that works
+    let req = |l: Landing| AddKeyframe {
+        support: SupportType::Both,
+        dt_s: 1.0,
+        landing: Some(l),
+    };
+    let before = std::fs::read(dir.join(store::DESIGN_FILE)).unwrap();
+    match s.add_keyframe(&req(sideways)) {
+        Err(DesignError::BadRequest(m)) => {
+            assert!(m.contains("feasible with φ = -0.500 rad"), "{m}")
+        }
+        other => panic!("{:?}", other.map(|_| ())),
+    }
+    assert_eq!(std::fs::read(dir.join(store::DESIGN_FILE)).unwrap(), before);
+    s.add_keyframe(&req(Landing {
+        phi_rad: phi,
+        ..sideways
+    }))
+    .unwrap();
+    assert!(!s.view().open.unwrap().candidates.is_empty());
+    s.undo().unwrap();
+    // 5 cm forward: the GA's candidates land there, and the kept motion plans
+    s.add_keyframe(&req(Landing {
+        r_m: 0.05,
+        theta_rad: std::f64::consts::FRAC_PI_2,
+        phi_rad: 0.0,
+    }))
+    .unwrap();
+    let n = s.view().open.unwrap().candidates.len();
+    assert_eq!(n, 9, "{}", s.status());
+    s.keep(&Keep {
+        generation: 0,
+        candidate: 0,
+        ratings: None,
+    })
+    .unwrap();
+    let p = s.kept_plan.as_ref().expect("three keyframes plan");
+    let last = p.trajectory.frames.last().unwrap();
+    let (r, l) = (last.support.right.unwrap(), last.support.left.unwrap());
+    let ahead = r.translation.x - l.translation.x;
+    assert!(
+        (ahead - 0.05).abs() < 1e-9,
+        "the right foot is 5 cm ahead: {ahead}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
