@@ -6,6 +6,7 @@
 
 pub mod browser;
 pub mod design;
+pub mod viewer;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};

@@ -3,12 +3,15 @@
 //! target pose (the interactive GA must learn from ratings), bad input (4xx,
 //! a clear message, the design directory unchanged), and SIGKILL of the
 //! server followed by `--resume` (the same state, and the same candidates
-//! afterwards as a design that was never killed). The scripted user's
+//! afterwards as a design that was never killed), and steps: a 5 cm forward
+//! step and a 3 cm sideways one after a left-support pose, saved, evaluated
+//! standing and played by the viewer. The scripted user's
 //! figures are written to target/design-figures/scripted_user.csv.
 
 use std::path::Path;
 
 use hoap_tests::design::{DesignServer, candidate_genes, first_difference};
+use hoap_tests::viewer::{Viewer, api};
 use hoap_tests::{bin_dir, describe, hoap_evo, output, scratch_dir};
 use serde_json::{Value, json};
 
@@ -244,6 +247,26 @@ fn bad_input_is_refused_with_a_4xx_and_changes_nothing() {
         assert!(msg.contains("right foot"), "{msg}");
         assert_eq!(design_file(&dir), before, "{landing} changed design.json");
     }
+    // a point out of HOAP-1's reach: 2 cm beyond the sideways ray's limit; the message names it
+    let thetas = area["thetas"].as_array().unwrap();
+    let outward = thetas
+        .iter()
+        .position(|t| t.as_f64().unwrap().abs() < 1e-12)
+        .expect("a sideways ray");
+    let limit = area["r_limit"][outward].as_f64().unwrap_or(0.0);
+    let a = server.post(
+        "keyframe",
+        &json!({"support": "both", "dt_s": 1.0,
+                "landing": {"r_m": limit + 0.02, "theta_rad": 0.0, "phi_rad": 0.0}}),
+    );
+    assert_eq!(a.status, 400, "{}", a.text);
+    let msg = a.body["error"].as_str().unwrap();
+    let names = format!("outside the feasible area (r ≤ {limit:.4} m there)");
+    assert!(
+        msg.contains("right foot") && msg.contains(&names),
+        "{msg} lacks {names:?}"
+    );
+    assert_eq!(design_file(&dir), before);
     // a point inside is accepted
     let theta = std::f64::consts::FRAC_PI_2;
     let r = area["r_limit"][12]
@@ -464,4 +487,106 @@ fn best_worst_and_predictions_over_the_api_and_plain_on_request() {
         "--plain with --resume: {}",
         describe(&o)
     );
+}
+
+/// The ray of `area` at `deg` degrees.
+fn ray(area: &Value, deg: f64) -> usize {
+    area["thetas"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|t| (t.as_f64().unwrap().to_degrees() - deg).abs() < 1e-9)
+        .unwrap_or_else(|| panic!("no ray at {deg}°: {area}"))
+}
+
+/// A left-support pose kept (seed 3's first candidate), then both feet with
+/// the right foot landing at `landing`: keeps the first candidate, saves,
+/// and checks that `evaluate` has the saved motion standing and that the
+/// viewer plays it. The saved file's text.
+fn step(tag: &str, landing: Value, refused: Option<(Value, &str)>) -> String {
+    let dir = scratch_dir(tag);
+    let server = DesignServer::new_design(&dir, 3, 9);
+    server.ok("keyframe", &json!({"support": "left", "dt_s": 1.0}));
+    server.ok("keep", &json!({"generation": 0, "candidate": 0}));
+    let s = server.state();
+    let area = &s["area"];
+    assert_eq!(area["foot"], "right", "{area}");
+    let theta = landing["theta_rad"].as_f64().unwrap();
+    let r = landing["r_m"].as_f64().unwrap();
+    let i = ray(area, theta.to_degrees());
+    assert!(
+        area["r_limit"][i].as_f64().unwrap() >= r - 1e-9,
+        "r = {r} at θ = {theta} is inside the area: {}",
+        area["r_limit"]
+    );
+    if let Some((other, words)) = refused {
+        let before = design_file(&dir);
+        let a = server.post(
+            "keyframe",
+            &json!({"support": "both", "dt_s": 1.0, "landing": other}),
+        );
+        assert_eq!(a.status, 400, "{other}: {}", a.text);
+        let msg = a.body["error"].as_str().unwrap();
+        assert!(msg.contains(words), "{other}: {msg:?} lacks {words:?}");
+        assert_eq!(design_file(&dir), before);
+    }
+    server.ok(
+        "keyframe",
+        &json!({"support": "both", "dt_s": 1.0, "landing": landing}),
+    );
+    let s = server.state();
+    assert!(!candidate_genes(&s).is_empty(), "{}", s["status"]);
+    assert_eq!(s["open"]["landing"], landing);
+    server.ok("keep", &json!({"generation": 0, "candidate": 0}));
+    let a = server.ok("save", &json!({}));
+    server.stop();
+    let saved = std::path::PathBuf::from(a["path"].as_str().unwrap());
+    let text = std::fs::read_to_string(&saved).unwrap();
+    assert_eq!(text.matches("[[keyframe]]").count(), 3, "{text}");
+    // evaluate: it stands (not infeasible, not fallen)
+    let o = output(hoap_evo().args(["--json", "evaluate"]).arg(&saved));
+    assert!(o.status.success(), "evaluate: {}", describe(&o));
+    let e: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(e["status"], "ok", "{e}");
+    assert_eq!(e["fell"], false, "{e}");
+    // the viewer plays it: planned, simulated without a fall, its keyframes
+    let viewer = Viewer::start(&saved);
+    let m = api(&viewer.url, "/api/motion");
+    viewer.stop();
+    assert!(m["infeasible"].is_null(), "{}", m["infeasible"]);
+    assert_eq!(m["keyframes"], json!([0.0, 1.0, 2.0]));
+    let source = m["source_toml"].as_str().expect("the motion's text");
+    assert!(
+        text.ends_with(source),
+        "the viewer's motion is the saved one: {source}"
+    );
+    let planned = m["planned"]["time"].as_array().expect("planned frames");
+    assert!(planned.last().unwrap().as_f64().unwrap() >= 2.0 - 1e-9);
+    assert_eq!(
+        m["simulated"]["status"], "ok",
+        "{}",
+        m["simulated"]["status"]
+    );
+    text
+}
+
+#[test]
+fn a_designed_5_cm_forward_step_saves_evaluates_standing_and_plays_in_the_viewer() {
+    let landing = json!({"r_m": 0.05, "theta_rad": std::f64::consts::FRAC_PI_2, "phi_rad": 0.0});
+    let text = step("design-step-forward", landing, None);
+    assert!(text.contains("r_m = 0.05"), "{text}");
+}
+
+#[test]
+fn a_3_cm_sideways_step_is_accepted_with_the_toes_turned_in() {
+    // θ = 0 is straight outward; at φ = 0 HOAP-1's ankle roll (±18°) does not
+    // reach it, and the refusal names the φ that does
+    let straight = json!({"r_m": 0.03, "theta_rad": 0.0, "phi_rad": 0.0});
+    let landing = json!({"r_m": 0.03, "theta_rad": 0.0, "phi_rad": -0.5});
+    let text = step(
+        "design-step-sideways",
+        landing,
+        Some((straight, "feasible with φ = -0.500 rad")),
+    );
+    assert!(text.contains("phi_rad = -0.5"), "{text}");
 }

@@ -11,16 +11,16 @@
 //! and builds without its download feature.
 
 use std::collections::HashMap;
-use std::io::{BufRead, BufReader, Read, Write};
-use std::net::TcpStream;
+use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use headless_chrome::protocol::cdp::Page::CaptureScreenshotFormatOption;
 use headless_chrome::{Browser, Tab};
 use hoap_tests::browser::{js, launch, poll_state};
+use hoap_tests::viewer::{Viewer, api, interrupt};
 use hoap_tests::{bin_dir, describe, hoap_evo, output, repo_root, scratch_dir};
 use serde_json::Value;
 
@@ -80,77 +80,6 @@ fn brief(s: &Value) -> String {
         }
     }
     s.to_string()
-}
-
-/// The viewer process; stopped with SIGINT (as Ctrl-C) on drop.
-struct Viewer {
-    child: Child,
-    url: String,
-    /// Kept open: the viewer must not write into a closed pipe.
-    _stdout: BufReader<std::process::ChildStdout>,
-}
-
-impl Viewer {
-    fn start(target: &Path) -> Viewer {
-        let mut child = hoap_evo()
-            .args(["view", "--no-open", "--port", "0"])
-            .arg(target)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("hoap-evo view starts");
-        let mut stdout = BufReader::new(child.stdout.take().unwrap());
-        let mut line = String::new();
-        stdout.read_line(&mut line).expect("view prints its URL");
-        let url = line
-            .split_whitespace()
-            .find(|w| w.starts_with("http://"))
-            .unwrap_or_else(|| panic!("no URL in {line:?}"))
-            .to_string();
-        assert!(
-            url.starts_with("http://127.0.0.1:"),
-            "loopback by default: {url}"
-        );
-        Viewer {
-            child,
-            url,
-            _stdout: stdout,
-        }
-    }
-
-    /// Sends SIGINT and checks the viewer exits cleanly (status 0) within 10 s.
-    fn stop(mut self) {
-        interrupt(&mut self.child);
-    }
-}
-
-fn interrupt(child: &mut Child) {
-    let ok = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .expect("kill runs");
-    assert!(ok.success());
-    let start = Instant::now();
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            assert_eq!(status.code(), Some(0), "the viewer stops cleanly on Ctrl-C");
-            return;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(10),
-            "the viewer did not stop within 10 s of SIGINT"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
-}
-
-impl Drop for Viewer {
-    fn drop(&mut self) {
-        if self.child.try_wait().ok().flatten().is_none() {
-            let _ = self.child.kill();
-            let _ = self.child.wait();
-        }
-    }
 }
 
 /// A numeric CSV: rows keyed by their time column (in µs), header names.
@@ -386,26 +315,6 @@ fn html_file_opens_from_disk_without_network_and_shows_the_same_frames() {
     js(&tab, "window.hoapViewer.seek(2.6)");
     std::thread::sleep(Duration::from_millis(300));
     screenshot(&tab, "html.png");
-}
-
-/// GET `path` from the viewer at `url`; the JSON body.
-fn api(url: &str, path: &str) -> Value {
-    let addr = url.trim_start_matches("http://").trim_end_matches('/');
-    let mut s = TcpStream::connect(addr).unwrap();
-    write!(
-        s,
-        "GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
-    )
-    .unwrap();
-    let mut text = String::new();
-    s.read_to_string(&mut text).unwrap();
-    assert!(
-        text.starts_with("HTTP/1.1 200"),
-        "{path}: {}",
-        &text[..text.len().min(300)]
-    );
-    let body = &text[text.find("\r\n\r\n").unwrap() + 4..];
-    serde_json::from_str(body).unwrap()
 }
 
 fn kick_run(out: &Path, generations: usize) -> Command {

@@ -1,7 +1,9 @@
 // The footstep tool (the paper's §3.6): a top view of the floor with the
 // previous support foot, the area where the landing point (r, θ) is feasible
 // (from the server: the largest r per direction, interpolated in θ), and the
-// landing footprint. A click inside the area sets (r, θ); dragging from the
+// landing footprint. A click inside the area sets (r, θ), and φ to the one
+// with which the server found the nearest grid point at or beyond r feasible
+// (area.phi; toes turned in reach farther sideways); dragging from the
 // footprint turns it toward the pointer (φ, toes outward positive).
 
 const SCALE = 900; // pixels per metre
@@ -93,7 +95,18 @@ export class Footstep {
     this.place(p);
   }
 
-  /** Sets (r, θ) to floor point `p` if it is inside the area. */
+  /** The φ the server found feasible at the grid point nearest (r, θ) at or beyond r (null: none). */
+  phiNear(r, theta) {
+    const a = this.area;
+    if (!a.phi) return null;
+    let ray = 0;
+    a.thetas.forEach((t, i) => { if (Math.abs(t - theta) < Math.abs(a.thetas[ray] - theta)) ray = i; });
+    const j = a.radii.findIndex((x) => x >= r - 1e-9);
+    if (j < 0) return null;
+    return a.phi[ray]?.[j] ?? null;
+  }
+
+  /** Sets (r, θ) to floor point `p` if it is inside the area (and φ to one found feasible there). */
   place(p) {
     const a = this.area;
     const d = [p[0] - a.origin[0], p[1] - a.origin[1]];
@@ -103,7 +116,8 @@ export class Footstep {
     if (lim === null || r > lim + 1e-9) {
       this.message = `(${(r * 100).toFixed(1)} cm, ${(theta * 180 / Math.PI).toFixed(0)}°) is outside the feasible area`;
     } else {
-      this.landing = { ...this.landing, r_m: r, theta_rad: theta };
+      const phi = this.phiNear(r, theta);
+      this.landing = { ...this.landing, r_m: r, theta_rad: theta, ...(phi === null ? {} : { phi_rad: phi }) };
       this.message = '';
       this.onChange(this.landing);
     }
@@ -175,8 +189,8 @@ export class Footstep {
     g.closePath();
     g.fillStyle = 'rgba(90,209,122,0.25)'; g.fill();
     g.strokeStyle = '#5ad17a'; g.lineWidth = 1.5; g.stroke();
-    // the grid points the pipeline tried
-    a.feasible.forEach((row, i) => row.forEach((ok, j) => {
+    // the grid points the pipeline tried (each ray up to its first infeasible point)
+    a.feasible.forEach((row, i) => row.slice(0, row.indexOf(false) < 0 ? row.length : row.indexOf(false) + 1).forEach((ok, j) => {
       const [px, py] = this.toCanvas(this.point(a.radii[j], th[i]));
       g.fillStyle = ok ? '#5ad17a' : '#ff5c7a';
       g.fillRect(px - 1, py - 1, 2, 2);
