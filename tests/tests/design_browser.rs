@@ -277,6 +277,18 @@ fn design_a_motion_through_the_page_and_run_it() {
         (l["theta_rad"].as_f64().unwrap() - theta).abs() < 0.1,
         "{l} (clicked θ {theta})"
     );
+    // the click turns the foot to the φ the area found feasible at the grid point at or beyond r
+    let j = area["radii"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|x| x.as_f64().unwrap() >= l["r_m"].as_f64().unwrap() - 1e-9)
+        .expect("a grid radius");
+    let found = area["phi"][10][j].as_f64().expect("that point is feasible");
+    assert!(
+        (l["phi_rad"].as_f64().unwrap() - found).abs() < 1e-12,
+        "{l}: the area found φ = {found} there"
+    );
     // drag the footprint's toe 0.15 rad outward (the right foot: clockwise seen from above)
     let ankle = js(
         &tab,
