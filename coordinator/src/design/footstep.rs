@@ -39,7 +39,7 @@ pub(crate) struct LandingArea {
     /// ray's first infeasible point: not planned).
     pub(crate) feasible: Vec<Vec<bool>>,
     /// The landing direction φ with which each grid point was found
-    /// feasible (the first that was, see `Session::PROBE_PHIS`), `[ray][radius]`;
+    /// feasible (the first that was, see `session::PROBE_PHIS`), `[ray][radius]`;
     /// null where infeasible or not planned.
     #[serde(default)]
     pub(crate) phi: Vec<Vec<Option<f64>>>,

@@ -20,7 +20,9 @@
 //!   paper's GA): hundreds of bred candidates ranked by an upper confidence
 //!   bound of the model, with exploration places and the elite kept.
 //! - `footstep`: the area of the floor where a landing point (r, θ) is
-//!   feasible, from the pipeline's ranges and a plan of each point.
+//!   feasible, from the pipeline's ranges and plans of each point (a probe
+//!   keyframe with the waist placements and foot directions φ of
+//!   `session::probe`).
 //! - `store`: the design directory (`design.json`, written atomically after
 //!   every action; `motion.toml` on save).
 //!

@@ -36,9 +36,10 @@ const PROBE_DT_S: f64 = 1.0;
 /// pose's arms), tried in order until one is feasible: height [m], roll
 /// toward the previous support foot [rad], pitch [rad]. Each is inside the
 /// genes' ranges, so a feasible probe is a keyframe the GA can draw: the
-/// standing pose's waist; lowered and leaning toward the previous support
-/// (the farthest forward and back); leaning and pitched forward, standing
-/// and lowered (sideways with φ, and back). Chosen by planning each of the
+/// standing pose's waist (first, so that what it accepts stays accepted);
+/// lowered and leaning toward the previous support (the farthest forward
+/// and back); leaning and pitched forward, at the standing height and
+/// lowered (sideways with φ, and back). Chosen by planning each of the
 /// 27 placements {0.195, 0.215, 0.225} m × {-0.08, 0, 0.08} rad × {-0.08, 0,
 /// 0.25} rad alone on 8 random left-support poses (docs/design.md, "Steps").
 const PROBE_WAISTS: [(f64, f64, f64); 4] = [
@@ -51,7 +52,7 @@ const PROBE_WAISTS: [(f64, f64, f64); 4] = [
 /// straight, toes inward (turning the foot moves the leg's sideways tilt
 /// from the ankle roll, HOAP-1's ±18°, into the ankle pitch: the farthest
 /// sideways), toes outward.
-pub(super) const PROBE_PHIS: [f64; 3] = [0.0, -0.5, 0.5];
+const PROBE_PHIS: [f64; 3] = [0.0, -0.5, 0.5];
 /// Every `SAMPLE`-th 2 ms frame is sent to the page (20 ms).
 const SAMPLE: usize = 10;
 const FORMAT: u32 = 1;
