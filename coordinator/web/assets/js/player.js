@@ -89,6 +89,8 @@ export class Player {
   /** Shows `motion` from time 0. */
   load(motion) {
     this.motion = motion;
+    const key = document.getElementById('key-beside');
+    if (key) key.hidden = !motion.beside;
     this.scene.setProps(motion.scene);
     this.scene.setHistories(motion.planned, motion.simulated);
     this.el.mode.disabled = !motion.simulated;
