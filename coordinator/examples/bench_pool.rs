@@ -20,6 +20,16 @@
 //!   efficiency rate(E) / (E x rate(1)), and the dispatch overhead as a
 //!   fraction of the evaluation time.
 //!
+//! `bench_pool scaling [--sleep-us S] [--evaluators 8,32,128] [--jobs-per-evaluator J] [--in-flight K]`
+//!   How far one coordinator scales: the null task sleeping S microseconds
+//!   (default 20000), so that evaluators cost no CPU, with each count of
+//!   evaluators, over the iceoryx2 pool and over zenoh on loopback (E
+//!   `hoap-evaluator --connect` processes of one slot). For each: the jobs
+//!   per second sustained, against E / S (what the evaluators could take),
+//!   and the coordinator's CPU per job (this process's user + system time;
+//!   the evaluators are other processes). docs/figures.md derives from these
+//!   how many evaluators of a 0.1 s kick one coordinator keeps busy.
+//!
 //! The baseline is the threads backend (`backend::threads`).
 
 use std::time::Instant;
@@ -97,6 +107,7 @@ fn dispatch(args: &[String]) {
     let task = TaskSpec::Null(NullTask {
         genes: 8,
         spin_us: 0,
+        sleep_us: 0,
     });
     let batch = genomes(jobs, 8);
     let one = genomes(1, 8);
@@ -199,6 +210,7 @@ fn dispatch_zenoh(args: &[String]) {
     let task = TaskSpec::Null(NullTask {
         genes: 8,
         spin_us: 0,
+        sleep_us: 0,
     });
     let batch = genomes(jobs, 8);
     println!(
@@ -272,6 +284,128 @@ fn dispatch_zenoh(args: &[String]) {
     );
 }
 
+/// This process's CPU time (user + system) [s].
+fn process_cpu_s() -> f64 {
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: getrusage writes into the struct it is given.
+    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut usage) };
+    let t = |v: libc::timeval| v.tv_sec as f64 + v.tv_usec as f64 * 1e-6;
+    t(usage.ru_utime) + t(usage.ru_stime)
+}
+
+/// Jobs per second and the coordinator's CPU per job over `reps` batches
+/// (medians), after a warm-up batch.
+fn sustained(p: &mut dyn Backend, batch: &[Vec<f64>], reps: usize) -> (f64, f64) {
+    p.evaluate_batch(batch).unwrap(); // warm-up
+    let mut rates = Vec::new();
+    let mut cpus = Vec::new();
+    for _ in 0..reps {
+        let (t, c) = (Instant::now(), process_cpu_s());
+        p.evaluate_batch(batch).unwrap();
+        rates.push(batch.len() as f64 / t.elapsed().as_secs_f64());
+        cpus.push((process_cpu_s() - c) / batch.len() as f64);
+    }
+    rates.sort_by(f64::total_cmp);
+    cpus.sort_by(f64::total_cmp);
+    (percentile(&rates, 0.5), percentile(&cpus, 0.5))
+}
+
+fn scaling(args: &[String]) {
+    use hoap_coordinator::backend::RemoteConfig;
+    let sleep_us: u64 = arg(args, "--sleep-us", 20_000);
+    let per_evaluator: usize = arg(args, "--jobs-per-evaluator", 20);
+    let in_flight: usize = arg(args, "--in-flight", 2);
+    let reps: usize = arg(args, "--reps", 3);
+    let counts: Vec<usize> = arg(args, "--evaluators", String::from("8,32,128"))
+        .split(',')
+        .map(|c| {
+            c.parse().unwrap_or_else(|_| {
+                eprintln!("bench_pool: --evaluators: {c:?} is not a count");
+                std::process::exit(2);
+            })
+        })
+        .collect();
+    let task = TaskSpec::Null(NullTask {
+        genes: 41,
+        spin_us: 0,
+        sleep_us,
+    });
+    let s = sleep_us as f64 * 1e-6;
+    println!(
+        "scaling: null task sleeping {sleep_us} us, {per_evaluator} jobs per evaluator per batch, {in_flight} in flight, median of {reps} batches"
+    );
+    println!(
+        "{:<34} {:>10} {:>12} {:>10} {:>16}",
+        "", "jobs/s", "E/S jobs/s", "share", "coord. CPU/job"
+    );
+    let line = |name: String, e: usize, (rate, cpu): (f64, f64)| {
+        let ideal = e as f64 / s;
+        println!(
+            "{name:<34} {rate:>10.0} {ideal:>12.0} {:>9.1}% {:>13.1} us",
+            100.0 * rate / ideal,
+            cpu * 1e6
+        );
+    };
+    for &e in &counts {
+        let batch = genomes(e * per_evaluator, 41);
+        let mut p = pool(&task, e, in_flight);
+        line(
+            format!("iceoryx2 pool, {e} evaluators"),
+            e,
+            sustained(&mut p, &batch, reps),
+        );
+        drop(p);
+
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .and_then(|l| l.local_addr())
+            .map(|a| a.port())
+            .expect("a free port");
+        let listen = format!("tcp/127.0.0.1:{port}");
+        let remote = RemoteConfig {
+            listen: listen.clone(),
+            auth_dictionary: None,
+            token_file: None,
+            await_remote: e,
+        };
+        let config = PoolConfig {
+            evaluators: 0,
+            in_flight,
+            ..PoolConfig::default()
+        };
+        let mut z =
+            ProcessPool::start_listening(task.clone(), config, &remote).unwrap_or_else(|err| {
+                eprintln!("bench_pool: cannot start the listening pool: {err}");
+                std::process::exit(1);
+            });
+        let token = z.remote_token().expect("it listens");
+        let bin = std::env::current_exe()
+            .unwrap()
+            .parent()
+            .and_then(|d| d.parent())
+            .map(|d| d.join("hoap-evaluator"))
+            .expect("target/<profile>/hoap-evaluator");
+        let mut children: Vec<std::process::Child> = (0..e)
+            .map(|_| {
+                std::process::Command::new(&bin)
+                    .args(["--connect", &listen, "--token", &token, "--workers", "1"])
+                    .stderr(std::process::Stdio::null())
+                    .spawn()
+                    .expect("hoap-evaluator starts")
+            })
+            .collect();
+        z.await_remote(e).unwrap();
+        line(
+            format!("zenoh on loopback, {e} evaluators"),
+            e,
+            sustained(&mut z, &batch, reps),
+        );
+        drop(z); // the run's end: the evaluators leave
+        for c in &mut children {
+            let _ = c.wait();
+        }
+    }
+}
+
 fn throughput(args: &[String]) {
     let task = match args.iter().position(|a| a == "--task-file") {
         Some(i) => {
@@ -290,6 +424,7 @@ fn throughput(args: &[String]) {
             "null" => TaskSpec::Null(NullTask {
                 genes: 8,
                 spin_us: arg(args, "--spin-us", 500_000),
+                sleep_us: 0,
             }),
             other => {
                 eprintln!("bench_pool: unknown --task {other} (kick, sit, null)");
@@ -390,9 +525,10 @@ fn main() {
         Some("dispatch") => dispatch(&args[1..]),
         Some("dispatch-zenoh") => dispatch_zenoh(&args[1..]),
         Some("throughput") => throughput(&args[1..]),
+        Some("scaling") => scaling(&args[1..]),
         _ => {
             eprintln!(
-                "usage: bench_pool dispatch|dispatch-zenoh|throughput [options] (see the source's header)"
+                "usage: bench_pool dispatch|dispatch-zenoh|throughput|scaling [options] (see the source's header)"
             );
             std::process::exit(2);
         }

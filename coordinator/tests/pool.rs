@@ -194,7 +194,11 @@ fn pool_results_equal_in_process_results_and_nothing_is_left() {
 }
 
 fn null(spin_us: u64) -> TaskSpec {
-    TaskSpec::Null(NullTask { genes: 4, spin_us })
+    TaskSpec::Null(NullTask {
+        genes: 4,
+        spin_us,
+        sleep_us: 0,
+    })
 }
 
 fn kill9(pid: u32) {

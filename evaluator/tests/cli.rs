@@ -74,6 +74,7 @@ fn a_missing_or_bad_task_file_exits_with_code_2() {
     let spec = hoap_tasks::TaskSpec::Null(hoap_tasks::NullTask {
         genes: 2,
         spin_us: 0,
+        sleep_us: 0,
     });
     hoap_protocol::wire::write_task_file(&task, &spec.encode()).unwrap();
     let (code, err) = evaluator(&[

@@ -1,5 +1,7 @@
-//! The null task: returns at once (or after a fixed busy-wait), so that the
-//! cost of dispatch alone can be measured.
+//! The null task: returns at once (or after a fixed busy-wait, or a sleep),
+//! so that the cost of dispatch alone can be measured: a busy-wait stands for
+//! an evaluation's CPU, a sleep for an evaluator that costs no CPU (to see
+//! how many evaluators one coordinator can serve).
 
 use serde::{Deserialize, Serialize};
 
@@ -11,11 +13,13 @@ pub(crate) const OBJECTIVES: &[Objective] = &[Objective {
     sense: Sense::Minimise,
 }];
 
-/// A task that does no work but an optional busy-wait of `spin_us` microseconds.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// A task that does no work but an optional busy-wait of `spin_us`
+/// microseconds, then an optional sleep of `sleep_us`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct NullTask {
     pub genes: usize,
     pub spin_us: u64,
+    pub sleep_us: u64,
 }
 
 impl NullTask {
@@ -45,6 +49,9 @@ impl NullTask {
             while start.elapsed().as_micros() < u128::from(self.spin_us) {
                 std::hint::spin_loop();
             }
+        }
+        if self.sleep_us > 0 {
+            std::thread::sleep(std::time::Duration::from_micros(self.sleep_us));
         }
         Evaluation::ok(vec![genes.iter().sum()])
     }

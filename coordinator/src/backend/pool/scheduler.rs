@@ -859,6 +859,7 @@ mod tests {
         TaskSpec::Null(NullTask {
             genes: 4,
             spin_us: 0,
+            sleep_us: 0,
         })
     }
 
