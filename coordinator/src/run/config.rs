@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use hoap_tasks::{TaskError, TaskKind, TaskSpec, TaskTables};
+use hoap_tasks::{LimitsOptions, TaskError, TaskKind, TaskSpec, TaskTables};
 
 use crate::cli::{AlgorithmName, BackendName, RunArgs};
 use crate::search::GaConfig;
@@ -516,13 +516,56 @@ impl RunConfig {
     /// evaluations run (`backend`, `evaluators`), which must not change them,
     /// and how many generations, which decides where the run stops but not
     /// what any generation holds (so `resume --generations` can extend a run).
+    ///
+    /// A run unlimited as the paper's planner (`[limits] joints = "none"`,
+    /// the share 0.9) hashes without its `[limits]` table, as hoap-evo wrote
+    /// such a run's config.toml while `none` was the default: the hash in the
+    /// checkpoint of a run of that time still matches, and the run resumes.
     pub fn result_hash(&self) -> u64 {
         let mut c = self.clone();
         c.backend = BackendKind::Threads;
         c.evaluators = None;
         c.generations = 0;
-        hoap_tasks::fnv1a(c.to_toml().as_bytes())
+        let mut text = c.to_toml();
+        if c.tasks.limits == LimitsOptions::UNLIMITED {
+            text = without_table(&text, TaskTables::LIMITS_TABLE);
+        }
+        hoap_tasks::fnv1a(text.as_bytes())
     }
+
+    /// A run directory's configuration without a `[limits]` table was
+    /// written while the default was `none`, when config.toml left the table
+    /// out unless set: it was run unlimited, and is read so (with a note
+    /// in the log). Every config.toml written since has the table.
+    pub(crate) fn read_legacy_limits(&mut self, text: &str, file: &Path) {
+        if !has_table(text, TaskTables::LIMITS_TABLE) {
+            tracing::info!(
+                "{}: no [limits] table: written before `hoap1` became the default, so run \
+                 unlimited (joints = \"none\"), and read so",
+                file.display()
+            );
+            self.tasks.limits = LimitsOptions::UNLIMITED;
+        }
+    }
+}
+
+/// Whether the TOML `text` has a top-level table `name`.
+fn has_table(text: &str, name: &str) -> bool {
+    DeTable::parse(text).is_ok_and(|root| root.get_ref().contains_key(name))
+}
+
+/// The TOML `text` (as [`RunConfig::to_toml`] writes it) without its
+/// top-level table `[name]` (a table of plain values: it ends at the next
+/// table's header) and the blank line before it.
+fn without_table(text: &str, name: &str) -> String {
+    let header = format!("\n[{name}]\n");
+    let Some(start) = text.find(&header) else {
+        return text.to_string();
+    };
+    let body = start + header.len();
+    // `start` is the blank line's newline; `end` the next blank line's.
+    let end = text[body..].find("\n[").map_or(text.len(), |i| body + i);
+    format!("{}{}", &text[..start], &text[end..])
 }
 
 #[cfg(test)]
@@ -595,13 +638,13 @@ v_limit_mps = \"fast\"
     #[test]
     fn the_limits_table_is_read_and_checked_with_its_place() {
         let c = RunConfig::parse(
-            "seed = 3\n[limits]\njoints = \"hoap1\"\n",
+            "seed = 3\n[limits]\njoints = \"hoap1\"\nshare = 0.8\n",
             Path::new("c.toml"),
         )
         .unwrap();
         assert_eq!(
             c.tasks.limits.joint_limits(),
-            Some(hoap_pipeline::JointLimits { share: 0.9 })
+            Some(hoap_pipeline::JointLimits { share: 0.8 })
         );
         assert_eq!(
             RunConfig::parse("seed = 3\n", Path::new("c.toml"))
@@ -609,8 +652,20 @@ v_limit_mps = \"fast\"
                 .tasks
                 .limits
                 .joint_limits(),
+            Some(hoap_pipeline::JointLimits::HOAP1),
+            "limited unless asked otherwise"
+        );
+        assert_eq!(
+            RunConfig::parse(
+                "seed = 3\n[limits]\njoints = \"none\"\n",
+                Path::new("c.toml")
+            )
+            .unwrap()
+            .tasks
+            .limits
+            .joint_limits(),
             None,
-            "unlimited unless asked"
+            "the paper's unlimited planner when asked"
         );
         let text = "seed = 3\n[limits]\njoints = \"hoap1\"\nshare = 1.5\n";
         let c = RunConfig::parse(text, Path::new("c.toml")).unwrap();
@@ -744,13 +799,32 @@ v_limit_mps = \"fast\"
     }
 
     /// config.toml as hoap-evo wrote it before the tasks' tables moved to
-    /// hoap-tasks: the same text back, so a run's `result_hash` (in its
-    /// checkpoint) is unchanged and old runs resume.
+    /// hoap-tasks (and before `[limits]` was written): read as a run
+    /// directory's, it is the same text back with `[limits] joints = "none"`
+    /// added, and a run's `result_hash` (in its checkpoint) is unchanged, so
+    /// old runs resume, unlimited as they were run.
     #[test]
     fn config_toml_is_written_as_before() {
         for written in [WRITTEN_WITH_TABLES, WRITTEN_DEFAULT_TABLES] {
-            let c = RunConfig::parse(written, Path::new("config.toml")).unwrap();
-            assert_eq!(c.to_toml(), written);
+            let file = Path::new("config.toml");
+            let mut c = RunConfig::parse(written, file).unwrap();
+            assert_eq!(
+                c.tasks.limits,
+                LimitsOptions::default(),
+                "a config file's default"
+            );
+            c.read_legacy_limits(written, file);
+            assert_eq!(c.tasks.limits, LimitsOptions::UNLIMITED);
+            let unlimited = "\n[limits]\njoints = \"none\"\nshare = 0.9\n";
+            assert_eq!(c.to_toml(), format!("{written}{unlimited}"));
+            let hashed = written.replace("generations = 1\n", "generations = 0\n");
+            assert_eq!(c.result_hash(), hoap_tasks::fnv1a(hashed.as_bytes()));
+            // Written back, it reads the same, and hashes the same.
+            let again = c.to_toml();
+            let mut back = RunConfig::parse(&again, file).unwrap();
+            back.read_legacy_limits(&again, file);
+            assert_eq!(back, c);
+            assert_eq!(back.result_hash(), c.result_hash());
         }
         let c = RunConfig::parse(WRITTEN_WITH_TABLES, Path::new("config.toml")).unwrap();
         assert_eq!(c.tasks.zdt.genes, Some(12));
@@ -883,6 +957,40 @@ servo = "hoap1"
             e,
             "c.toml:3:9: zdt.genes: DTLZ2 with 3 objectives needs at least 3 genes"
         );
+    }
+
+    /// `[limits]` is always written: the default (`hoap1`) too, so that a
+    /// config.toml without it can only be one written while the default
+    /// was `none`. Limited and unlimited runs hash apart.
+    #[test]
+    fn the_limits_table_is_always_written_and_hashed() {
+        let c = RunConfig::default();
+        assert_eq!(
+            c.tasks.limits.joint_limits(),
+            Some(hoap_pipeline::JointLimits::HOAP1)
+        );
+        let text = c.to_toml();
+        assert!(
+            text.contains("\n[limits]\njoints = \"hoap1\"\nshare = 0.9\n"),
+            "{text}"
+        );
+        let file = Path::new("config.toml");
+        let mut back = RunConfig::parse(&text, file).unwrap();
+        back.read_legacy_limits(&text, file);
+        assert_eq!(
+            back, c,
+            "a run directory's config.toml reads back as written"
+        );
+        assert_eq!(back.result_hash(), c.result_hash());
+        let mut none = c.clone();
+        none.tasks.limits = LimitsOptions::UNLIMITED;
+        assert_ne!(none.result_hash(), c.result_hash());
+        let text = none.to_toml();
+        assert!(text.contains("joints = \"none\""), "{text}");
+        let mut back = RunConfig::parse(&text, file).unwrap();
+        back.read_legacy_limits(&text, file);
+        assert_eq!(back, none);
+        assert_eq!(back.result_hash(), none.result_hash());
     }
 
     #[test]

@@ -226,11 +226,14 @@ fn create_dir(dir: &Path) -> Result<(), SessionError> {
 
 /// Reads the configuration a run directory was run with (its paths
 /// resolved against the run directory, as any configuration file's, but see
-/// [`RunConfig::resolve_run_paths`] for run directories of older versions).
+/// [`RunConfig::resolve_run_paths`] for run directories of older versions;
+/// a config.toml without `[limits]` was run unlimited, and is read so: see
+/// `RunConfig::read_legacy_limits`).
 pub fn read_run_config(dir: &Path) -> Result<(RunConfig, ConfigSource), ConfigError> {
     let path = dir.join(outputs::CONFIG_FILE);
     let text = super::config::read_bounded(&path)?;
     let mut config = RunConfig::parse(&text, &path)?;
+    config.read_legacy_limits(&text, &path);
     let source = ConfigSource {
         file: Some(path),
         text,

@@ -140,9 +140,9 @@ impl DanceOptions {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LimitsOptions {
-    /// `hoap1`: the URDF's limits (5 rad/s and 9 N·m on every joint, the
-    /// HOAP-2 Webots model's); `none`: no limit, as the paper's planner
-    /// (its §5.2). Default `none`, so that earlier results stand.
+    /// `hoap1` (the default): the URDF's limits (5 rad/s and 9 N·m on every
+    /// joint, the HOAP-2 Webots model's); `none`: no limit, as the paper's
+    /// planner (its §5.2).
     pub joints: JointLimitsProfile,
     /// The share of each limit a plan may use, (0, 1] (a servo can still
     /// catch up). Default 0.9.
@@ -154,32 +154,63 @@ pub struct LimitsOptions {
 #[serde(rename_all = "lowercase")]
 pub enum JointLimitsProfile {
     /// No limit (the paper's planner).
-    #[default]
     None,
-    /// HOAP-1's limits, from the URDF.
+    /// HOAP-1's limits, from the URDF (the default).
+    #[default]
     Hoap1,
+}
+
+impl JointLimitsProfile {
+    /// Every profile, in the order the command line lists them.
+    pub const ALL: [JointLimitsProfile; 2] = [JointLimitsProfile::Hoap1, JointLimitsProfile::None];
+
+    /// Its name in `[limits] joints` and on the command line (`--limits`).
+    pub fn name(self) -> &'static str {
+        match self {
+            JointLimitsProfile::None => "none",
+            JointLimitsProfile::Hoap1 => "hoap1",
+        }
+    }
+
+    /// The profile called `name`.
+    ///
+    /// ```
+    /// use hoap_tasks::JointLimitsProfile;
+    /// assert_eq!(JointLimitsProfile::from_name("none"), Some(JointLimitsProfile::None));
+    /// assert_eq!(JointLimitsProfile::from_name("hoap2"), None);
+    /// ```
+    pub fn from_name(name: &str) -> Option<JointLimitsProfile> {
+        JointLimitsProfile::ALL
+            .into_iter()
+            .find(|p| p.name() == name)
+    }
 }
 
 impl Default for LimitsOptions {
     fn default() -> Self {
         LimitsOptions {
-            joints: JointLimitsProfile::None,
+            joints: JointLimitsProfile::Hoap1,
             share: hoap_pipeline::JointLimits::HOAP1.share,
         }
     }
 }
 
 impl LimitsOptions {
+    /// `joints = "none"`, `share = 0.9`: the paper's unlimited planner, and
+    /// what a configuration without `[limits]` meant before `hoap1` became
+    /// the default (a run directory's config.toml of that time says nothing
+    /// of limits: see [`TaskTables::LIMITS_TABLE`]).
+    pub const UNLIMITED: LimitsOptions = LimitsOptions {
+        joints: JointLimitsProfile::None,
+        share: hoap_pipeline::JointLimits::HOAP1.share,
+    };
+
     /// The pipeline's limits these options ask for.
     pub fn joint_limits(&self) -> Option<hoap_pipeline::JointLimits> {
         match self.joints {
             JointLimitsProfile::None => None,
             JointLimitsProfile::Hoap1 => Some(hoap_pipeline::JointLimits { share: self.share }),
         }
-    }
-
-    fn is_default(&self) -> bool {
-        *self == LimitsOptions::default()
     }
 }
 
@@ -372,8 +403,9 @@ pub struct TaskTables {
     /// `[dance]`; written only when set.
     #[serde(skip_serializing_if = "DanceOptions::is_default")]
     pub dance: DanceOptions,
-    /// `[limits]`, shared by the robot tasks; written only when set.
-    #[serde(skip_serializing_if = "LimitsOptions::is_default")]
+    /// `[limits]`, shared by the robot tasks; always written (a table left
+    /// out meant `none` before `hoap1` became the default, and means `hoap1`
+    /// now: see [`TaskTables::LIMITS_TABLE`]).
     pub limits: LimitsOptions,
     /// `[robots]`, shared by the robot tasks; written only when set.
     #[serde(skip_serializing_if = "RobotsOptions::is_default")]
@@ -392,6 +424,13 @@ impl TaskTables {
     /// The top-level tables of a run configuration that are the tasks' (the
     /// fields of [`TaskTables`], in order).
     pub const NAMES: &'static [&'static str] = &["kick", "sit", "zdt", "dance", "limits", "robots"];
+
+    /// The name of the `[limits]` table. A configuration without it gets
+    /// the default, `hoap1`; but hoap-evo wrote run directories' config.toml
+    /// without it while the default was `none`, so a run directory's
+    /// config.toml that lacks it was run unlimited, and is read so
+    /// ([`LimitsOptions::UNLIMITED`]). Every config.toml written now has it.
+    pub const LIMITS_TABLE: &'static str = "limits";
 
     /// Checks the options' values for a run of `task`; an error names the
     /// field (`zdt.genes`).

@@ -90,8 +90,11 @@ pub fn cg3d_trial(
 pub fn zmp_trial(genes: &[f64]) -> (SupportType, TrialOutcome) {
     let motion = hoap_pipeline::random_three_keyframe_motion(genes);
     let support = motion.keyframes[1].pose.support;
-    let traj = match simulate::plan_motion(&motion) {
-        Ok(t) => t,
+    // Table 3 is the paper's: its planner had no joint speed or torque
+    // limit, and neither has this one (`[limits] joints = "none"`), so that
+    // the table's counts stand.
+    let traj = match simulate::plan_motion_full(&motion, None) {
+        Ok(p) => p.trajectory,
         Err(e) => return (support, TrialOutcome::Lethal(e.reason)),
     };
     let (root, q0, frames) = simulation_inputs(&traj);

@@ -123,7 +123,10 @@ fn the_robots_table_draws_its_sample_and_checks_its_fields() {
     assert_eq!(kick.describe().robot_count, 4);
     // One robot, the default, is the nominal task itself.
     let nominal = TaskSpec::build(TaskKind::Kick, &TaskTables::default()).unwrap();
-    assert_eq!(nominal, TaskSpec::Kick(KickTask::builtin()));
+    assert_eq!(
+        nominal,
+        TaskSpec::Kick(KickTask::builtin().with_limits(Some(hoap_pipeline::JointLimits::HOAP1)))
+    );
     let field = |text: &str, kind: TaskKind| {
         let t: TaskTables = toml::from_str(text).unwrap();
         t.validate(kind).unwrap_err().field

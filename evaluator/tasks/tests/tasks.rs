@@ -192,7 +192,9 @@ fn servo_and_ball_profiles_are_part_of_the_task() {
 /// writes, in order: a run configuration routes those tables to it.
 #[test]
 fn task_tables_names_are_its_tables() {
-    use hoap_tasks::{DanceOptions, JointLimitsProfile, LimitsOptions, ServoProfile, TaskTables};
+    use hoap_tasks::{
+        DanceOptions, JointLimitsProfile, LimitsOptions, RobotsOptions, ServoProfile, TaskTables,
+    };
     // Every table set (a table at its default may be left out).
     let tables = TaskTables {
         dance: DanceOptions {
@@ -200,8 +202,12 @@ fn task_tables_names_are_its_tables() {
             ..DanceOptions::default()
         },
         limits: LimitsOptions {
-            joints: JointLimitsProfile::Hoap1,
+            joints: JointLimitsProfile::None,
             ..LimitsOptions::default()
+        },
+        robots: RobotsOptions {
+            count: 2,
+            ..RobotsOptions::default()
         },
         ..TaskTables::default()
     };
@@ -215,6 +221,7 @@ fn task_tables_names_are_its_tables() {
     let headers: Vec<&str> = text
         .lines()
         .filter_map(|l| l.strip_prefix('[')?.strip_suffix(']'))
+        .filter(|h| !h.contains('.')) // [robots.ranges] is inside [robots]
         .collect();
     assert_eq!(headers, TaskTables::NAMES, "{text}");
 }
@@ -238,7 +245,7 @@ fn genome_files_are_the_tasks_own() {
 }
 
 /// `[dance]`: the base dance and the servos reach the task; without the table
-/// the task is the built-in dance, as before the table existed.
+/// the task is the built-in dance (held to the default `[limits]`).
 #[test]
 fn the_dance_table_sets_its_motion_and_servos() {
     use hoap_tasks::{DanceTask, ServoProfile, TaskKind, TaskTables};
@@ -247,7 +254,11 @@ fn the_dance_table_sets_its_motion_and_servos() {
         TaskSpec::build(TaskKind::Dance, &tables)
     };
     let builtin = build("").unwrap();
-    assert_eq!(builtin, TaskSpec::Dance(DanceTask::builtin()));
+    assert_eq!(
+        builtin,
+        TaskSpec::Dance(DanceTask::builtin().with_limits(Some(hoap_pipeline::JointLimits::HOAP1))),
+        "the built-in dance, held to the default limits"
+    );
     // An unset table is not written, so a run's configuration is unchanged.
     assert!(
         !toml::to_string(&TaskTables::default())
@@ -329,28 +340,29 @@ fn the_sit_reports_its_planned_speed_and_torque() {
 #[test]
 fn the_kick_under_hoap1_limits_refuses_the_unlimited_best_kick() {
     use hoap_tasks::{JointLimitsProfile, LethalReason, TaskKind, TaskTables};
-    let mut tables = TaskTables::default();
-    tables.limits.joints = JointLimitsProfile::Hoap1;
-    let TaskSpec::Kick(kick) = TaskSpec::build(TaskKind::Kick, &tables).unwrap() else {
+    // The default tables: `[limits] joints = "hoap1"`.
+    let TaskSpec::Kick(kick) = TaskSpec::build(TaskKind::Kick, &TaskTables::default()).unwrap()
+    else {
         panic!("a kick")
     };
     assert_eq!(kick.limits, Some(hoap_pipeline::JointLimits { share: 0.9 }));
     let e = kick.evaluate(&kick.seed_genome().unwrap());
     assert_eq!(e.status, Status::Ok, "{e:?}");
     let best = kick
-        .evaluate_motion(&motion("kick_paper_best"), false)
+        .evaluate_motion(&motion("unlimited/kick_paper_best"), false)
         .evaluation;
     assert_eq!(best.status, Status::Lethal(LethalReason::JointSpeed));
     let d = best.lethal.expect("the detail");
     assert!(d.value > 20.0 && (d.limit - 4.5).abs() < 1e-12, "{d:?}");
-    // Without the table nothing changes.
-    let TaskSpec::Kick(free) = TaskSpec::build(TaskKind::Kick, &TaskTables::default()).unwrap()
-    else {
+    // With the paper's unlimited planner it plans, and plays.
+    let mut tables = TaskTables::default();
+    tables.limits.joints = JointLimitsProfile::None;
+    let TaskSpec::Kick(free) = TaskSpec::build(TaskKind::Kick, &tables).unwrap() else {
         panic!("a kick")
     };
     assert_eq!(free.limits, None);
     let e = free
-        .evaluate_motion(&motion("kick_paper_best"), false)
+        .evaluate_motion(&motion("unlimited/kick_paper_best"), false)
         .evaluation;
     assert!(!matches!(e.status, Status::Lethal(_)), "{:?}", e.status);
 }
