@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use anyhow::anyhow;
 use hoap_models::{Robot, Side};
 use hoap_pipeline::{Keyframe, Landing, Motion, PipelineSettings, Plan, Pose, SupportType, plan};
+use hoap_tasks::LimitsOptions;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -203,6 +204,13 @@ pub(crate) struct Design {
     /// before it was stored: the kick's).
     #[serde(default)]
     pub(crate) scene: Scene,
+    /// The joint limits every plan of the design is held to: a candidate
+    /// over them is redrawn, counted by its reason (`JointSpeed`,
+    /// `JointTorque`). A new design's are the default `[limits]`, `hoap1`;
+    /// a design saved before they were stored was planned unlimited, and
+    /// stays so.
+    #[serde(default = "unlimited")]
+    pub(crate) limits: LimitsOptions,
     /// The motion file the design started from, if any.
     pub(crate) from: Option<String>,
     /// The keyframes the design started with (the standing pose, or --from's).
@@ -214,6 +222,11 @@ pub(crate) struct Design {
     pub(crate) actions: usize,
     /// One line per action applied.
     pub(crate) log: Vec<String>,
+}
+
+/// The limits of a design saved before they were stored: none.
+fn unlimited() -> LimitsOptions {
+    LimitsOptions::UNLIMITED
 }
 
 /// An action refused; nothing changed.
@@ -465,6 +478,7 @@ impl Session {
             seed,
             breeding,
             scene,
+            limits: LimitsOptions::default(),
             from: from_name,
             base,
             designed: Vec::new(),
@@ -500,11 +514,15 @@ impl Session {
     }
 
     fn on(dir: &Path, design: Design) -> anyhow::Result<Session> {
+        let settings = PipelineSettings {
+            limits: design.limits.joint_limits(),
+            ..PipelineSettings::default()
+        };
         let mut s = Session {
             dir: dir.to_path_buf(),
             design,
             robot: Robot::hoap1(),
-            settings: PipelineSettings::default(),
+            settings,
             plans: Vec::new(),
             kept_plan: None,
             area: None,

@@ -519,3 +519,50 @@ fn steps_of_5_cm_forward_and_3_cm_sideways_land_after_a_left_support_pose() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A new design holds its plans to the default limits (`hoap1`): a fast
+/// keyframe (0.3 s after the standing pose) draws poses whose plans are over
+/// them, which are redrawn and counted by reason, and no candidate shown asks
+/// a joint for more than 90 % of its speed or torque limit.
+#[test]
+fn a_new_design_shows_no_candidate_over_the_limits_and_counts_them() {
+    let dir = scratch("limits");
+    let mut s = Session::create(&dir, None, 9, 3, Breeding::Plain, Scene::Kick).unwrap();
+    assert_eq!(s.design.limits, LimitsOptions::default());
+    assert_eq!(s.settings.limits, Some(hoap_pipeline::JointLimits::HOAP1));
+    s.add_keyframe(&left(0.3)).unwrap();
+    let g = &s.design.open.as_ref().unwrap().generations[0];
+    eprintln!("rejected {:?} in {} draws", g.rejected, g.draws);
+    let over = g.rejected.get("JointSpeed").copied().unwrap_or(0)
+        + g.rejected.get("JointTorque").copied().unwrap_or(0);
+    assert!(over > 0, "no pose was over the limits: {:?}", g.rejected);
+    assert_eq!(
+        g.draws,
+        g.candidates.len() + g.rejected.values().sum::<usize>()
+    );
+    let within = |p: &Plan| {
+        let peaks = hoap_pipeline::dynamics::planned_peaks(&s.robot, &p.trajectory);
+        peaks.speed.value.abs() <= 0.9 * peaks.speed_limit
+            && peaks.torque.value.abs() <= 0.9 * peaks.torque_limit
+    };
+    assert!(
+        s.plans.iter().all(within),
+        "a candidate over the limits is shown"
+    );
+    let view = s.view();
+    assert_eq!(view.open.unwrap().rejected, g.rejected);
+    // A design.json without `limits` (saved before they were stored) is
+    // unlimited, and resumes so.
+    let text = std::fs::read_to_string(dir.join(store::DESIGN_FILE)).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(json["limits"]["joints"], "hoap1");
+    json.as_object_mut().unwrap().remove("limits");
+    let old = scratch("limits-old");
+    std::fs::create_dir_all(&old).unwrap();
+    std::fs::write(old.join(store::DESIGN_FILE), json.to_string()).unwrap();
+    let r = Session::resume(&old).unwrap();
+    assert_eq!(r.design.limits, LimitsOptions::UNLIMITED);
+    assert_eq!(r.settings.limits, None);
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&old);
+}
