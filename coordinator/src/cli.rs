@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use hoap_tasks::{BallProfile, ServoProfile, TaskKind};
+use hoap_tasks::{BallProfile, JointLimitsProfile, ServoProfile, TaskKind};
 
 /// Evolve whole-body motions of the Fujitsu HOAP-1 humanoid.
 #[derive(Debug, Parser)]
@@ -145,9 +145,10 @@ pub struct ExportArgs {
     /// joint_trajectory.json into.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Write a trajectory that asks a joint for more speed or torque than the
-    /// URDF's limits allow (refused otherwise, exit 2); trajectory.json then
-    /// says so in its `over_limits` field.
+    /// Write a trajectory that asks a joint for more speed or torque than a
+    /// run's default limits allow (90 % of the URDF's 5 rad/s and 9 N·m;
+    /// refused otherwise, exit 2); trajectory.json then says so in its
+    /// `over_limits` field.
     #[arg(long)]
     pub over_limits: bool,
 }
@@ -180,6 +181,12 @@ pub struct EvaluateArgs {
     /// [default: toy].
     #[arg(long, value_parser = ball_profile)]
     pub ball: Option<BallProfile>,
+    /// Joint limits the plan is held to, as a run's `[limits] joints`:
+    /// hoap1 (90 % of HOAP-1's 5 rad/s and 9 N·m: a plan over them is
+    /// lethal, JointSpeed or JointTorque) or none (the paper's unlimited
+    /// planner) [default: hoap1].
+    #[arg(long, value_parser = limits_profile)]
+    pub limits: Option<JointLimitsProfile>,
     /// Play the motion on N robots drawn from the default distribution of
     /// robots that differ (docs/robots.md) and report how many stand, the
     /// quantiles of each objective and the worst robot (kick and dance).
@@ -218,6 +225,17 @@ fn servo_profile(name: &str) -> Result<ServoProfile, String> {
         let names: Vec<&str> = ServoProfile::ALL.iter().map(|p| p.name()).collect();
         format!(
             "unknown servo profile '{name}' (one of: {})",
+            names.join(", ")
+        )
+    })
+}
+
+/// Joint limits named on the command line.
+fn limits_profile(name: &str) -> Result<JointLimitsProfile, String> {
+    JointLimitsProfile::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = JointLimitsProfile::ALL.iter().map(|p| p.name()).collect();
+        format!(
+            "unknown joint limits '{name}' (one of: {})",
             names.join(", ")
         )
     })

@@ -303,7 +303,7 @@ fn a_plan_beyond_the_joint_limits_is_refused_unless_asked_for() {
     let refused = bin()
         .arg("--json")
         .arg("export")
-        .arg(motion("kick_paper_best.toml"))
+        .arg(motion("unlimited/kick_paper_best.toml"))
         .arg("--out")
         .arg(&out)
         .output()
@@ -311,7 +311,8 @@ fn a_plan_beyond_the_joint_limits_is_refused_unless_asked_for() {
     assert_eq!(refused.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&refused.stderr);
     assert!(
-        stderr.contains("r_hip_pitch at 1.6") && stderr.contains("rad/s, over its 5 rad/s"),
+        stderr.contains("r_hip_pitch at 1.6")
+            && stderr.contains("rad/s, over the 4.50 rad/s it may use (90 % of its 5 rad/s)"),
         "{stderr}"
     );
     assert!(!out.join("joints.csv").exists(), "nothing is written");
@@ -323,7 +324,7 @@ fn a_plan_beyond_the_joint_limits_is_refused_unless_asked_for() {
 
     let written = bin()
         .arg("export")
-        .arg(motion("kick_paper_best.toml"))
+        .arg(motion("unlimited/kick_paper_best.toml"))
         .arg("--out")
         .arg(&out)
         .arg("--over-limits")
@@ -349,8 +350,9 @@ fn export_reports_the_plans_worst_speed_and_torque() {
     let (out, summary) = export_kick("peaks");
     let speed = summary["planned_max_joint_speed_rad_s"].as_f64().unwrap();
     let torque = summary["planned_max_joint_torque_nm"].as_f64().unwrap();
-    assert!(speed > 0.5 && speed < 5.0, "{speed}");
-    assert!(torque > 0.5 && torque < 9.0, "{torque}");
+    // Within the 90 % of 5 rad/s and 9 N·m that `export` allows.
+    assert!(speed > 0.5 && speed < 4.5, "{speed}");
+    assert!(torque > 0.5 && torque < 8.1, "{torque}");
     assert!(summary["over_limits"].is_null());
     let side: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("trajectory.json")).unwrap())

@@ -221,3 +221,55 @@ fn evaluating_the_dance_file_is_the_dance_task_on_its_seed_genome_bit_for_bit() 
         assert_eq!(bits(&j[&m.name]), Some(v.to_bits()), "{}: {j}", m.name);
     }
 }
+
+/// `evaluate` holds the plan to a run's default limits (`hoap1`): the
+/// paper-servo GA's best kick (20.6 rad/s at the right hip pitch) is lethal,
+/// with the joint, the time, the value and the limit, and its planned peaks
+/// are reported all the same; `--limits none` (the paper's planner) plays it.
+/// A bad value is exit 2, naming the flag's choices.
+#[test]
+fn evaluate_holds_the_plan_to_the_limits_unless_told_none() {
+    let best = motions().join("unlimited/kick_paper_best.toml");
+    let best = best.to_str().unwrap();
+    let limited = evaluate_json(&["--json", "evaluate", best]);
+    assert_eq!(limited["limits"], "hoap1");
+    assert_eq!(limited["status"], "lethal", "{limited}");
+    let detail = limited["detail"].as_str().unwrap();
+    assert!(
+        detail.starts_with("JointSpeed: r_hip_pitch at 1.6")
+            && detail.contains("over the limit 4.500"),
+        "{detail}"
+    );
+    assert_eq!(limited["planned_max_joint_speed_joint"], "r_hip_pitch");
+    assert!(limited["planned_max_joint_speed_rad_s"].as_f64().unwrap() > 20.0);
+    assert!(limited.get("ball_distance_m").is_none(), "never simulated");
+    let free = evaluate_json(&[
+        "--json", "evaluate", best, "--limits", "none", "--servo", "paper",
+    ]);
+    assert_eq!(free["limits"], "none");
+    assert_eq!(free["status"], "ok", "{free}");
+    assert!(free["ball_distance_m"].as_f64().unwrap() > 1.0, "{free}");
+    // The shipped kick is within them either way, with the same result.
+    let kick = motions().join("kick.toml");
+    let kick = kick.to_str().unwrap();
+    let mut a = evaluate_json(&["--json", "evaluate", kick]);
+    let mut b = evaluate_json(&["--json", "evaluate", kick, "--limits", "none"]);
+    assert_eq!(a["status"], "ok");
+    for v in [&mut a, &mut b] {
+        let o = v.as_object_mut().unwrap();
+        o.remove("cpu_s");
+        o.remove("limits");
+    }
+    assert_eq!(a, b);
+    let out = Command::new(env!("CARGO_BIN_EXE_hoap-evo"))
+        .args(["evaluate", kick, "--limits", "hoap2"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--limits")
+            && err.contains("unknown joint limits 'hoap2' (one of: hoap1, none)"),
+        "{err}"
+    );
+}

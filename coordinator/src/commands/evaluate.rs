@@ -1,5 +1,6 @@
-//! `hoap-evo evaluate MOTION.toml [--task kick|sit|dance] [--servo P] [--ball B] [--trace DIR]`: convert one
-//! motion with the pipeline, simulate it in the task's scene and report its
+//! `hoap-evo evaluate MOTION.toml [--task kick|sit|dance] [--servo P] [--ball B] [--limits L] [--trace DIR]`: convert one
+//! motion with the pipeline (its plan held to the joint limits L, by default
+//! a run's `hoap1`), simulate it in the task's scene and report its
 //! metrics (with `--task sit` also whether it sits: `seated_s`, the first
 //! waist-box contact; and a sit genome file `NAME.genes.toml` instead of a
 //! motion is simulated as the sit task does); `--trace` writes the simulated joints, root pose, ball, the
@@ -38,6 +39,8 @@ pub(crate) struct EvaluateReport {
     pub servo: &'static str,
     /// The ball profile simulated (kick).
     pub ball: Option<&'static str>,
+    /// The joint limits the plan was held to: `hoap1` or `none`.
+    pub limits: &'static str,
     /// Every objective and metric of the task by name (`ball_distance_m`,
     /// `fitness`...), as keys of the report itself; absent where the
     /// evaluation measured none (a lethal motion).
@@ -116,10 +119,14 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
             )));
         }
     };
+    let limits = joint_limits(args);
     let spec = match super::view::motion_task(args.task) {
-        TaskSpec::Kick(kick) => TaskSpec::Kick(kick.with_models(servo, ball.unwrap_or_default())),
-        TaskSpec::Sit(sit) => TaskSpec::Sit(sit.with_servo(servo)),
-        TaskSpec::Dance(dance) => TaskSpec::Dance(dance.with_servo(servo)),
+        TaskSpec::Kick(kick) => TaskSpec::Kick(
+            kick.with_models(servo, ball.unwrap_or_default())
+                .with_limits(limits),
+        ),
+        TaskSpec::Sit(sit) => TaskSpec::Sit(sit.with_servo(servo).with_limits(limits)),
+        TaskSpec::Dance(dance) => TaskSpec::Dance(dance.with_servo(servo).with_limits(limits)),
         other => other,
     };
     if let Some(n) = args.robots {
@@ -136,12 +143,25 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     let e = &report.evaluation;
     let sit =
         (task == "sit").then(|| seated_of(&report.trace, matches!(e.status, Status::Fell { .. })));
-    let (status, detail) = match e.status {
-        Status::Ok => ("ok", String::new()),
-        Status::Lethal(r) => ("lethal", format!("{r:?}")),
-        Status::Fell { at_s } => ("fell", format!("at {at_s:.3} s")),
-        Status::Error(k) => ("error", format!("{k:?}")),
-    };
+    let (status, detail) = status_of(e);
+    // A plan refused for a joint limit has its peaks all the same.
+    let planned = report.planned.or_else(|| {
+        over_a_limit(e)
+            .then(|| {
+                hoap_pipeline::plan(
+                    hoap_models::Robot::hoap1_ref(),
+                    &motion,
+                    &Default::default(),
+                )
+            })
+            .and_then(Result::ok)
+            .map(|p| {
+                hoap_pipeline::dynamics::planned_peaks(
+                    hoap_models::Robot::hoap1_ref(),
+                    &p.trajectory,
+                )
+            })
+    });
     let out = EvaluateReport {
         motion: args.motion.display().to_string(),
         task,
@@ -158,7 +178,8 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         seated_s: sit.map(|s| s.0),
         seated: sit.map(|s| s.1),
         box_first_contact_s: sit.and_then(|s| s.2),
-        planned: report.planned.as_ref().map(super::PlannedLimits::of),
+        limits: limits_name(args),
+        planned: planned.as_ref().map(super::PlannedLimits::of),
     };
     print_report(&out, ctx)
 }
@@ -189,17 +210,14 @@ fn run_genes(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     }
     let file = crate::figures::sit::load_genes(&args.motion).input()?;
     let servo = args.servo.unwrap_or(file.servo);
-    let task = SitTask::builtin().with_servo(servo);
+    let task = SitTask::builtin()
+        .with_servo(servo)
+        .with_limits(joint_limits(args));
     let e = task.evaluate(&file.genes);
     let run =
         crate::figures::sit::run_genome(&task, &file.genes, hoap_tasks::Interpolation::Spline)
             .internal()?;
-    let (status, detail) = match e.status {
-        Status::Ok => ("ok", String::new()),
-        Status::Lethal(r) => ("lethal", format!("{r:?}")),
-        Status::Fell { at_s } => ("fell", format!("at {at_s:.3} s")),
-        Status::Error(k) => ("error", format!("{k:?}")),
-    };
+    let (status, detail) = status_of(&e);
     let out = EvaluateReport {
         motion: what.to_string(),
         task: "sit",
@@ -216,9 +234,58 @@ fn run_genes(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         seated_s: Some(run.seated_s),
         seated: Some(run.seated),
         box_first_contact_s: run.first_contact_s,
+        limits: limits_name(args),
         planned: None,
     };
     print_report(&out, ctx)
+}
+
+/// The joint limits `--limits` names (the default: a run's, `hoap1`).
+fn joint_limits(args: &EvaluateArgs) -> Option<hoap_pipeline::JointLimits> {
+    hoap_tasks::LimitsOptions {
+        joints: args.limits.unwrap_or_default(),
+        ..hoap_tasks::LimitsOptions::default()
+    }
+    .joint_limits()
+}
+
+fn limits_name(args: &EvaluateArgs) -> &'static str {
+    args.limits.unwrap_or_default().name()
+}
+
+/// Whether `e` is lethal for a joint's speed or torque.
+fn over_a_limit(e: &Evaluation) -> bool {
+    matches!(
+        e.status,
+        Status::Lethal(
+            hoap_tasks::LethalReason::JointSpeed | hoap_tasks::LethalReason::JointTorque
+        )
+    )
+}
+
+/// The report's status and detail: a lethal reason with its data (the
+/// joint, the time, the value and the limit) when it has them.
+fn status_of(e: &Evaluation) -> (&'static str, String) {
+    match e.status {
+        Status::Ok => ("ok", String::new()),
+        Status::Lethal(r) => {
+            let mut detail = format!("{r:?}");
+            if let Some(d) = &e.lethal {
+                if let Some(j) = d.joint {
+                    let name = JOINT_NAMES.get(j as usize).copied().unwrap_or("?");
+                    write!(detail, ": {name}").expect("a String takes writes");
+                }
+                if let Some(t) = d.at_s {
+                    write!(detail, " at {t:.3} s").expect("a String takes writes");
+                }
+                write!(detail, ", {:.3} over the limit {:.3}", d.value, d.limit)
+                    .expect("a String takes writes");
+            }
+            ("lethal", detail)
+        }
+        Status::Fell { at_s } => ("fell", format!("at {at_s:.3} s")),
+        Status::Error(k) => ("error", format!("{k:?}")),
+    }
 }
 
 /// The names of a task's objectives and metrics, in its order.
@@ -250,6 +317,7 @@ fn print_report(out: &EvaluateReport, ctx: Context) -> Result<(), Failure> {
         println!("motion            {}", out.motion);
         println!("task              {}", out.task);
         println!("servo             {}", out.servo);
+        println!("limits            {}", out.limits);
         if let Some(ball) = out.ball {
             println!("ball              {ball}");
         }

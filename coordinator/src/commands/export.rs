@@ -132,25 +132,34 @@ pub(crate) fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Why a plan asks a joint for more than its limit, naming the joint, the
-/// time, the value and the limit; `None` within the limits.
+/// Why a plan asks a joint for more than the default `[limits]` allow (a
+/// run's and a design's: `hoap1`, 90 % of the URDF's limits, so that a servo
+/// can still catch up), naming the joint, the time, the value and the limit;
+/// `None` within them.
 fn over_limits(p: &super::PlannedLimits) -> Option<String> {
+    let share = hoap_tasks::LimitsOptions::default()
+        .joint_limits()
+        .map_or(1.0, |l| l.share);
     let mut why = Vec::new();
-    if p.planned_max_joint_speed_rad_s > p.joint_speed_limit_rad_s {
+    let allowed = p.joint_speed_limit_rad_s * share;
+    if p.planned_max_joint_speed_rad_s > allowed {
         why.push(format!(
-            "{} at {:.3} s moves at {:.2} rad/s, over its {} rad/s",
+            "{} at {:.3} s moves at {:.2} rad/s, over the {allowed:.2} rad/s it may use ({} % of its {} rad/s)",
             p.planned_max_joint_speed_joint,
             p.planned_max_joint_speed_at_s,
             p.planned_max_joint_speed_rad_s,
+            share * 100.0,
             p.joint_speed_limit_rad_s
         ));
     }
-    if p.planned_max_joint_torque_nm > p.joint_torque_limit_nm {
+    let allowed = p.joint_torque_limit_nm * share;
+    if p.planned_max_joint_torque_nm > allowed {
         why.push(format!(
-            "{} at {:.3} s needs {:.2} N·m, over its {} N·m",
+            "{} at {:.3} s needs {:.2} N·m, over the {allowed:.2} N·m it may use ({} % of its {} N·m)",
             p.planned_max_joint_torque_joint,
             p.planned_max_joint_torque_at_s,
             p.planned_max_joint_torque_nm,
+            share * 100.0,
             p.joint_torque_limit_nm
         ));
     }
