@@ -251,6 +251,16 @@ fn print_human(s: &Summary) {
             s.lost_evaluations, s.retried_evaluations
         );
     }
+    match s.limits {
+        Some("none") => println!(
+            "joint limits: none (the paper's unlimited planner: plans may ask more speed or \
+             torque than HOAP-1's servos give)"
+        ),
+        Some(name) => {
+            println!("joint limits: {name} (plans held to HOAP-1's joint speed and torque)")
+        }
+        None => {}
+    }
     println!("run directory: {}", s.run_dir);
 }
 

@@ -288,6 +288,9 @@ pub struct Summary {
     pub retried_evaluations: u64,
     /// Each host's part in the whole run, the local host first.
     pub hosts: Vec<HostTotal>,
+    /// The joint limits the plans were held to (`[limits] joints`: `hoap1`,
+    /// or `none`, the paper's unlimited planner); absent for a benchmark task.
+    pub limits: Option<&'static str>,
 }
 
 /// One host's part in a whole run (the sum of its [`HostRow`](super::record::HostRow)s).
@@ -357,6 +360,11 @@ pub(crate) fn summary(
         lost_evaluations: record.backend.lost_evaluations,
         retried_evaluations: record.backend.retried_evaluations,
         hosts: host_totals(record),
+        limits: matches!(
+            ctx.config.task,
+            hoap_tasks::TaskKind::Kick | hoap_tasks::TaskKind::Sit | hoap_tasks::TaskKind::Dance
+        )
+        .then(|| ctx.config.tasks.limits.joints.name()),
     }
 }
 
