@@ -40,8 +40,8 @@ lines += ["", "## The training robots (seed 1, robots 0-7)", "", header]
 for side, label in [("nominal", "evolved on the nominal robot"), ("k8", "evolved on K = 8 robots")]:
     lines.append(row(label, load(f"{side}-training")))
 lines += ["", "## Shipped motions (seed 1000, 200 robots)", "", header.replace("r ", "objective 1 ")]
-for m in ["kick", "kick_paper", "kick_paper_best", "dance", "stand"]:
-    lines.append(row(f"models/motions/{m}.toml", load(f"shipped-{m}")))
+for m in ["kick", "kick_paper", "unlimited/kick_paper_best", "dance", "stand"]:
+    lines.append(row(f"models/motions/{m}.toml", load(f"shipped-{m.split('/')[-1]}")))
 nominal_runs = {}
 for side in ["nominal", "k8"]:
     summary = json.loads((out / f"{side}.summary.json").read_text())

@@ -47,7 +47,9 @@ echo "training: $(( $(date +%s) - start )) s wall"
 
 population() { # NAME MOTION TASK SEED N SCALE
   local file="$out/$1.json"
-  [ -f "$file" ] || "$evo" --json evaluate "$2" --task "$3" --robots "$5" --seed "$4" --scale "$6" > "$file"
+  # Unlimited, as the runs (robust-kick-*.toml say `[limits] joints = "none"`)
+  # and docs/robots.md's figures.
+  [ -f "$file" ] || "$evo" --json evaluate "$2" --task "$3" --limits none --robots "$5" --seed "$4" --scale "$6" > "$file"
 }
 for side in nominal k8; do
   population "$side-heldout" "$out/$side/best.motion.toml" kick "$heldout_seed" "$heldout" 1
@@ -57,8 +59,8 @@ for side in nominal k8; do
     population "$side-scale$scale" "$out/$side/best.motion.toml" kick "$heldout_seed" 100 "$scale"
   done
 done
-for motion in kick kick_paper kick_paper_best; do
-  population "shipped-$motion" "models/motions/$motion.toml" kick "$heldout_seed" "$heldout" 1
+for motion in kick kick_paper unlimited/kick_paper_best; do
+  population "shipped-${motion##*/}" "models/motions/$motion.toml" kick "$heldout_seed" "$heldout" 1
 done
 for motion in dance stand; do
   population "shipped-$motion" "models/motions/$motion.toml" dance "$heldout_seed" "$heldout" 1

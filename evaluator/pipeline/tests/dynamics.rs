@@ -256,7 +256,7 @@ fn shipped(name: &str) -> hoap_pipeline::Motion {
 fn a_plan_over_the_speed_limit_is_infeasible_with_its_joint_time_and_speed() {
     use hoap_pipeline::{JointLimits, LethalReason, PipelineSettings, plan};
     let robot = Robot::hoap1();
-    let motion = shipped("kick_paper_best.toml");
+    let motion = shipped("unlimited/kick_paper_best.toml");
     assert!(plan(&robot, &motion, &PipelineSettings::default()).is_ok());
     let limited = PipelineSettings {
         limits: Some(JointLimits::HOAP1),

@@ -6,7 +6,7 @@
 //!   uniform in [0, 1] (ChaCha8, seed 16) that the pipeline accepts (about 9 %
 //!   of uniform genomes are; the rejected ones never reach the simulator, so
 //!   they would compare nothing);
-//! - the shipped kick motions `kick.toml` and `kick_paper_best.toml`, each
+//! - the shipped kick motions `kick.toml` and `unlimited/kick_paper_best.toml`, each
 //!   with both servo profiles (`kick_paper_best` falls with the `hoap1`
 //!   servos: a fall to compare).
 //!
@@ -69,7 +69,7 @@ fn cases() -> Vec<Case> {
             cases.push(Case::Genome(g));
         }
     }
-    for name in ["kick", "kick_paper_best"] {
+    for name in ["kick", "unlimited/kick_paper_best"] {
         for servo in [ServoProfile::Hoap1, ServoProfile::Paper] {
             cases.push(Case::Motion(name, servo));
         }

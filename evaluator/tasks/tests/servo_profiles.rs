@@ -9,7 +9,7 @@
 //! the same joint at 5.41 rad/s, 8 % over, catching up with its command.
 //!
 //! What this does not hold for: a whole-body motion that overloads many
-//! servos at once. `models/motions/kick_paper_best.toml` (a kick evolved with
+//! servos at once. `models/motions/unlimited/kick_paper_best.toml` (a kick evolved with
 //! the `paper` servos) plans 20.6 rad/s; played with `hoap1` it falls, and
 //! on its way joints move at up to 6.33 rad/s (7.85 with the position servo;
 //! 5.59 with 4 substeps, 5.50 with 16 PGS iterations: the residual of rapier's
@@ -138,7 +138,7 @@ fn hoap1_servos_hold_a_20_rad_per_s_plan_closer_to_5_rad_per_s_than_position_ser
     // joints exceed the top speed (see the module doc): the speed-limited
     // servo less than a position servo with the same limits.
     let hoap1 = ServoProfile::Hoap1.params();
-    let (speed_limited, planned, e) = kick_speeds("kick_paper_best", hoap1);
+    let (speed_limited, planned, e) = kick_speeds("unlimited/kick_paper_best", hoap1);
     assert!(planned > 15.0, "planned {planned} rad/s");
     assert!(
         matches!(e.status, hoap_tasks::Status::Fell { .. }),
@@ -149,7 +149,7 @@ fn hoap1_servos_hold_a_20_rad_per_s_plan_closer_to_5_rad_per_s_than_position_ser
         control: ServoControl::Position,
         ..hoap1
     };
-    let (position, _, _) = kick_speeds("kick_paper_best", position);
+    let (position, _, _) = kick_speeds("unlimited/kick_paper_best", position);
     assert!(
         speed_limited < position - 1.0,
         "speed-limited {speed_limited} rad/s, position {position} rad/s"
