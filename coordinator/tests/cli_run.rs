@@ -441,3 +441,52 @@ fn a_run_under_limits_records_what_each_over_limit_genome_asked() {
     assert!(config_toml.contains("[limits]"), "{config_toml}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A run directory written before `hoap1` became the default has no
+/// `[limits]` table in its config.toml (it was left out at its default,
+/// `none`): `resume` reads it as the unlimited run it was, its checkpoint's
+/// hash matches, and it continues to the front a straight run writes. A
+/// config.toml whose table was changed to `hoap1` is another configuration:
+/// its checkpoint refuses it.
+#[test]
+fn a_run_directory_without_a_limits_table_resumes_unlimited() {
+    let base = temp_dir("legacy-limits");
+    let config = base.join("none.toml");
+    std::fs::create_dir_all(&base).unwrap();
+    std::fs::write(&config, "[limits]\njoints = \"none\"\n").unwrap();
+    let c = config.to_str().unwrap();
+    let table = "\n[limits]\njoints = \"none\"\nshare = 0.9\n";
+    let stopped = |name: &str| {
+        let dir = base.join(name);
+        let o = hoap_evo(&run_args(
+            dir.to_str().unwrap(),
+            &["--config", c, "--stop-after", "2"],
+        ));
+        assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+        let written = std::fs::read_to_string(dir.join("config.toml")).unwrap();
+        assert!(written.contains(table), "{written}");
+        (dir, written)
+    };
+    let straight = base.join("straight");
+    let o = hoap_evo(&run_args(straight.to_str().unwrap(), &["--config", c]));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    // As an older hoap-evo wrote it: no [limits] table.
+    let (old, written) = stopped("old");
+    std::fs::write(old.join("config.toml"), written.replace(table, "")).unwrap();
+    let o = hoap_evo(&["resume", old.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no [limits] table"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(straight.join("front.json")).unwrap(),
+        std::fs::read(old.join("front.json")).unwrap()
+    );
+
+    // The table turned to hoap1: not the run the checkpoint holds.
+    let (limited, written) = stopped("limited");
+    let hoap1 = written.replace("joints = \"none\"", "joints = \"hoap1\"");
+    std::fs::write(limited.join("config.toml"), hoap1).unwrap();
+    let o = hoap_evo(&["resume", limited.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&base);
+}
