@@ -58,6 +58,9 @@ fn kick_figures_show_the_best_individuals_of_the_run() {
         Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/motions/kick_paper.toml"));
     c.tasks.kick.servo = ServoProfile::Paper;
     c.tasks.kick.ball = BallProfile::Golf;
+    // The paper's unlimited planner, as scripts/configs/reproduce-kick.toml:
+    // under the default limits no individual of this short run stands.
+    c.tasks.limits = hoap_tasks::LimitsOptions::UNLIMITED;
     let task = c.build_task().unwrap();
     let dir = temp_dir("figures");
     let mut backend = ThreadsBackend::new(task.clone(), 2).unwrap();
