@@ -314,15 +314,20 @@ fn motion_view_plays_the_worst_robot_beside_the_nominal_one() {
         .fold(0.0, f64::max);
     assert!(apart > 1e-4, "the robots differ: {apart}");
     // The planned mode hides both simulated robots.
-    let s = js(&tab, "window.hoapViewer.setMode('planned')");
-    assert_eq!(s["beside"]["visible"], false);
+    // setMode returns nothing: the state is read back with seek.
+    let s = js(
+        &tab,
+        "(window.hoapViewer.setMode('planned'), window.hoapViewer.seek(1.6))",
+    );
+    assert_eq!(s["beside"]["visible"], false, "{}", brief(&s));
     js(&tab, "window.hoapViewer.setMode('both')");
     js(&tab, "window.hoapViewer.seek(1.6)");
     std::thread::sleep(Duration::from_millis(300));
     let numbers = js(&tab, "document.getElementById('numbers').innerText");
     let numbers = numbers.as_str().unwrap_or_default();
+    // The section headings are upper-cased by CSS, and innerText says so.
     for want in [
-        "Beside, in red",
+        "BESIDE, IN RED",
         "worst of 6 robots",
         "sole friction",
         "Chest speed",
