@@ -60,6 +60,10 @@ fn stop_and_resume_on_the_command_line_matches_a_straight_run() {
     let o = hoap_evo(&[&["--json"][..], &run_args(s, &[])].concat());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        summary["limits"].is_null(),
+        "no joint limits for a ZDT run: {summary}"
+    );
     for key in [
         "run_dir",
         "task",

@@ -25,6 +25,13 @@ fn default_kick_moga_beats_its_base_motion_and_writes_every_file() {
     assert_eq!(summary["algorithm"], "moga");
     assert_eq!(summary["finished"], true);
     assert_eq!(summary["lost_evaluations"], 0);
+    // Held to the default joint limits, and config.toml says so.
+    assert_eq!(summary["limits"], "hoap1");
+    let config = std::fs::read_to_string(dir.join("config.toml")).unwrap();
+    assert!(
+        config.contains("[limits]\njoints = \"hoap1\"\nshare = 0.9\n"),
+        "{config}"
+    );
     for file in [
         "config.toml",
         "generations.csv",

@@ -360,11 +360,11 @@ pub(crate) fn summary(
         lost_evaluations: record.backend.lost_evaluations,
         retried_evaluations: record.backend.retried_evaluations,
         hosts: host_totals(record),
-        limits: matches!(
-            ctx.config.task,
-            hoap_tasks::TaskKind::Kick | hoap_tasks::TaskKind::Sit | hoap_tasks::TaskKind::Dance
-        )
-        .then(|| ctx.config.tasks.limits.joints.name()),
+        // The robot tasks' plans are held to them.
+        limits: ctx
+            .task
+            .nominal_robot()
+            .map(|_| ctx.config.tasks.limits.joints.name()),
     }
 }
 
