@@ -200,22 +200,15 @@ fn measure(
     [stats_us(per_job), stats_us(rtt)]
 }
 
-fn dispatch_zenoh(args: &[String]) {
+/// A listening pool with no local evaluator and `evaluators` processes of
+/// `hoap-evaluator --connect` (one slot each) joined to it over zenoh on
+/// loopback; ready when every one has joined.
+fn zenoh_pool(
+    task: &TaskSpec,
+    evaluators: usize,
+    in_flight: usize,
+) -> (ProcessPool, Vec<std::process::Child>) {
     use hoap_coordinator::backend::RemoteConfig;
-    let evaluators: usize = arg(args, "--evaluators", 2);
-    let in_flight: usize = arg(args, "--in-flight", 4);
-    let jobs: usize = arg(args, "--jobs", 5_000);
-    let reps: usize = arg(args, "--reps", 7);
-    let round_trips: usize = arg(args, "--round-trips", 1_000);
-    let task = TaskSpec::Null(NullTask {
-        genes: 8,
-        spin_us: 0,
-        sleep_us: 0,
-    });
-    let batch = genomes(jobs, 8);
-    println!(
-        "dispatch over zenoh (loopback): null task, {jobs} jobs per batch x {reps} batches, {round_trips} single-job round trips"
-    );
     let port = std::net::TcpListener::bind("127.0.0.1:0")
         .and_then(|l| l.local_addr())
         .map(|a| a.port())
@@ -243,15 +236,35 @@ fn dispatch_zenoh(args: &[String]) {
         .and_then(|d| d.parent())
         .map(|d| d.join("hoap-evaluator"))
         .expect("target/<profile>/hoap-evaluator");
-    let mut children: Vec<std::process::Child> = (0..evaluators)
+    let children = (0..evaluators)
         .map(|_| {
             std::process::Command::new(&bin)
                 .args(["--connect", &listen, "--token", &token, "--workers", "1"])
+                .stderr(std::process::Stdio::null())
                 .spawn()
                 .expect("hoap-evaluator starts")
         })
         .collect();
     p.await_remote(evaluators).unwrap();
+    (p, children)
+}
+
+fn dispatch_zenoh(args: &[String]) {
+    let evaluators: usize = arg(args, "--evaluators", 2);
+    let in_flight: usize = arg(args, "--in-flight", 4);
+    let jobs: usize = arg(args, "--jobs", 5_000);
+    let reps: usize = arg(args, "--reps", 7);
+    let round_trips: usize = arg(args, "--round-trips", 1_000);
+    let task = TaskSpec::Null(NullTask {
+        genes: 8,
+        spin_us: 0,
+        sleep_us: 0,
+    });
+    let batch = genomes(jobs, 8);
+    println!(
+        "dispatch over zenoh (loopback): null task, {jobs} jobs per batch x {reps} batches, {round_trips} single-job round trips"
+    );
+    let (mut p, mut children) = zenoh_pool(&task, evaluators, in_flight);
     let [(zm, zp), (zrm, zrp)] = measure(&mut p, &batch, reps, round_trips);
     drop(p); // the run's end: the evaluators leave
     for c in &mut children {
@@ -311,7 +324,6 @@ fn sustained(p: &mut dyn Backend, batch: &[Vec<f64>], reps: usize) -> (f64, f64)
 }
 
 fn scaling(args: &[String]) {
-    use hoap_coordinator::backend::RemoteConfig;
     let sleep_us: u64 = arg(args, "--sleep-us", 20_000);
     let per_evaluator: usize = arg(args, "--jobs-per-evaluator", 20);
     let in_flight: usize = arg(args, "--in-flight", 2);
@@ -356,44 +368,7 @@ fn scaling(args: &[String]) {
         );
         drop(p);
 
-        let port = std::net::TcpListener::bind("127.0.0.1:0")
-            .and_then(|l| l.local_addr())
-            .map(|a| a.port())
-            .expect("a free port");
-        let listen = format!("tcp/127.0.0.1:{port}");
-        let remote = RemoteConfig {
-            listen: listen.clone(),
-            auth_dictionary: None,
-            token_file: None,
-            await_remote: e,
-        };
-        let config = PoolConfig {
-            evaluators: 0,
-            in_flight,
-            ..PoolConfig::default()
-        };
-        let mut z =
-            ProcessPool::start_listening(task.clone(), config, &remote).unwrap_or_else(|err| {
-                eprintln!("bench_pool: cannot start the listening pool: {err}");
-                std::process::exit(1);
-            });
-        let token = z.remote_token().expect("it listens");
-        let bin = std::env::current_exe()
-            .unwrap()
-            .parent()
-            .and_then(|d| d.parent())
-            .map(|d| d.join("hoap-evaluator"))
-            .expect("target/<profile>/hoap-evaluator");
-        let mut children: Vec<std::process::Child> = (0..e)
-            .map(|_| {
-                std::process::Command::new(&bin)
-                    .args(["--connect", &listen, "--token", &token, "--workers", "1"])
-                    .stderr(std::process::Stdio::null())
-                    .spawn()
-                    .expect("hoap-evaluator starts")
-            })
-            .collect();
-        z.await_remote(e).unwrap();
+        let (mut z, mut children) = zenoh_pool(&task, e, in_flight);
         line(
             format!("zenoh on loopback, {e} evaluators"),
             e,

@@ -187,9 +187,18 @@ pub struct EvaluateArgs {
     /// planner) [default: hoap1].
     #[arg(long, value_parser = limits_profile)]
     pub limits: Option<JointLimitsProfile>,
-    /// Play the motion on N robots drawn from the default distribution of
-    /// robots that differ (docs/robots.md) and report how many stand, the
+    /// Play the motion on N robots that differ and report how many stand, the
     /// quantiles of each objective and the worst robot (kick and dance).
+    #[command(flatten)]
+    pub population: PopulationArgs,
+}
+
+/// A population of robots that differ (docs/robots.md), for `evaluate` and
+/// `view`.
+#[derive(Debug, Args)]
+pub struct PopulationArgs {
+    /// Play the motion on N robots drawn from the default distribution of
+    /// robots that differ (docs/robots.md).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_POPULATION as i64))]
     pub robots: Option<u32>,
     /// The seed the robots are drawn with (with --robots) [default: 0].
@@ -406,17 +415,10 @@ pub struct ViewArgs {
     /// Scene a motion file is simulated in.
     #[arg(long, value_enum, default_value = "kick")]
     pub task: MotionTask,
-    /// Also play a motion file on N robots that differ (docs/robots.md) and
-    /// show the worst of them beside the nominal robot (kick and dance).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_POPULATION as i64))]
-    pub robots: Option<u32>,
-    /// The seed the robots are drawn with (with --robots) [default: 0].
-    #[arg(long, value_name = "S", requires = "robots")]
-    pub seed: Option<u64>,
-    /// Every range of the distribution times X, 0 to 10 (with --robots)
-    /// [default: 1].
-    #[arg(long, value_name = "X", requires = "robots", value_parser = robots_scale)]
-    pub scale: Option<f64>,
+    /// Also play a motion file on N robots that differ and show the worst of
+    /// them beside the nominal robot (kick and dance).
+    #[command(flatten)]
+    pub population: PopulationArgs,
 }
 
 #[derive(Debug, Args)]

@@ -91,7 +91,7 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         return run_genes(args, ctx);
     }
     let servo = args.servo.unwrap_or_default();
-    if args.robots.is_some() {
+    if args.population.robots.is_some() {
         if args.task == MotionTask::Sit {
             return Err(Failure::Input(anyhow::anyhow!(
                 "--robots: the sit task is scored on the nominal robot only (robots: kick, dance)"
@@ -129,7 +129,7 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         TaskSpec::Dance(dance) => TaskSpec::Dance(dance.with_servo(servo).with_limits(limits)),
         other => other,
     };
-    if let Some(n) = args.robots {
+    if let Some(n) = args.population.robots {
         return super::population::run(args, &spec, &motion, n as usize, servo, ball, ctx);
     }
     let Some((report, _)) = spec.evaluate_motion(&motion, record) else {
@@ -188,7 +188,7 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
 /// task scores it.
 fn run_genes(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     let what = args.motion.display();
-    if args.robots.is_some() {
+    if args.population.robots.is_some() {
         return Err(Failure::Input(anyhow::anyhow!(
             "--robots: {what} is a sit genome, scored on the nominal robot only"
         )));
@@ -249,7 +249,7 @@ fn joint_limits(args: &EvaluateArgs) -> Option<hoap_pipeline::JointLimits> {
     .joint_limits()
 }
 
-fn limits_name(args: &EvaluateArgs) -> &'static str {
+pub(crate) fn limits_name(args: &EvaluateArgs) -> &'static str {
     args.limits.unwrap_or_default().name()
 }
 

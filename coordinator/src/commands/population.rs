@@ -29,6 +29,8 @@ struct PopulationReport {
     task: &'static str,
     servo: &'static str,
     ball: Option<&'static str>,
+    /// The joint limits the plan was held to: `hoap1` or `none`.
+    limits: &'static str,
     seed: u64,
     scale: f64,
     /// "ok" if the motion was played, else "lethal" or "error" (then no robot played).
@@ -151,14 +153,15 @@ pub(crate) fn run(
     ball: Option<BallProfile>,
     ctx: Context,
 ) -> Result<(), Failure> {
-    let seed = args.seed.unwrap_or(0);
-    let scale = args.scale.unwrap_or(1.0);
+    let seed = args.population.seed.unwrap_or(0);
+    let scale = args.population.scale.unwrap_or(1.0);
     let played = play(spec, motion, n, seed, scale)?;
     let report = PopulationReport {
         motion: args.motion.display().to_string(),
         task: spec.name(),
         servo: servo.name(),
         ball: ball.map(BallProfile::name),
+        limits: super::evaluate::limits_name(args),
         seed,
         scale,
         status: played.status,
@@ -183,6 +186,7 @@ fn print_text(r: &PopulationReport) {
     if let Some(ball) = r.ball {
         println!("ball              {ball}");
     }
+    println!("limits            {}", r.limits);
     println!("robots            seed {}, ranges x {}", r.seed, r.scale);
     let Some(s) = &r.summary else {
         println!(

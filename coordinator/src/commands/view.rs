@@ -139,7 +139,7 @@ fn open(args: &ViewArgs) -> Result<Arc<dyn Source>, Failure> {
     let meta = fs::metadata(target)
         .map_err(|e| anyhow!("{name}: {e}"))
         .input()?;
-    if args.robots.is_some() && !meta.is_file() {
+    if args.population.robots.is_some() && !meta.is_file() {
         return Err(Failure::Input(anyhow!(
             "--robots: {name} is not a motion file (only a motion file is played on robots that differ)"
         )));
@@ -147,9 +147,15 @@ fn open(args: &ViewArgs) -> Result<Arc<dyn Source>, Failure> {
     if meta.is_file() {
         let motion = Motion::load(target).input()?;
         let mut data = simulate_motion(&motion, task, &name);
-        if let Some(n) = args.robots {
-            let seed = args.seed.unwrap_or(0);
-            data.beside = worst_beside(&motion, task, n as usize, seed, args.scale.unwrap_or(1.0))?;
+        if let Some(n) = args.population.robots {
+            let seed = args.population.seed.unwrap_or(0);
+            data.beside = worst_beside(
+                &motion,
+                task,
+                n as usize,
+                seed,
+                args.population.scale.unwrap_or(1.0),
+            )?;
         }
         return Ok(Arc::new(MotionSource::new(name, data)));
     }

@@ -217,6 +217,15 @@ impl Simulation {
         }
         if let (Some((b, _)), Props::Ball(ball)) = (self.ball, self.settings.scene.props) {
             scene::apply_rolling_resistance(&mut self.world, b, &ball, dt);
+            let floor = &self.settings.scene.floor;
+            if floor.tilt_rad != [0.0, 0.0] {
+                // The tilt perturbs the robots; the ball rolls as on the level
+                // (on a slope it could not lie still until the kick): its
+                // weight is turned back to straight down.
+                let level = Vector3::new(0.0, 0.0, -scene::GRAVITY);
+                let f = (level - floor.gravity()) * ball.mass_kg;
+                self.world.bodies[b].add_force(crate::convert::vec_to_rapier(&f), true);
+            }
         }
         self.world
             .step_with_events(&crate::grip::SoleGrip { floor: self.floor }, &());

@@ -453,3 +453,30 @@ fn a_joint_with_backlash_stops_short_by_half_its_play() {
     bad.backlash_rad[0] = -0.01;
     assert!(bad.validate().unwrap_err().to_string().contains("backlash"));
 }
+
+/// On a tilted floor the robot stands on the slope, but the ball rolls as
+/// on the level: before the kick it lies still (a ball on a slope would roll
+/// away on its own and make the kick's distance the slope's).
+#[test]
+fn the_ball_lies_still_on_a_tilted_floor() {
+    let q = bent_knees(0.2);
+    let mut settings = SimSettings {
+        hold_s: 0.0,
+        ..SimSettings::new(SceneParams::kick())
+    };
+    settings.scene.floor.tilt_rad = [0.02, -0.02];
+    let frames = vec![q; 1000];
+    let root = Isometry3::identity();
+    let motion = RobotMotion {
+        root: &root,
+        q0: &q,
+        frames: &frames,
+    };
+    let s = hoap_sim::simulate(&settings, &[motion], true).unwrap();
+    let trace = &s.outcome.first().trace;
+    let ball = |i: usize| trace[i].reading.ball.expect("the kick scene has a ball").0;
+    let moved = (ball(trace.len() - 1) - ball(0)).norm();
+    eprintln!("ball moved {moved} m in 2 s on a floor tilted (0.02, -0.02) rad");
+    assert!(s.outcome.first().fell.is_none());
+    assert!(moved < 1e-3, "{moved}");
+}
