@@ -164,8 +164,10 @@ pub struct FloorParams {
     pub half_size_m: f64,
     /// The floor's tilt: a roll about x and a pitch about y [rad], simulated
     /// as gravity turned the other way (the same physics on a plane floor).
-    /// Level by default. A kicked ball's roll to rest after the motion is
-    /// measured on the level (`simulate`).
+    /// Level by default. The tilt acts on the robots only: the ball rolls as
+    /// on the level (its weight is turned back to straight down, during the
+    /// motion and in its roll to rest), so that a kick's distance is the
+    /// kick's, not the slope's.
     pub tilt_rad: [f64; 2],
 }
 
