@@ -13,7 +13,7 @@
 # simulation; both counts are printed.
 # Writes OUT_DIR/{k8,nominal}/ (run directories), OUT_DIR/*.json (every
 # `evaluate --robots` answer), OUT_DIR/robots.md (the tables) and
-# OUT_DIR/robots_scale.png. About 25 minutes on 2 cores (AMD EPYC).
+# OUT_DIR/robots_scale.png. About 75 minutes on 2 cores (AMD EPYC, shared).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-runs/robust-kick}

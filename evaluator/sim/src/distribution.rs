@@ -194,7 +194,7 @@ impl RobotDistribution {
     /// let d = RobotDistribution::default();
     /// let twice = d.scaled(2.0);
     /// assert_eq!(twice.mass_spread, 2.0 * d.mass_spread);
-    /// assert_eq!(twice.sole_friction, [0.4, 1.0]);
+    /// assert!((twice.sole_friction[0] - 0.4).abs() < 1e-12 && twice.sole_friction[1] == 1.0);
     /// assert_eq!(twice.max_latency_steps, 10);
     /// assert_eq!(d.scaled(1.0), d);
     /// ```
