@@ -1,7 +1,8 @@
 //! Robots that differ (issue 26), through the real binaries: a run scored on
 //! a sample of robots gives the same evaluations on the process pool's
 //! evaluators as on threads, and after a stop and resume; its evaluations.csv
-//! holds every robot's values; `evaluate --robots` tests a motion on a
+//! holds every robot's values, which pandas reads by name (the interpreter is
+//! `$HOAP_PYTHON`, else /usr/bin/python3, with pandas, as `.ci/run` installs); `evaluate --robots` tests a motion on a
 //! population; bad `[robots]` tables and flags exit 2 naming the field.
 
 use hoap_tests::{RunFlags, describe, front, hoap_evo, output, repo_root, scratch_dir};
@@ -142,6 +143,28 @@ fn robots_are_the_same_on_every_evaluator_and_after_a_resume() {
             );
         }
     }
+    // pandas reads the per-robot columns by name, as numbers (a lethal
+    // genome's cells empty: NaN), and finds the aggregate in them.
+    let python = std::env::var("HOAP_PYTHON").unwrap_or_else(|_| "/usr/bin/python3".into());
+    let script = r#"
+import sys
+import pandas as pd
+d = pd.read_csv(sys.argv[1])
+cols = [f"robot{k}.{v}" for k in range(3) for v in ("ball_distance_m", "chest_vmax_mps", "fell")]
+assert all(pd.api.types.is_float_dtype(d[c]) for c in cols), d[cols].dtypes
+ok = d[d.status == "ok"]
+r = ok[[f"robot{k}.ball_distance_m" for k in range(3)]].min(axis=1)
+assert len(ok) > 0 and (r == ok.ball_distance_m).all()
+lethal = d[d.status == "lethal"]
+assert lethal[cols].isna().all().all()
+print(len(d), "rows,", len(ok), "ok")
+"#;
+    let o = output(
+        std::process::Command::new(&python)
+            .args(["-c", script])
+            .arg(threads.join("evaluations.csv")),
+    );
+    assert!(o.status.success(), "pandas ({python}): {}", describe(&o));
     let config_toml = std::fs::read_to_string(threads.join("config.toml")).unwrap();
     assert!(config_toml.contains("[robots]") && config_toml.contains("count = 3"));
     let _ = std::fs::remove_dir_all(&root);
