@@ -87,6 +87,8 @@ fn same_seed_and_ratings_give_the_same_candidates_and_resume_continues_exactly()
     })
     .unwrap();
     assert_ne!(s2.design.open, s1.design.open);
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
 }
 
 #[test]
@@ -196,6 +198,7 @@ fn bad_input_changes_nothing() {
     assert_eq!(file(), before);
     s.undo().unwrap();
     assert!(matches!(s.undo(), Err(DesignError::Conflict(_))));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -270,6 +273,7 @@ fn a_resumed_design_plans_its_candidates_to_the_same_frames() {
         p1.trajectory.frames[0].q, s.plans[0].trajectory.frames[0].q,
         "same as the live plan"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The plain GA's candidates for seed 7 (population 9, a left-support
