@@ -542,17 +542,15 @@ impl TaskSpec {
         if !robots.sampled() {
             return self;
         }
-        let (d, seed, k, a) = (
-            robots.distribution(),
+        let sample = self.robot_sample(
+            &robots.distribution(),
             robots.seed_or_default(),
             robots.count,
             robots.aggregate(),
         );
-        match self {
-            TaskSpec::Kick(t) => TaskSpec::Kick(t.with_robustness(&d, seed, k, a)),
-            TaskSpec::Dance(t) => TaskSpec::Dance(t.with_robustness(&d, seed, k, a)),
-            other => other,
-        }
+        sample
+            .and_then(|sample| self.on_robots(sample))
+            .unwrap_or(self)
     }
 }
 

@@ -87,21 +87,10 @@ impl DanceTask {
         DanceTask { limits, ..self }
     }
 
-    /// The task scored on `k` robots drawn with `seed` from `distribution`
-    /// around its scene's robot (set the servos first), combined by
-    /// `aggregate`; their pushes fall within the base dance.
-    pub fn with_robustness(
-        mut self,
-        distribution: &hoap_sim::RobotDistribution,
-        seed: u64,
-        k: usize,
-        aggregate: Aggregate,
-    ) -> DanceTask {
-        self.robustness = Some(self.robot_sample(distribution, seed, k, aggregate));
-        self
-    }
-
-    /// The `k` robots [`Self::with_robustness`] scores on.
+    /// The `k` robots drawn with `seed` from `distribution` around the
+    /// scene's robot (set the servos first), combined by `aggregate`, that
+    /// `[robots]` scores its genomes on; their pushes fall within the base
+    /// dance.
     pub fn robot_sample(
         &self,
         distribution: &hoap_sim::RobotDistribution,
