@@ -91,17 +91,11 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
         return run_genes(args, ctx);
     }
     let servo = args.servo.unwrap_or_default();
-    if args.population.robots.is_some() {
-        if args.task == MotionTask::Sit {
-            return Err(Failure::Input(anyhow::anyhow!(
-                "--robots: the sit task is scored on the nominal robot only (robots: kick, dance)"
-            )));
-        }
-        if args.trace.is_some() {
-            return Err(Failure::Input(anyhow::anyhow!(
-                "--trace records one robot: leave out --robots"
-            )));
-        }
+    // The sit has no population: `population::play` refuses it.
+    if args.population.robots.is_some() && args.trace.is_some() {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "--trace records one robot: leave out --robots"
+        )));
     }
     let motion = Motion::load(&args.motion).input()?;
     if let Some(dir) = &args.trace {
