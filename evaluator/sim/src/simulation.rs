@@ -109,6 +109,10 @@ pub struct Simulation {
     pub floor: ColliderHandle,
     pub ball: Option<(RigidBodyHandle, ColliderHandle)>,
     pub box_collider: Option<ColliderHandle>,
+    /// On a tilted floor, the force that turns the ball's weight back to
+    /// straight down: the tilt perturbs the robots, and the ball rolls as on
+    /// the level (on a slope it could not lie still until the kick).
+    ball_levelling: Option<Vector>,
     pub settings: SimSettings,
     pub time_s: f64,
     pub steps: u64,
@@ -170,12 +174,23 @@ impl Simulation {
                 box_collider = Some(scene::insert_box(&mut world, &b, ankles_x));
             }
         }
+        let tilt = &settings.scene.floor;
+        let ball_levelling = match settings.scene.props {
+            Props::Ball(b) if tilt.tilt_rad != [0.0, 0.0] => {
+                let level = Vector3::new(0.0, 0.0, -scene::GRAVITY);
+                Some(crate::convert::vec_to_rapier(
+                    &((level - tilt.gravity()) * b.mass_kg),
+                ))
+            }
+            _ => None,
+        };
         Ok(Simulation {
             world,
             robots,
             floor,
             ball,
             box_collider,
+            ball_levelling,
             settings: settings.clone(),
             time_s: 0.0,
             steps: 0,
@@ -217,14 +232,8 @@ impl Simulation {
         }
         if let (Some((b, _)), Props::Ball(ball)) = (self.ball, self.settings.scene.props) {
             scene::apply_rolling_resistance(&mut self.world, b, &ball, dt);
-            let floor = &self.settings.scene.floor;
-            if floor.tilt_rad != [0.0, 0.0] {
-                // The tilt perturbs the robots; the ball rolls as on the level
-                // (on a slope it could not lie still until the kick): its
-                // weight is turned back to straight down.
-                let level = Vector3::new(0.0, 0.0, -scene::GRAVITY);
-                let f = (level - floor.gravity()) * ball.mass_kg;
-                self.world.bodies[b].add_force(crate::convert::vec_to_rapier(&f), true);
+            if let Some(f) = self.ball_levelling {
+                self.world.bodies[b].add_force(f, true);
             }
         }
         self.world
