@@ -33,18 +33,34 @@ fn stand_with(robots: Vec<RobotInstance>, q: [f64; 20], step: StepParams) -> Sim
     };
     settings.scene.step = step;
     let steps = (1.0 / settings.scene.step.dt).round() as usize;
-    let frames = vec![q; steps];
+    play(&settings, &q, &vec![q; steps])
+}
+
+/// Every robot of `settings` playing `frames` from the pose `q0`, recorded.
+fn play(settings: &SimSettings, q0: &[f64; 20], frames: &[[f64; 20]]) -> Simulated {
     let root = Isometry3::identity();
     let motions: Vec<RobotMotion> = settings
         .robots
         .iter()
         .map(|_| RobotMotion {
             root: &root,
-            q0: &q,
-            frames: &frames,
+            q0,
+            frames,
         })
         .collect();
-    hoap_sim::simulate(&settings, &motions, true).expect("the scene builds")
+    hoap_sim::simulate(settings, &motions, true).expect("the scene builds")
+}
+
+/// A nominal robot at y = -1 m and `other` at y = +1 m, on the plain floor.
+fn beside_a_nominal_one(other: RobotInstance) -> SimSettings {
+    SimSettings {
+        robots: vec![
+            RobotInstance::hoap1().placed(Placement::new(0.0, -1.0, 0.0)),
+            other.placed(Placement::new(0.0, 1.0, 0.0)),
+        ],
+        hold_s: 0.0,
+        ..SimSettings::new(SceneParams::plain())
+    }
 }
 
 /// The robots of `robots` standing 1 s in pose `q`, with the default step.
@@ -313,24 +329,9 @@ fn a_robot_with_latency_moves_late() {
     let start = bent_knees(0.2);
     let mut target = start;
     target[6] -= 0.3; // right shoulder pitch
-    let mut late = RobotInstance::hoap1().placed(Placement::new(0.0, 1.0, 0.0));
+    let mut late = RobotInstance::hoap1();
     late.latency_steps = 25;
-    let settings = SimSettings {
-        robots: vec![
-            RobotInstance::hoap1().placed(Placement::new(0.0, -1.0, 0.0)),
-            late,
-        ],
-        hold_s: 0.0,
-        ..SimSettings::new(SceneParams::plain())
-    };
-    let frames = vec![target; 100];
-    let root = Isometry3::identity();
-    let motion = RobotMotion {
-        root: &root,
-        q0: &start,
-        frames: &frames,
-    };
-    let s = hoap_sim::simulate(&settings, &[motion, motion], true).unwrap();
+    let s = play(&beside_a_nominal_one(late), &start, &[target; 100]);
     let moved = |k: usize, step: usize| start[6] - s.outcome.robots[k].trace[step].q[6];
     eprintln!(
         "shoulder moved after 20 steps: {} (prompt), {} (25 steps late); after 60: {} {}",
@@ -357,14 +358,7 @@ fn a_tilted_floor_shifts_the_centre_of_pressure() {
         settings.scene.floor.tilt_rad = [0.0, tilt];
         let g = settings.scene.floor.gravity();
         assert!((g.norm() - 9.81).abs() < 1e-12);
-        let frames = vec![q; 500];
-        let root = Isometry3::identity();
-        let motion = RobotMotion {
-            root: &root,
-            q0: &q,
-            frames: &frames,
-        };
-        let s = hoap_sim::simulate(&settings, &[motion], true).unwrap();
+        let s = play(&settings, &q, &[q; 500]);
         let o = s.outcome.first();
         assert!(o.fell.is_none());
         o.trace.last().unwrap().reading.zmp.unwrap().x
@@ -386,26 +380,12 @@ fn root_travel(outcome: &RobotOutcome) -> f64 {
 #[test]
 fn a_robot_with_frictionless_soles_slides_on_a_slope() {
     let q = bent_knees(0.2);
-    let mut slippery = RobotInstance::hoap1().placed(Placement::new(0.0, 1.0, 0.0));
+    let mut slippery = RobotInstance::hoap1();
     slippery.sole_friction = 0.0;
-    let mut settings = SimSettings {
-        robots: vec![
-            RobotInstance::hoap1().placed(Placement::new(0.0, -1.0, 0.0)),
-            slippery,
-        ],
-        hold_s: 0.0,
-        ..SimSettings::new(SceneParams::plain())
-    };
+    let mut settings = beside_a_nominal_one(slippery);
     settings.scene.floor.tilt_rad = [0.0, 0.1];
     let steps = (1.0 / settings.scene.step.dt).round() as usize;
-    let frames = vec![q; steps];
-    let root = Isometry3::identity();
-    let motion = RobotMotion {
-        root: &root,
-        q0: &q,
-        frames: &frames,
-    };
-    let s = hoap_sim::simulate(&settings, &[motion, motion], true).unwrap();
+    let s = play(&settings, &q, &vec![q; steps]);
     let [grip, slide] = [0, 1].map(|k| root_travel(&s.outcome.robots[k]));
     eprintln!(
         "root travel in 1 s on a 0.1 rad slope: nominal soles {grip} m, frictionless {slide} m"
@@ -423,24 +403,9 @@ fn a_joint_with_backlash_stops_short_by_half_its_play() {
     let start = bent_knees(0.2);
     let mut target = start;
     target[6] -= 0.3; // right shoulder pitch
-    let mut loose = RobotInstance::hoap1().placed(Placement::new(0.0, 1.0, 0.0));
+    let mut loose = RobotInstance::hoap1();
     loose.backlash_rad[6] = 0.08;
-    let settings = SimSettings {
-        robots: vec![
-            RobotInstance::hoap1().placed(Placement::new(0.0, -1.0, 0.0)),
-            loose,
-        ],
-        hold_s: 0.0,
-        ..SimSettings::new(SceneParams::plain())
-    };
-    let frames = vec![target; 400];
-    let root = Isometry3::identity();
-    let motion = RobotMotion {
-        root: &root,
-        q0: &start,
-        frames: &frames,
-    };
-    let s = hoap_sim::simulate(&settings, &[motion, motion], true).unwrap();
+    let s = play(&beside_a_nominal_one(loose), &start, &vec![target; 400]);
     let end = |k: usize| s.outcome.robots[k].trace.last().unwrap().q[6];
     let short = end(1) - end(0);
     eprintln!(
@@ -465,14 +430,7 @@ fn the_ball_lies_still_on_a_tilted_floor() {
         ..SimSettings::new(SceneParams::kick())
     };
     settings.scene.floor.tilt_rad = [0.02, -0.02];
-    let frames = vec![q; 1000];
-    let root = Isometry3::identity();
-    let motion = RobotMotion {
-        root: &root,
-        q0: &q,
-        frames: &frames,
-    };
-    let s = hoap_sim::simulate(&settings, &[motion], true).unwrap();
+    let s = play(&settings, &q, &vec![q; 1000]);
     let trace = &s.outcome.first().trace;
     let ball = |i: usize| trace[i].reading.ball.expect("the kick scene has a ball").0;
     let moved = (ball(trace.len() - 1) - ball(0)).norm();
