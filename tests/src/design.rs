@@ -2,15 +2,15 @@
 //! free loopback port, spoken to over plain HTTP/1.1 (the same JSON API the
 //! page uses), stopped with SIGINT or killed with SIGKILL.
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufReader, Read, Write};
 use std::net::TcpStream;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Stdio};
+use std::process::Child;
 use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-use crate::hoap_evo;
+use crate::{hoap_evo, start_server};
 
 /// A running design server.
 pub struct DesignServer {
@@ -31,24 +31,11 @@ pub struct Answer {
 impl DesignServer {
     /// `hoap-evo design --no-open --port 0 ARGS...`, serving design `dir`.
     pub fn start(dir: &Path, args: &[&str]) -> DesignServer {
-        let mut child = hoap_evo()
-            .args(["design", "--no-open", "--port", "0"])
-            .args(args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("hoap-evo design starts");
-        let mut stdout = BufReader::new(child.stdout.take().unwrap());
-        let mut line = String::new();
-        stdout.read_line(&mut line).expect("design prints its URL");
-        let url = line
-            .split_whitespace()
-            .find(|w| w.starts_with("http://"))
-            .unwrap_or_else(|| panic!("no URL in {line:?}"))
-            .to_string();
-        assert!(
-            url.starts_with("http://127.0.0.1:"),
-            "loopback by default: {url}"
+        let (child, url, stdout) = start_server(
+            hoap_evo()
+                .args(["design", "--no-open", "--port", "0"])
+                .args(args),
+            "design",
         );
         DesignServer {
             child,

@@ -60,6 +60,37 @@ pub fn scratch_dir(tag: &str) -> PathBuf {
     dir
 }
 
+/// Starts `cmd`, a `hoap-evo` command that serves on a free loopback port
+/// and prints its URL on its first line (`view`, `design`), in the
+/// background; the child, the URL (asserted loopback) and the child's stdout,
+/// to be kept open: the server must not write into a closed pipe.
+pub fn start_server(
+    cmd: &mut Command,
+    what: &str,
+) -> (Child, String, std::io::BufReader<std::process::ChildStdout>) {
+    use std::io::BufRead;
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .unwrap_or_else(|e| panic!("hoap-evo {what} starts: {e}"));
+    let mut stdout = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    stdout
+        .read_line(&mut line)
+        .unwrap_or_else(|e| panic!("{what} prints its URL: {e}"));
+    let url = line
+        .split_whitespace()
+        .find(|w| w.starts_with("http://"))
+        .unwrap_or_else(|| panic!("no URL in {line:?}"))
+        .to_string();
+    assert!(
+        url.starts_with("http://127.0.0.1:"),
+        "loopback by default: {url}"
+    );
+    (child, url, stdout)
+}
+
 /// The flags of one `hoap-evo --json run`, field by field: each test states
 /// the run it makes, and [`RunFlags::args`] spells it out.
 #[derive(Clone, Copy, Debug)]

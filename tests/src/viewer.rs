@@ -1,15 +1,15 @@
 //! `hoap-evo view` as a child process: started on a free loopback port,
 //! asked for its JSON API, stopped with SIGINT (as Ctrl-C).
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufReader, Read, Write};
 use std::net::TcpStream;
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-use crate::hoap_evo;
+use crate::{hoap_evo, start_server};
 
 /// The viewer process: [`Viewer::stop`] sends SIGINT (as Ctrl-C); dropped
 /// while running, it is killed.
@@ -27,25 +27,12 @@ impl Viewer {
 
     /// `hoap-evo view TARGET` with `extra` flags.
     pub fn start_with(target: &Path, extra: &[&str]) -> Viewer {
-        let mut child = hoap_evo()
-            .args(["view", "--no-open", "--port", "0"])
-            .arg(target)
-            .args(extra)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("hoap-evo view starts");
-        let mut stdout = BufReader::new(child.stdout.take().unwrap());
-        let mut line = String::new();
-        stdout.read_line(&mut line).expect("view prints its URL");
-        let url = line
-            .split_whitespace()
-            .find(|w| w.starts_with("http://"))
-            .unwrap_or_else(|| panic!("no URL in {line:?}"))
-            .to_string();
-        assert!(
-            url.starts_with("http://127.0.0.1:"),
-            "loopback by default: {url}"
+        let (child, url, stdout) = start_server(
+            hoap_evo()
+                .args(["view", "--no-open", "--port", "0"])
+                .arg(target)
+                .args(extra),
+            "view",
         );
         Viewer {
             child,
