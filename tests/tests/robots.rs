@@ -240,6 +240,15 @@ fn bad_robots_tables_and_flags_exit_2_naming_the_field() {
             needle,
         );
     }
+    // `view --robots` plays a motion file on robots, not a directory.
+    refused(
+        output(
+            hoap_evo()
+                .args(["view", "--no-open", "--robots", "3"])
+                .arg(&root),
+        ),
+        "not a motion file",
+    );
     for (i, (text, needle)) in [
         ("[robots]\ncount = 17\n", "robots.count"),
         ("[robots]\ncount = 2\nquantile = 0.0\n", "robots.quantile"),
