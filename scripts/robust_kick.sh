@@ -4,7 +4,7 @@
 # tested on 200 held-out robots of another seed; the shipped motions on 200
 # robots; r and falls against the size of the perturbation.
 #
-#   scripts/robust_kick.sh [OUT_DIR]
+#   [HOAP_EVO=BIN] scripts/robust_kick.sh [OUT_DIR]
 #
 # Budget: the K = 8 run (scripts/configs/robust-kick-k8.toml, population 20,
 # 20 generations) makes E evaluations, 8 robot simulations each; the nominal
@@ -20,8 +20,14 @@ out=${1:-runs/robust-kick}
 heldout_seed=1000
 heldout=200
 mkdir -p "$out"
-cargo build --release --workspace --quiet
-evo=./target/release/hoap-evo
+# HOAP_EVO: a hoap-evo binary to use as it is (with hoap-evaluator beside
+# it), so that a long run is not changed by a rebuild of target/release.
+if [ -n "${HOAP_EVO:-}" ]; then
+  evo=$HOAP_EVO
+else
+  cargo build --release --workspace --quiet
+  evo=./target/release/hoap-evo
+fi
 python=${HOAP_PYTHON:-/usr/bin/python3}
 
 run() { # NAME CONFIG [FLAGS...]
