@@ -11,6 +11,7 @@ mod error;
 mod foot;
 mod ik;
 mod kinematics;
+mod mirror;
 mod robot;
 mod side;
 mod urdf;
@@ -19,6 +20,7 @@ pub use error::{IkError, ModelError};
 pub use foot::{BodyPose, SoleRect};
 pub use ik::{LIMIT_TOLERANCE, REACH_TOLERANCE, leg_angles, set_leg};
 pub use kinematics::LinkPoses;
+pub use mirror::{MirrorMap, boxes_overlap, mirror_pose};
 pub use robot::{BoxShape, Joint, LegGeometry, Link, Robot};
 pub use side::{JOINT_NAMES, Side, arm_joints, leg_joints};
 

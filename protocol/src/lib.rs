@@ -33,7 +33,7 @@ use iceoryx2::prelude::*;
 /// Version of everything in this crate as it appears on the wire. Bump it on
 /// any change of a wire type's layout or meaning, and the `vN` suffix of the
 /// type names with it.
-pub const WIRE_VERSION: u32 = 5;
+pub const WIRE_VERSION: u32 = 6;
 
 /// Most genes a [`Request`] carries: a kick has 41, ZDT 30, a dance of three
 /// robots about 90; 128 leaves room for a group of four.
@@ -57,7 +57,7 @@ pub const COORDINATOR_NODE_NAME: &str = "hoap-coordinator";
 
 /// One evaluation job, coordinator to evaluator.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("hoap_evo.Request.v5")]
+#[type_name("hoap_evo.Request.v6")]
 #[repr(C)]
 pub struct Request {
     /// Unique within a run; a re-sent job gets a new id.
@@ -146,7 +146,7 @@ impl RefusalCode {
 
 /// The answer to one [`Request`], evaluator to coordinator.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("hoap_evo.Reply.v5")]
+#[type_name("hoap_evo.Reply.v6")]
 #[repr(C)]
 pub struct Reply {
     /// The `job_id` of the request answered.
@@ -168,10 +168,13 @@ pub struct Reply {
     /// Values per robot in `robot_values`.
     pub values_per_robot: u32,
     /// Which parts of a lethal genome's detail are present: bit 0 the
-    /// detail, bit 1 its joint, bit 2 its time (see [`LETHAL_DETAIL`]).
+    /// detail, bit 1 its joint, bit 2 its time, bit 3 its robots (see
+    /// [`LETHAL_DETAIL`]).
     pub lethal_flags: u32,
     /// The joint of the lethal detail.
     pub lethal_joint: u32,
+    /// The two robots of the lethal detail. New in wire version 6.
+    pub lethal_robots: [u32; 2],
     /// Time of the fall [s] for [`StatusCode::Fell`], else 0.
     pub fell_at_s: f64,
     /// The lethal detail's time [s], value and limit.
@@ -194,8 +197,8 @@ pub struct Reply {
     pub eval_cpu_s: f64,
 }
 
-/// The bits of [`Reply::lethal_flags`]: a detail, its joint, its time.
-pub const LETHAL_DETAIL: [u32; 3] = [1, 2, 4];
+/// The bits of [`Reply::lethal_flags`]: a detail, its joint, its time, its robots.
+pub const LETHAL_DETAIL: [u32; 4] = [1, 2, 4, 8];
 
 /// An evaluator's announcement that it joined the run and is ready for work.
 /// Its type name carries no version on purpose: a mismatched evaluator can

@@ -364,6 +364,8 @@ fn write_reply(w: &mut Writer, r: &Reply) {
         .u32(r.values_per_robot)
         .u32(r.lethal_flags)
         .u32(r.lethal_joint)
+        .u32(r.lethal_robots[0])
+        .u32(r.lethal_robots[1])
         .f64(r.fell_at_s)
         .f64(r.lethal_at_s)
         .f64(r.lethal_value)
@@ -397,6 +399,7 @@ fn read_reply(r: &mut Reader) -> Result<Reply, NetError> {
         values_per_robot: r.u32()?,
         lethal_flags: r.u32()?,
         lethal_joint: r.u32()?,
+        lethal_robots: [r.u32()?, r.u32()?],
         fell_at_s: r.f64()?,
         lethal_at_s: r.f64()?,
         lethal_value: r.f64()?,
@@ -678,7 +681,8 @@ mod tests {
         reply.robot_count = 3;
         reply.values_per_robot = 2;
         reply.robot_values[5] = 0.75;
-        reply.lethal_flags = 7;
+        reply.lethal_flags = 15;
+        reply.lethal_robots = [1, 2];
         reply.lethal_value = 20.6;
         reply.eval_cpu_s = 0.125;
         let m = FromWorker::Reply {

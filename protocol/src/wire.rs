@@ -40,10 +40,10 @@ fn robots_to_wire(
     Some((robots.len() as u32, per as u32, flat))
 }
 
-/// The lethal detail as (flags, joint, time, value, limit).
-fn detail_to_wire(d: &Option<LethalDetail>) -> (u32, u32, f64, f64, f64) {
+/// The lethal detail as (flags, joint, robots, time, value, limit).
+fn detail_to_wire(d: &Option<LethalDetail>) -> (u32, u32, [u32; 2], f64, f64, f64) {
     let Some(d) = d else {
-        return (0, 0, 0.0, 0.0, 0.0);
+        return (0, 0, [0, 0], 0.0, 0.0, 0.0);
     };
     let mut flags = LETHAL_DETAIL[0];
     if d.joint.is_some() {
@@ -52,9 +52,13 @@ fn detail_to_wire(d: &Option<LethalDetail>) -> (u32, u32, f64, f64, f64) {
     if d.at_s.is_some() {
         flags |= LETHAL_DETAIL[2];
     }
+    if d.robots.is_some() {
+        flags |= LETHAL_DETAIL[3];
+    }
     (
         flags,
         d.joint.unwrap_or(0),
+        d.robots.unwrap_or([0, 0]),
         d.at_s.unwrap_or(0.0),
         d.value,
         d.limit,
@@ -67,6 +71,7 @@ fn detail_from_wire(r: &Reply) -> Option<LethalDetail> {
         at_s: (r.lethal_flags & LETHAL_DETAIL[2] != 0).then_some(r.lethal_at_s),
         value: r.lethal_value,
         limit: r.lethal_limit,
+        robots: (r.lethal_flags & LETHAL_DETAIL[3] != 0).then_some(r.lethal_robots),
     })
 }
 
@@ -94,7 +99,7 @@ pub fn reply_for(
     }
     let (robot_count, values_per_robot, robot_values) = robots_to_wire(&evaluation.robots)?;
     let (status, reason, fell_at_s) = status_to_wire(&evaluation.status);
-    let (lethal_flags, lethal_joint, lethal_at_s, lethal_value, lethal_limit) =
+    let (lethal_flags, lethal_joint, lethal_robots, lethal_at_s, lethal_value, lethal_limit) =
         detail_to_wire(&evaluation.lethal);
     let mut objectives = [0.0; MAX_OBJECTIVES];
     objectives[..evaluation.objectives.len()].copy_from_slice(&evaluation.objectives);
@@ -112,6 +117,7 @@ pub fn reply_for(
         values_per_robot,
         lethal_flags,
         lethal_joint,
+        lethal_robots,
         fell_at_s,
         lethal_at_s,
         lethal_value,
@@ -139,6 +145,7 @@ pub fn refusal(job_id: u64, task_hash: u64, evaluator_id: u32, why: RefusalCode)
         values_per_robot: 0,
         lethal_flags: 0,
         lethal_joint: 0,
+        lethal_robots: [0, 0],
         fell_at_s: 0.0,
         lethal_at_s: 0.0,
         lethal_value: 0.0,
@@ -338,6 +345,7 @@ mod tests {
             at_s: Some(1.64),
             value: 20.6,
             limit: 5.0,
+            robots: Some([0, 2]),
         });
         Evaluation {
             status,

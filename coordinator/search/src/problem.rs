@@ -262,6 +262,7 @@ mod tests {
                     at_s: Some(1.6),
                     value,
                     limit: 4.5,
+                    robots: None,
                 }),
                 ..Evaluation::rejected(Status::Lethal(LethalReason::JointSpeed), 2)
             };

@@ -77,6 +77,7 @@ pub fn check_peaks(
                     at_s: Some(peak.at_s),
                     value: peak.value.abs(),
                     limit: allowed,
+                    robots: None,
                 }),
             });
         }

@@ -29,7 +29,7 @@ pub use scene::{
 };
 pub use servo::{ServoCommand, ServoControl, ServoParams, ServoProfile};
 pub use simulation::{
-    BALL_MOVING_MPS, BallContact, BallEnd, RobotOutcome, RollParams, SEATED_HOLD_S,
+    BALL_MOVING_MPS, BallContact, BallEnd, RobotOutcome, RobotTouch, RollParams, SEATED_HOLD_S,
     SEATED_MAX_SPEED_MPS, SEATED_MAX_TILT_RAD, SEATED_MIN_WEIGHT_SHARE, SceneRobot, SimOutcome,
     SimSettings, Simulation, Start, TraceRow, roll_to_rest, run, seated,
 };

@@ -113,6 +113,8 @@ pub struct Simulation {
     /// straight down: the tilt perturbs the robots, and the ball rolls as on
     /// the level (on a slope it could not lie still until the kick).
     ball_levelling: Option<Vector>,
+    /// With several robots: the robot each robot collider belongs to.
+    owners: std::collections::HashMap<ColliderHandle, usize>,
     pub settings: SimSettings,
     pub time_s: f64,
     pub steps: u64,
@@ -184,6 +186,15 @@ impl Simulation {
             }
             _ => None,
         };
+        let owners = if n > 1 {
+            robots
+                .iter()
+                .enumerate()
+                .flat_map(|(k, r)| r.robot.colliders.iter().flatten().map(move |&c| (c, k)))
+                .collect()
+        } else {
+            std::collections::HashMap::new()
+        };
         Ok(Simulation {
             world,
             robots,
@@ -191,6 +202,7 @@ impl Simulation {
             ball,
             box_collider,
             ball_levelling,
+            owners,
             settings: settings.clone(),
             time_s: 0.0,
             steps: 0,
@@ -255,6 +267,31 @@ impl Simulation {
             check_state(&r.reading)?;
         }
         Ok(())
+    }
+}
+
+impl Simulation {
+    /// The pairs of robots (lower index first) whose colliders are in
+    /// contact after the last step, each pair once, in order.
+    pub fn robot_contacts(&self) -> Vec<(usize, usize)> {
+        let mut pairs = Vec::new();
+        if self.owners.is_empty() {
+            return pairs;
+        }
+        for pair in self.world.contact_pairs() {
+            let (Some(&a), Some(&b)) = (
+                self.owners.get(&pair.collider1),
+                self.owners.get(&pair.collider2),
+            ) else {
+                continue;
+            };
+            if a != b && pair.has_any_active_contact() {
+                pairs.push((a.min(b), a.max(b)));
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        pairs
     }
 }
 
@@ -443,6 +480,8 @@ pub struct RobotOutcome {
     /// last unbroken stretch of steps, ending with the run, in which it was
     /// [`seated`]. 0 if the last step was not.
     pub seated_s: f64,
+    /// The first touch of another robot of the world, if any.
+    pub touched: Option<RobotTouch>,
     /// Recorded steps, if asked for.
     pub trace: Vec<TraceRow>,
 }
@@ -458,9 +497,19 @@ impl RobotOutcome {
             max_tracking_error_rad: 0.0,
             final_root: Isometry3::identity(),
             seated_s: 0.0,
+            touched: None,
             trace: Vec::new(),
         }
     }
+}
+
+/// A robot's first contact with another robot of its world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotTouch {
+    /// The end of the first step with a contact [s].
+    pub at_s: f64,
+    /// The other robot (its index in [`SimSettings::robots`]).
+    pub other: usize,
 }
 
 impl Default for RobotOutcome {
@@ -614,6 +663,17 @@ pub fn run<F: AsRef<[f64]>>(sim: &mut Simulation, frames: &[&[F]], record: bool)
         prev_toe = toe_now;
         if first.box_force_n > 0.0 && out.box_first_contact_s.is_none() {
             out.box_first_contact_s = Some(first.time_s);
+        }
+        for (a, b) in sim.robot_contacts() {
+            for (k, other) in [(a, b), (b, a)] {
+                let o = &mut out.robots[k];
+                if o.touched.is_none() {
+                    o.touched = Some(RobotTouch {
+                        at_s: sim.time_s,
+                        other,
+                    });
+                }
+            }
         }
         if sim.settings.stop_on_fall && out.robots.iter().all(|o| o.fell.is_some()) {
             break;

@@ -30,11 +30,14 @@ pub enum LethalReason {
     /// A joint's planned torque, by inverse dynamics, is over its limit
     /// (with the joint, the time, the torque and the limit).
     JointTorque = 10,
+    /// Two robots of a group would touch (with the two robots, the time and
+    /// the depth of the overlap of their planned bodies in [`LethalDetail`]).
+    RobotsCollide = 11,
 }
 
 impl LethalReason {
     /// Every reason, in code order.
-    pub const ALL: [LethalReason; 10] = [
+    pub const ALL: [LethalReason; 11] = [
         LethalReason::IkUnreachable,
         LethalReason::JointLimit,
         LethalReason::FeetInterpenetrate,
@@ -45,6 +48,7 @@ impl LethalReason {
         LethalReason::StartNotStanding,
         LethalReason::JointSpeed,
         LethalReason::JointTorque,
+        LethalReason::RobotsCollide,
     ];
 
     /// The reason whose `#[repr(u32)]` code is `code`.
@@ -109,6 +113,9 @@ pub struct LethalDetail {
     pub value: f64,
     /// The limit it broke.
     pub limit: f64,
+    /// The two robots concerned, by their index in the group.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robots: Option<[u32; 2]>,
 }
 
 /// Everything an evaluation returns. All but `cpu_s` are a pure function of
