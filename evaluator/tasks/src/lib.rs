@@ -11,6 +11,7 @@ mod dtlz;
 mod error;
 mod genome;
 mod genome_file;
+pub mod group;
 mod kick;
 mod null;
 mod population;

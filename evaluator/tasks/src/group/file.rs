@@ -1,0 +1,262 @@
+//! The group file: a TOML list of `[[robot]]` tables, each naming its motion
+//! file (relative to the group file), its place in the formation and how it
+//! plays the motion.
+//!
+//! ```toml
+//! [[robot]]
+//! motion = "dance.toml"   # a motion file, relative to this file
+//! x_m = 0.0               # where the robot's own frame lies in the world [m]
+//! y_m = 0.4
+//! heading_rad = 0.0       # optional, default 0: facing the world's x axis
+//! mirror = true           # optional, default false: the motion's mirror image
+//! offset_s = 0.5          # optional, default 0: starts this much later [s]
+//! ```
+//!
+//! Every error names the group file, its line and the field; an error inside
+//! a motion file names that file's own line and field as well.
+
+use std::path::{Path, PathBuf};
+
+use hoap_pipeline::toml_place::place;
+use hoap_pipeline::{Motion, MotionError};
+use hoap_sim::Placement;
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::{Group, Member};
+
+/// Largest group file read [bytes].
+pub const MAX_GROUP_BYTES: u64 = 64 << 10;
+/// Largest |x| or |y| of a robot's place [m].
+pub const MAX_PLACE_M: f64 = 20.0;
+/// Largest |heading| [rad].
+pub const MAX_HEADING_RAD: f64 = 2.0 * std::f64::consts::PI;
+/// Latest start of a robot's motion [s].
+pub const MAX_OFFSET_S: f64 = 60.0;
+
+/// A group file that could not be read, parsed or validated.
+#[derive(Debug, thiserror::Error)]
+pub enum GroupError {
+    #[error("{file}: cannot read")]
+    Io {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}:{line}: {field}: {message}")]
+    Invalid {
+        file: String,
+        line: usize,
+        field: String,
+        message: String,
+    },
+    /// A robot's motion file is unreadable or malformed.
+    #[error("{file}:{line}: {field}: {source}")]
+    Motion {
+        file: String,
+        line: usize,
+        field: String,
+        #[source]
+        source: Box<MotionError>,
+    },
+}
+
+impl GroupError {
+    /// The line of the group file the error points at, if any.
+    pub fn line(&self) -> Option<usize> {
+        match self {
+            GroupError::Io { .. } => None,
+            GroupError::Invalid { line, .. } | GroupError::Motion { line, .. } => Some(*line),
+        }
+    }
+
+    /// The field of the group file the error names, if any.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            GroupError::Io { .. } => None,
+            GroupError::Invalid { field, .. } | GroupError::Motion { field, .. } => Some(field),
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileT {
+    #[serde(rename = "robot", default)]
+    robots: Vec<RobotT>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotT {
+    motion: Spanned<String>,
+    x_m: Spanned<f64>,
+    y_m: Spanned<f64>,
+    #[serde(default)]
+    heading_rad: Option<Spanned<f64>>,
+    #[serde(default)]
+    mirror: Option<bool>,
+    #[serde(default)]
+    offset_s: Option<Spanned<f64>>,
+}
+
+/// Whether a TOML text is a group file rather than a motion file: it has
+/// `[[robot]]` tables (a motion has `[[keyframe]]`s). Text that is not TOML
+/// is neither; the motion parser then says where it breaks.
+pub fn is_group_text(text: &str) -> bool {
+    text.parse::<toml::Table>()
+        .is_ok_and(|t| t.contains_key("robot"))
+}
+
+/// Reads the text of a group file, at most [`MAX_GROUP_BYTES`].
+pub(super) fn read_text(path: &Path) -> Result<String, GroupError> {
+    use std::io::Read;
+    let file = path.display().to_string();
+    let io = |source| GroupError::Io {
+        file: file.clone(),
+        source,
+    };
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_GROUP_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(io)?;
+    if text.len() as u64 > MAX_GROUP_BYTES {
+        return Err(GroupError::Invalid {
+            file,
+            line: 1,
+            field: "(file)".into(),
+            message: format!("is larger than {MAX_GROUP_BYTES} bytes"),
+        });
+    }
+    Ok(text)
+}
+
+/// Parses and validates group text; `source_name` names it in errors, and
+/// motion files are found relative to `base_dir`.
+pub(super) fn parse(text: &str, source_name: &str, base_dir: &Path) -> Result<Group, GroupError> {
+    let invalid = |at: usize, field: String, message: String| {
+        let p = place(text, at);
+        GroupError::Invalid {
+            file: source_name.to_string(),
+            line: p.line,
+            field,
+            message,
+        }
+    };
+    let raw: FileT = toml::from_str(text).map_err(|e| {
+        let at = e.span().map_or(0, |s| s.start);
+        let field = quoted_field(e.message())
+            .or(place(text, at).key)
+            .unwrap_or_else(|| "(syntax)".into());
+        invalid(at, field, e.message().trim().to_string())
+    })?;
+    if raw.robots.is_empty() {
+        return Err(invalid(
+            0,
+            "robot".into(),
+            "a group needs at least one [[robot]]".into(),
+        ));
+    }
+    if raw.robots.len() > hoap_sim::MAX_ROBOTS {
+        return Err(invalid(
+            raw.robots[hoap_sim::MAX_ROBOTS].motion.span().start,
+            "robot".into(),
+            format!(
+                "{} robots; a group has at most {}",
+                raw.robots.len(),
+                hoap_sim::MAX_ROBOTS
+            ),
+        ));
+    }
+    let mut members = Vec::with_capacity(raw.robots.len());
+    for (k, r) in raw.robots.iter().enumerate() {
+        let number = |v: &Spanned<f64>, name: &str, lo: f64, hi: f64, what: &str| {
+            let x = *v.get_ref();
+            if x.is_finite() && (lo..=hi).contains(&x) {
+                Ok(x)
+            } else {
+                Err(invalid(
+                    v.span().start,
+                    format!("robot[{k}].{name}"),
+                    format!("{x} is not {what} in [{lo}, {hi}]"),
+                ))
+            }
+        };
+        let x_m = number(&r.x_m, "x_m", -MAX_PLACE_M, MAX_PLACE_M, "a place")?;
+        let y_m = number(&r.y_m, "y_m", -MAX_PLACE_M, MAX_PLACE_M, "a place")?;
+        let heading_rad = match &r.heading_rad {
+            Some(h) => number(
+                h,
+                "heading_rad",
+                -MAX_HEADING_RAD,
+                MAX_HEADING_RAD,
+                "a heading",
+            )?,
+            None => 0.0,
+        };
+        let offset_s = match &r.offset_s {
+            Some(o) => number(o, "offset_s", 0.0, MAX_OFFSET_S, "a start time")?,
+            None => 0.0,
+        };
+        let motion_file = r.motion.get_ref().clone();
+        let field = format!("robot[{k}].motion");
+        if motion_file.trim().is_empty() {
+            return Err(invalid(
+                r.motion.span().start,
+                field,
+                "names no motion file".into(),
+            ));
+        }
+        let path: PathBuf = base_dir.join(&motion_file);
+        let motion = Motion::load(&path).map_err(|source| GroupError::Motion {
+            file: source_name.to_string(),
+            line: place(text, r.motion.span().start).line,
+            field: field.clone(),
+            source: Box::new(source),
+        })?;
+        members.push(Member {
+            motion,
+            motion_file,
+            placement: Placement::new(x_m, y_m, heading_rad),
+            mirror: r.mirror.unwrap_or(false),
+            offset_s,
+        });
+    }
+    Ok(Group { members })
+}
+
+/// The field a TOML message names in backquotes (a missing or unknown field).
+fn quoted_field(message: &str) -> Option<String> {
+    for marker in ["missing field `", "unknown field `"] {
+        if let Some(i) = message.find(marker) {
+            let rest = &message[i + marker.len()..];
+            if let Some(j) = rest.find('`') {
+                return Some(rest[..j].to_string());
+            }
+        }
+    }
+    None
+}
+
+/// The group as file text, naming each robot's motion file as it was read.
+pub(super) fn to_text(group: &Group) -> String {
+    let mut out = String::from(
+        "# A group motion (hoap-evo): one [[robot]] per robot; motion files are\n\
+         # relative to this file. Units: metres, radians, seconds.\n",
+    );
+    for m in &group.members {
+        let p = m.placement;
+        out.push_str(&format!(
+            "\n[[robot]]\nmotion = {}\nx_m = {:?}\ny_m = {:?}\nheading_rad = {:?}\nmirror = {}\noffset_s = {:?}\n",
+            toml::Value::String(m.motion_file.clone()),
+            p.x_m,
+            p.y_m,
+            p.heading_rad,
+            m.mirror,
+            m.offset_s
+        ));
+    }
+    out
+}

@@ -1,0 +1,436 @@
+//! A group motion: several HOAP-1s on one floor, each at its place of a
+//! formation, each playing its own motion file or a shared one, mirrored
+//! (left and right swapped) and started later as its group file says.
+//!
+//! How a group is played:
+//! 1. every distinct motion is planned once by the pipeline, in the robot's
+//!    own frame; a mirrored robot plays the mirror image of its plan
+//!    ([`hoap_models::MirrorMap`]: exact, since HOAP-1 is symmetric), a
+//!    later one holds its first frame for its offset (rounded to the 2 ms
+//!    control period);
+//! 2. the kinematic pre-check ([`first_collision`]) carries every robot's
+//!    planned collision boxes into the world, frame by frame, and refuses a
+//!    group whose robots would touch (`RobotsCollide`, with both robots and
+//!    the time);
+//! 3. all robots are simulated together in one rapier world, each with its
+//!    own parameters; contacts between robots are reported per robot
+//!    ([`hoap_sim::RobotTouch`]);
+//! 4. per robot: its fall, chest speed, tilt, tracking error and when it
+//!    reached each keyframe; for the group: how many stand, and the
+//!    synchrony.
+//!
+//! **Synchrony.** Robot i's keyframe k is due at `t_ik = offset_i +
+//! time_ik`. Its lag there is the time shift of its plan that best fits its
+//! simulated joints (least squares over the 20 joints, from half the gap to
+//! the keyframe before to half the gap to the one after; shifts from
+//! −0.1 s to +0.3 s, the smallest of equal fits); it *arrives* at due + lag.
+//! The group's sync error is the largest spread of the standing robots'
+//! lags at one keyframe index (keyframes are matched by index; keyframe 0,
+//! the standing start, is not counted; a robot with fewer keyframes takes
+//! part in its own). Robots that share a motion and a clock have a sync
+//! error of 0 when every robot plays it alike; a robot whose servos lag
+//! shows as the spread. The choreography's own spread, the largest spread
+//! of due times at one keyframe index, is reported beside it.
+
+mod clearance;
+mod file;
+
+pub use clearance::{Collision, first_collision};
+pub use file::{
+    GroupError, MAX_GROUP_BYTES, MAX_HEADING_RAD, MAX_OFFSET_S, MAX_PLACE_M, is_group_text,
+};
+
+use std::path::Path;
+
+use hoap_evaluation::{LethalDetail, LethalReason};
+use hoap_models::{MirrorMap, Robot, mirror_pose};
+use hoap_pipeline::dynamics::PlannedPeaks;
+use hoap_pipeline::{Frame, JointLimits, Motion, Support, Trajectory};
+use hoap_sim::{
+    BodyError, FallCause, Placement, RobotInstance, RobotMotion, RobotTouch, SceneParams,
+    SimSettings, TraceRow,
+};
+use serde::Serialize;
+
+/// One robot of a group: what it plays and where.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Member {
+    pub motion: Motion,
+    /// The motion file, as the group file names it (relative to it).
+    pub motion_file: String,
+    pub placement: Placement,
+    /// Plays the motion's mirror image (left and right swapped).
+    pub mirror: bool,
+    /// Starts this long after the group's start [s].
+    pub offset_s: f64,
+}
+
+/// Robots that dance together.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Group {
+    pub members: Vec<Member>,
+}
+
+/// Why a group cannot be played: a robot's motion is infeasible, or two
+/// robots would collide.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroupInfeasible {
+    /// The robot whose motion is infeasible (`None` for a collision).
+    pub robot: Option<usize>,
+    pub reason: LethalReason,
+    /// On the group's clock [s].
+    pub time_s: f64,
+    pub detail: String,
+    pub data: Option<LethalDetail>,
+}
+
+/// The group's plans, every robot's in its own frame on the group's clock.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroupPlan {
+    pub trajectories: Vec<Trajectory>,
+    /// Every robot's worst planned joint speed and torque.
+    pub peaks: Vec<PlannedPeaks>,
+    /// Every robot's keyframes' due times on the group's clock [s].
+    pub due_s: Vec<Vec<f64>>,
+}
+
+/// What one robot of a played group did.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MemberResult {
+    /// The first fall: time [s] and cause.
+    pub fell_at_s: Option<f64>,
+    pub fall_cause: Option<String>,
+    pub chest_vmax_mps: f64,
+    pub max_tilt_rad: f64,
+    pub max_tracking_error_rad: f64,
+    /// The first touch of another robot: time [s] and the other robot.
+    pub touched_at_s: Option<f64>,
+    pub touched_robot: Option<usize>,
+    /// When it reached keyframes 1.. (see the module docs) [s]; empty after a fall.
+    pub arrivals_s: Vec<f64>,
+    /// Mean of arrival − due over those keyframes [s].
+    pub mean_lag_s: Option<f64>,
+    /// The plan's worst joint speed [rad/s] and torque [N·m].
+    pub planned_max_joint_speed_rad_s: f64,
+    pub planned_max_joint_torque_nm: f64,
+}
+
+/// A played group.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroupRun {
+    pub robots: Vec<MemberResult>,
+    /// Robots that did not fall.
+    pub standing: usize,
+    /// The largest spread of the standing robots' lags at one keyframe [s]
+    /// (`None` with fewer than two standing robots).
+    pub sync_error_s: Option<f64>,
+    /// The largest spread of due times at one keyframe: the choreography's [s].
+    pub due_spread_s: f64,
+    /// The simulation failed (non-finite or exploded state).
+    pub error: Option<hoap_evaluation::ErrorKind>,
+    pub steps: u64,
+    /// Every robot's recorded steps.
+    pub traces: Vec<Vec<TraceRow>>,
+}
+
+impl Group {
+    /// Reads and validates a group file and every motion file it names.
+    pub fn load(path: impl AsRef<Path>) -> Result<Group, GroupError> {
+        let path = path.as_ref();
+        let text = file::read_text(path)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Group::from_toml_str(&text, &path.display().to_string(), base)
+    }
+
+    /// Parses group text; `source_name` names it in errors, motion files are
+    /// read relative to `base_dir`.
+    pub fn from_toml_str(
+        text: &str,
+        source_name: &str,
+        base_dir: &Path,
+    ) -> Result<Group, GroupError> {
+        file::parse(text, source_name, base_dir)
+    }
+
+    /// The group as a group file's text (motion files named as read).
+    pub fn to_toml_string(&self) -> String {
+        file::to_text(self)
+    }
+
+    pub fn placements(&self) -> Vec<Placement> {
+        self.members.iter().map(|m| m.placement).collect()
+    }
+
+    /// A plain floor with `robots[k]` (its own parameters) at member k's
+    /// place, every robot's servos as they are.
+    pub fn settings(&self, robots: &[RobotInstance]) -> SimSettings {
+        let mut settings = SimSettings::new(SceneParams::plain());
+        settings.robots = self
+            .members
+            .iter()
+            .zip(robots)
+            .map(|(m, r)| r.clone().placed(m.placement))
+            .collect();
+        settings
+    }
+
+    /// Plans every robot's motion (each distinct one once), mirrors and
+    /// delays it, and checks that no two robots' planned bodies meet.
+    pub fn plan(&self, limits: Option<JointLimits>) -> Result<GroupPlan, GroupInfeasible> {
+        let robot = Robot::hoap1_ref();
+        let map = robot
+            .mirror_map()
+            .expect("the built-in HOAP-1 is left-right symmetric");
+        let mut planned: Vec<(&Motion, hoap_pipeline::Plan)> = Vec::new();
+        let mut out = GroupPlan {
+            trajectories: Vec::new(),
+            peaks: Vec::new(),
+            due_s: Vec::new(),
+        };
+        for (k, m) in self.members.iter().enumerate() {
+            let plan = match planned.iter().find(|(motion, _)| **motion == m.motion) {
+                Some((_, p)) => p.clone(),
+                None => {
+                    let p = crate::simulate::plan_motion_full(&m.motion, limits).map_err(|e| {
+                        GroupInfeasible {
+                            robot: Some(k),
+                            reason: e.reason,
+                            time_s: e.time_s + m.offset_s,
+                            detail: format!("robot {k} ({}): {}", m.motion_file, e.detail),
+                            data: e.data,
+                        }
+                    })?;
+                    planned.push((&m.motion, p.clone()));
+                    p
+                }
+            };
+            let peaks = plan
+                .report
+                .peaks
+                .unwrap_or_else(|| hoap_pipeline::dynamics::planned_peaks(robot, &plan.trajectory));
+            let mut traj = plan.trajectory;
+            if m.mirror {
+                traj = mirrored(&traj, &map);
+            }
+            let steps = (m.offset_s / traj.dt).round() as usize;
+            let traj = delayed(&traj, steps);
+            let start = steps as f64 * traj.dt;
+            out.due_s.push(
+                m.motion
+                    .keyframes
+                    .iter()
+                    .map(|k| start + k.time_s)
+                    .collect(),
+            );
+            out.trajectories.push(traj);
+            out.peaks.push(peaks);
+        }
+        if let Some(c) = first_collision(robot, &self.placements(), &out.trajectories) {
+            return Err(GroupInfeasible {
+                robot: None,
+                reason: LethalReason::RobotsCollide,
+                time_s: c.at_s,
+                detail: format!(
+                    "robots {} and {} meet at {:.3} s ({} against {}, {:.1} mm deep)",
+                    c.robots[0],
+                    c.robots[1],
+                    c.at_s,
+                    c.links[0],
+                    c.links[1],
+                    c.depth_m * 1e3
+                ),
+                data: Some(LethalDetail {
+                    joint: None,
+                    at_s: Some(c.at_s),
+                    value: c.depth_m,
+                    limit: 0.0,
+                    robots: Some([c.robots[0] as u32, c.robots[1] as u32]),
+                }),
+            });
+        }
+        Ok(out)
+    }
+}
+
+/// The mirror image of a trajectory (in the robot's own frame): joints by
+/// `map`, every pose and point reflected in the sagittal plane, the feet
+/// swapped.
+pub fn mirrored(traj: &Trajectory, map: &MirrorMap) -> Trajectory {
+    let flip = |p: [f64; 2]| [p[0], -p[1]];
+    Trajectory {
+        dt: traj.dt,
+        frames: traj
+            .frames
+            .iter()
+            .map(|f| Frame {
+                time_s: f.time_s,
+                q: map.joints(&f.q),
+                waist: mirror_pose(&f.waist),
+                zmp_desired: flip(f.zmp_desired),
+                zmp_computed: flip(f.zmp_computed),
+                com: [f.com[0], -f.com[1], f.com[2]],
+                support: Support {
+                    left: f.support.right.map(|p| mirror_pose(&p)),
+                    right: f.support.left.map(|p| mirror_pose(&p)),
+                },
+            })
+            .collect(),
+    }
+}
+
+/// A trajectory that holds its first frame for `steps` periods, then plays.
+pub fn delayed(traj: &Trajectory, steps: usize) -> Trajectory {
+    if steps == 0 {
+        return traj.clone();
+    }
+    let mut frames = Vec::with_capacity(traj.frames.len() + steps);
+    for i in 0..steps {
+        let mut f = traj.frames[0];
+        f.time_s = i as f64 * traj.dt;
+        frames.push(f);
+    }
+    let shift = steps as f64 * traj.dt;
+    for f in &traj.frames {
+        let mut f = *f;
+        f.time_s += shift;
+        frames.push(f);
+    }
+    Trajectory {
+        dt: traj.dt,
+        frames,
+    }
+}
+
+/// Simulates the group's robots together (robot k of `settings` playing
+/// `plan.trajectories[k]`), recording every step, and measures each robot
+/// and the group.
+pub fn play(settings: &SimSettings, plan: &GroupPlan) -> Result<GroupRun, BodyError> {
+    let inputs: Vec<_> = plan
+        .trajectories
+        .iter()
+        .map(crate::simulate::simulation_inputs)
+        .collect();
+    let motions: Vec<RobotMotion> = inputs
+        .iter()
+        .map(|(root, q0, frames)| RobotMotion { root, q0, frames })
+        .collect();
+    let mut sim = hoap_sim::simulate(settings, &motions, true)?;
+    let outcome = &mut sim.outcome;
+    let mut robots = Vec::with_capacity(outcome.robots.len());
+    let mut traces = Vec::with_capacity(outcome.robots.len());
+    for (k, o) in outcome.robots.iter_mut().enumerate() {
+        let trace = std::mem::take(&mut o.trace);
+        let arrivals_s = if o.fell.is_none() && outcome.error.is_none() {
+            arrivals(&plan.trajectories[k], &plan.due_s[k], &trace)
+        } else {
+            Vec::new()
+        };
+        let lags: Vec<f64> = arrivals_s
+            .iter()
+            .zip(&plan.due_s[k][1..])
+            .map(|(a, d)| a - d)
+            .collect();
+        let peaks = &plan.peaks[k];
+        robots.push(MemberResult {
+            fell_at_s: o.fell.map(|(t, _)| t),
+            fall_cause: o.fell.map(|(_, c): (f64, FallCause)| format!("{c:?}")),
+            chest_vmax_mps: o.chest_vmax_mps,
+            max_tilt_rad: o.max_tilt_rad,
+            max_tracking_error_rad: o.max_tracking_error_rad,
+            touched_at_s: o.touched.map(|t: RobotTouch| t.at_s),
+            touched_robot: o.touched.map(|t| t.other),
+            mean_lag_s: (!lags.is_empty()).then(|| lags.iter().sum::<f64>() / lags.len() as f64),
+            arrivals_s,
+            planned_max_joint_speed_rad_s: peaks.speed.value.abs(),
+            planned_max_joint_torque_nm: peaks.torque.value.abs(),
+        });
+        traces.push(trace);
+    }
+    let standing = robots.iter().filter(|r| r.fell_at_s.is_none()).count();
+    Ok(GroupRun {
+        sync_error_s: sync_error(&robots, &plan.due_s),
+        due_spread_s: due_spread(&plan.due_s),
+        standing,
+        robots,
+        error: outcome.error,
+        steps: outcome.steps,
+        traces,
+    })
+}
+
+/// How far the servos may run behind the plan, or ahead of it, in the
+/// search for a robot's lag at a keyframe [s].
+const MAX_LAG_S: f64 = 0.3;
+const MAX_LEAD_S: f64 = 0.1;
+
+/// When the robot reached each keyframe but the first: due time plus its
+/// lag there, the time shift of the plan that best fits (least squares over
+/// the 20 joints) the simulated joints within half the gaps to the
+/// neighbouring keyframes.
+fn arrivals(traj: &Trajectory, due_s: &[f64], trace: &[TraceRow]) -> Vec<f64> {
+    let dt = traj.dt;
+    let step = |t: f64| (t / dt).round() as i64;
+    let last = traj.frames.len() as i64 - 1;
+    let mut out = Vec::with_capacity(due_s.len().saturating_sub(1));
+    for k in 1..due_s.len() {
+        let before = (due_s[k] - due_s[k - 1]) / 2.0;
+        let after = due_s.get(k + 1).map_or(before, |n| (n - due_s[k]) / 2.0);
+        // Trace row s holds the joints after step s + 1, which played frame s + 1.
+        let start = (step(due_s[k] - before) - 1).max(0);
+        let end = (step(due_s[k] + after) - 1).min(trace.len() as i64);
+        if start >= end {
+            continue;
+        }
+        let misfit = |shift: i64| -> f64 {
+            (start..end)
+                .map(|s| {
+                    let frame = (s + 1 - shift).clamp(0, last) as usize;
+                    trace[s as usize]
+                        .q
+                        .iter()
+                        .zip(&traj.frames[frame].q)
+                        .map(|(a, b)| (a - b) * (a - b))
+                        .sum::<f64>()
+                })
+                .sum()
+        };
+        let best = (-step(MAX_LEAD_S)..=step(MAX_LAG_S))
+            .map(|shift| (shift, misfit(shift)))
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.abs().cmp(&b.0.abs())));
+        if let Some((shift, _)) = best {
+            out.push(due_s[k] + shift as f64 * dt);
+        }
+    }
+    out
+}
+
+/// The largest spread of the standing robots' lags at one keyframe index.
+fn sync_error(robots: &[MemberResult], due_s: &[Vec<f64>]) -> Option<f64> {
+    let keyframes = due_s.iter().map(|d| d.len()).max().unwrap_or(0);
+    let mut worst: Option<f64> = None;
+    for k in 1..keyframes {
+        let lags: Vec<f64> = robots
+            .iter()
+            .zip(due_s)
+            .filter_map(|(r, d)| Some(r.arrivals_s.get(k - 1)? - d.get(k)?))
+            .collect();
+        if lags.len() >= 2 {
+            let spread = lags.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - lags.iter().copied().fold(f64::INFINITY, f64::min);
+            worst = Some(worst.map_or(spread, |w: f64| w.max(spread)));
+        }
+    }
+    worst
+}
+
+/// The largest spread of due times at one keyframe index.
+fn due_spread(due_s: &[Vec<f64>]) -> f64 {
+    let keyframes = due_s.iter().map(|d| d.len()).max().unwrap_or(0);
+    (0..keyframes)
+        .map(|k| {
+            let at: Vec<f64> = due_s.iter().filter_map(|d| d.get(k).copied()).collect();
+            at.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - at.iter().copied().fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
+}

@@ -1,0 +1,215 @@
+//! Group motions: the file's errors, the mirror, the kinematic pre-check of
+//! robots that would touch, contacts in the simulation, and synchrony.
+
+use std::path::{Path, PathBuf};
+
+use hoap_sim::RobotInstance;
+use hoap_tasks::LethalReason;
+use hoap_tasks::group::{Group, GroupError, play};
+
+fn fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures")
+}
+
+fn motions() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/motions")
+}
+
+/// Two robots face to face, `apart` metres, raising their arms forward.
+fn arms_meeting(apart: f64) -> Group {
+    let text = format!(
+        "[[robot]]\nmotion = \"arms_forward.toml\"\nx_m = 0.0\ny_m = 0.0\n\n\
+         [[robot]]\nmotion = \"arms_forward.toml\"\nx_m = {apart}\ny_m = 0.0\nheading_rad = 3.141592653589793\n"
+    );
+    Group::from_toml_str(&text, "arms.toml", &fixtures()).unwrap()
+}
+
+fn nominal(n: usize) -> Vec<RobotInstance> {
+    vec![RobotInstance::hoap1(); n]
+}
+
+#[test]
+fn robots_whose_arms_meet_are_refused_with_both_robots_and_the_time() {
+    let e = arms_meeting(0.25).plan(None).unwrap_err();
+    assert_eq!(e.reason, LethalReason::RobotsCollide, "{e:?}");
+    let d = e.data.expect("a detail");
+    assert_eq!(d.robots, Some([0, 1]));
+    // The arms rise from 0 s to 1.0 s: they meet on the way up.
+    assert!(e.time_s > 0.2 && e.time_s < 1.0, "{e:?}");
+    assert_eq!(d.at_s, Some(e.time_s));
+    assert!(d.value > 0.0, "{d:?}");
+    assert!(e.detail.contains("robots 0 and 1"), "{}", e.detail);
+    assert!(
+        e.detail.contains("arm") || e.detail.contains("forearm"),
+        "{}",
+        e.detail
+    );
+}
+
+#[test]
+fn the_same_robots_half_a_metre_apart_pass_and_stand_untouched() {
+    let group = arms_meeting(0.5);
+    let plan = group.plan(None).expect("no collision 0.5 m apart");
+    let run = play(&group.settings(&nominal(2)), &plan).unwrap();
+    assert_eq!(run.error, None);
+    assert_eq!(run.standing, 2, "{:?}", run.robots);
+    for r in &run.robots {
+        assert_eq!(r.touched_at_s, None, "{r:?}");
+    }
+}
+
+#[test]
+fn a_simulated_contact_between_robots_is_reported_for_both() {
+    // Planned 0.5 m apart (the pre-check passes), played 0.25 m apart: the
+    // simulation's own contacts are what is reported.
+    let plan = arms_meeting(0.5).plan(None).unwrap();
+    let close = arms_meeting(0.25);
+    let run = play(&close.settings(&nominal(2)), &plan).unwrap();
+    let (a, b) = (&run.robots[0], &run.robots[1]);
+    assert_eq!(a.touched_robot, Some(1), "{a:?}");
+    assert_eq!(b.touched_robot, Some(0), "{b:?}");
+    let at = a.touched_at_s.unwrap();
+    assert_eq!(b.touched_at_s, Some(at));
+    assert!(at > 0.2 && at < 1.2, "touched at {at}");
+}
+
+#[test]
+fn a_mirrored_robot_plays_the_mirror_image() {
+    // The dance turns its waist and swings its arms unevenly: a mirror
+    // image differs from the original.
+    let text = "[[robot]]\nmotion = \"dance.toml\"\nx_m = 0.0\ny_m = 0.0\n\n\
+                [[robot]]\nmotion = \"dance.toml\"\nx_m = 0.0\ny_m = 1.0\nmirror = true\n";
+    let group = Group::from_toml_str(text, "g.toml", &motions()).unwrap();
+    let plan = group.plan(None).unwrap();
+    let robot = hoap_models::Robot::hoap1();
+    let map = robot.mirror_map().unwrap();
+    let (l_roll, r_roll) = (17, 7); // shoulder rolls
+    let (original, mirrored) = (&plan.trajectories[0], &plan.trajectories[1]);
+    for (f, m) in original.frames.iter().zip(&mirrored.frames) {
+        assert_eq!(m.q, map.joints(&f.q));
+        assert_eq!(m.q[r_roll], -f.q[l_roll]);
+        assert_eq!(m.waist.translation.y, -f.waist.translation.y);
+        assert_eq!(m.support.left.is_some(), f.support.right.is_some());
+    }
+    // At 1.6 s the dance stands on its left foot; the mirror on its right.
+    let k = 800;
+    assert!(original.frames[k].support.right.is_none());
+    assert!(mirrored.frames[k].support.left.is_none());
+    assert!(original.frames[k].q != mirrored.frames[k].q);
+    let run = play(&group.settings(&nominal(2)), &plan).unwrap();
+    assert_eq!(run.standing, 2, "{:?}", run.robots);
+    // Simulated, the mirror image's joints are the original's, mirrored, to
+    // within the servos' tracking.
+    for s in [400, 800, 1600] {
+        let (a, b) = (&run.traces[0][s].q, &run.traces[1][s].q);
+        let expected = map.joints(&a.as_slice().try_into().unwrap());
+        let worst = expected
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 0.02, "step {s}: {worst} rad apart");
+    }
+    // And its waist sways to the other side of its place.
+    let y = |k: usize, s: usize| run.traces[k][s].root.translation.y;
+    assert!(
+        (y(0, 800) + (y(1, 800) - 1.0)).abs() < 0.005,
+        "{} {}",
+        y(0, 800),
+        y(1, 800)
+    );
+    assert!(
+        y(0, 800).abs() > 0.01,
+        "the dance shifts its weight: {}",
+        y(0, 800)
+    );
+}
+
+#[test]
+fn the_shipped_trio_stands_in_unison_and_a_lagging_robot_shows_in_the_sync_error() {
+    let group = Group::load(motions().join("trio.toml")).unwrap();
+    assert_eq!(group.members.len(), 3);
+    let plan = group.plan(None).expect("the trio is feasible");
+    // The middle robot follows 0.8 s later.
+    assert!((plan.due_s[1][1] - plan.due_s[0][1] - 0.8).abs() < 1e-9);
+    let run = play(&group.settings(&nominal(3)), &plan).unwrap();
+    assert_eq!(run.error, None);
+    assert_eq!(run.standing, 3, "{:?}", run.robots);
+    assert!(
+        (run.due_spread_s - 0.8).abs() < 1e-9,
+        "{}",
+        run.due_spread_s
+    );
+    let sync = run.sync_error_s.unwrap();
+    eprintln!(
+        "nominal trio: sync error {sync} s, lags {:?}",
+        run.robots.iter().map(|r| r.mean_lag_s).collect::<Vec<_>>()
+    );
+    // Nominal robots lag their plans alike (to a step or two).
+    assert!(sync <= 0.006, "sync error {sync}");
+    for r in &run.robots {
+        assert_eq!(r.touched_at_s, None);
+        assert_eq!(r.arrivals_s.len(), 4);
+    }
+    // Robot 2 hears its commands 20 steps (40 ms) late.
+    let mut robots = nominal(3);
+    robots[2].latency_steps = 20;
+    let late = play(&group.settings(&robots), &plan).unwrap();
+    let sync = late.sync_error_s.unwrap();
+    eprintln!("robot 2 late by 40 ms: sync error {sync} s");
+    assert!((0.03..=0.05).contains(&sync), "sync error {sync}");
+    let lag = |k: usize| late.robots[k].mean_lag_s.unwrap();
+    assert!(lag(2) - lag(0) > 0.03, "{} {}", lag(2), lag(0));
+}
+
+#[test]
+fn group_files_name_the_line_and_the_field_of_what_is_wrong() {
+    let err = |text: &str| Group::from_toml_str(text, "g.toml", &fixtures()).unwrap_err();
+    let e = err("[[robot]]\nmotion = \"arms_forward.toml\"\nx_m = 0.0\ny_m = nan\n");
+    assert_eq!(
+        (e.line(), e.field()),
+        (Some(4), Some("robot[0].y_m")),
+        "{e}"
+    );
+    let e = err("[[robot]]\nmotion = \"arms_forward.toml\"\nx_m = 0.0\n");
+    assert_eq!(e.field(), Some("y_m"), "{e}");
+    let e = err("[[robot]]\nmotion = \"arms_forward.toml\"\nx_m = 0.0\ny_m = 0.0\nspeed = 2\n");
+    assert_eq!((e.line(), e.field()), (Some(5), Some("speed")), "{e}");
+    let e = err("[[robot]]\nmotion = \"arms_forward.toml\"\nx_m = 0.0\ny_m = 0.0\noffset_s = -1\n");
+    assert_eq!(e.field(), Some("robot[0].offset_s"), "{e}");
+    let e = err("[[robot]]\nmotion = \"nowhere.toml\"\nx_m = 0.0\ny_m = 0.0\n");
+    assert!(matches!(e, GroupError::Motion { .. }), "{e}");
+    assert_eq!((e.line(), e.field()), (Some(2), Some("robot[0].motion")));
+    assert!(e.to_string().contains("nowhere.toml"), "{e}");
+    let e = err("# nothing\n");
+    assert_eq!(e.field(), Some("robot"), "{e}");
+    let many = "[[robot]]\nmotion = \"arms_forward.toml\"\nx_m = 0.0\ny_m = 0.0\n".repeat(17);
+    let e = err(&many);
+    assert!(e.to_string().contains("at most 16"), "{e}");
+    // A bad motion file names its own line and field too.
+    let dir = std::env::temp_dir().join(format!("hoap-group-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("bad.toml"), "[[keyframe]]\ntime_s = \"soon\"\n").unwrap();
+    let e = Group::from_toml_str(
+        "[[robot]]\nmotion = \"bad.toml\"\nx_m = 0.0\ny_m = 0.0\n",
+        "g.toml",
+        &dir,
+    )
+    .unwrap_err();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let text = e.to_string();
+    assert!(text.starts_with("g.toml:2: robot[0].motion: "), "{text}");
+    assert!(text.contains("bad.toml:2"), "{text}");
+}
+
+#[test]
+fn a_group_file_written_reads_back_the_same() {
+    let group = Group::load(motions().join("trio.toml")).unwrap();
+    let text = group.to_toml_string();
+    let again = Group::from_toml_str(&text, "again.toml", &motions()).unwrap();
+    assert_eq!(again, group);
+    assert!(hoap_tasks::group::is_group_text(&text));
+    assert!(!hoap_tasks::group::is_group_text(
+        &std::fs::read_to_string(motions().join("dance.toml")).unwrap()
+    ));
+}
