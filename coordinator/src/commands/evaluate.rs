@@ -90,6 +90,9 @@ pub(crate) fn run(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
     if crate::figures::sit::is_genes_file(&args.motion) {
         return run_genes(args, ctx);
     }
+    if super::group::is_group_file(&args.motion) {
+        return super::group::evaluate(args, ctx);
+    }
     let servo = args.servo.unwrap_or_default();
     // The sit has no population: `population::play` refuses it.
     if args.population.robots.is_some() && args.trace.is_some() {
@@ -235,7 +238,7 @@ fn run_genes(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure> {
 }
 
 /// The joint limits `--limits` names (the default: a run's, `hoap1`).
-fn joint_limits(args: &EvaluateArgs) -> Option<hoap_pipeline::JointLimits> {
+pub(crate) fn joint_limits(args: &EvaluateArgs) -> Option<hoap_pipeline::JointLimits> {
     hoap_tasks::LimitsOptions {
         joints: args.limits.unwrap_or_default(),
         ..hoap_tasks::LimitsOptions::default()

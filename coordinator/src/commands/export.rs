@@ -41,6 +41,9 @@ struct ExportSummary {
 }
 
 pub(crate) fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
+    if super::group::is_group_file(&args.motion) {
+        return super::group::export(args, ctx);
+    }
     let motion = Motion::load(&args.motion).input()?;
     super::writable_dir(&args.out, "--out")?;
     let robot = Robot::hoap1();
@@ -136,7 +139,7 @@ pub(crate) fn run(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
 /// run's and a design's: `hoap1`, 90 % of the URDF's limits, so that a servo
 /// can still catch up), naming the joint, the time, the value and the limit;
 /// `None` within them.
-fn over_limits(p: &super::PlannedLimits) -> Option<String> {
+pub(crate) fn over_limits(p: &super::PlannedLimits) -> Option<String> {
     let share = hoap_tasks::LimitsOptions::default()
         .joint_limits()
         .map_or(1.0, |l| l.share);

@@ -7,6 +7,7 @@ pub(crate) mod evaluate;
 pub(crate) mod export;
 pub(crate) mod extract;
 pub(crate) mod figures;
+pub(crate) mod group;
 pub(crate) mod model;
 pub(crate) mod population;
 pub(crate) mod resume;

@@ -10,7 +10,15 @@
 //! heading_rad = 0.0       # optional, default 0: facing the world's x axis
 //! mirror = true           # optional, default false: the motion's mirror image
 //! offset_s = 0.5          # optional, default 0: starts this much later [s]
+//!
+//! [differ]                # optional: robots that differ (docs/robots.md)
+//! seed = 7                # robot k is draw k of this seed
+//! scale = 1.0             # optional, default 1: every range times this
 //! ```
+//!
+//! Without `[differ]` every robot is the nominal HOAP-1. With it, robot k
+//! is draw k of the default distribution of robots that differ, but for the
+//! floor tilt: the robots share one floor, which stays level.
 //!
 //! Every error names the group file, its line and the field; an error inside
 //! a motion file names that file's own line and field as well.
@@ -84,6 +92,16 @@ impl GroupError {
 struct FileT {
     #[serde(rename = "robot", default)]
     robots: Vec<RobotT>,
+    #[serde(default)]
+    differ: Option<DifferT>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DifferT {
+    seed: u64,
+    #[serde(default)]
+    scale: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -224,7 +242,30 @@ pub(super) fn parse(text: &str, source_name: &str, base_dir: &Path) -> Result<Gr
             offset_s,
         });
     }
-    Ok(Group { members })
+    let differ = match raw.differ {
+        None => None,
+        Some(d) => {
+            let scale = match &d.scale {
+                None => 1.0,
+                Some(s) => {
+                    let x = *s.get_ref();
+                    if !(x.is_finite() && (0.0..=crate::MAX_ROBOTS_SCALE).contains(&x)) {
+                        return Err(invalid(
+                            s.span().start,
+                            "differ.scale".into(),
+                            format!("{x} is not a scale in [0, {}]", crate::MAX_ROBOTS_SCALE),
+                        ));
+                    }
+                    x
+                }
+            };
+            Some(super::Differ {
+                seed: d.seed,
+                scale,
+            })
+        }
+    };
+    Ok(Group { members, differ })
 }
 
 /// The field a TOML message names in backquotes (a missing or unknown field).
@@ -256,6 +297,12 @@ pub(super) fn to_text(group: &Group) -> String {
             p.heading_rad,
             m.mirror,
             m.offset_s
+        ));
+    }
+    if let Some(d) = group.differ {
+        out.push_str(&format!(
+            "\n[differ]\nseed = {}\nscale = {:?}\n",
+            d.seed, d.scale
         ));
     }
     out

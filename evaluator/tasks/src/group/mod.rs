@@ -47,8 +47,8 @@ use hoap_models::{MirrorMap, Robot, mirror_pose};
 use hoap_pipeline::dynamics::PlannedPeaks;
 use hoap_pipeline::{Frame, JointLimits, Motion, Support, Trajectory};
 use hoap_sim::{
-    BodyError, FallCause, Placement, RobotInstance, RobotMotion, RobotTouch, SceneParams,
-    SimSettings, TraceRow,
+    BodyError, FallCause, Placement, RobotInstance, RobotMotion, RobotSample, RobotTouch,
+    SceneParams, SimSettings, TraceRow,
 };
 use serde::Serialize;
 
@@ -69,6 +69,17 @@ pub struct Member {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Group {
     pub members: Vec<Member>,
+    /// The robots differ, drawn from the default distribution; `None`:
+    /// every robot is the nominal one.
+    pub differ: Option<Differ>,
+}
+
+/// How a group's robots are drawn: robot k is draw k of `seed` from the
+/// default [`hoap_sim::RobotDistribution`] scaled by `scale`, on a level floor.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Differ {
+    pub seed: u64,
+    pub scale: f64,
 }
 
 /// Why a group cannot be played: a robot's motion is infeasible, or two
@@ -159,6 +170,26 @@ impl Group {
 
     pub fn placements(&self) -> Vec<Placement> {
         self.members.iter().map(|m| m.placement).collect()
+    }
+
+    /// The group's robots: `nominal` for each, or with `[differ]` drawn
+    /// around it (pushes within the group's longest plan, `duration_s`).
+    /// The floor stays level: its tilt is one for all, and is not drawn.
+    pub fn robots(&self, nominal: &RobotInstance, duration_s: f64) -> Vec<RobotSample> {
+        (0..self.members.len())
+            .map(|k| match self.differ {
+                None => RobotSample {
+                    robot: nominal.clone(),
+                    floor_tilt_rad: [0.0, 0.0],
+                },
+                Some(d) => RobotSample {
+                    floor_tilt_rad: [0.0, 0.0],
+                    ..hoap_sim::RobotDistribution::default()
+                        .scaled(d.scale)
+                        .sample(nominal, d.seed, k, duration_s)
+                },
+            })
+            .collect()
     }
 
     /// A plain floor with `robots[k]` (its own parameters) at member k's
@@ -278,7 +309,8 @@ pub fn mirrored(traj: &Trajectory, map: &MirrorMap) -> Trajectory {
     }
 }
 
-/// A trajectory that holds its first frame for `steps` periods, then plays.
+/// A trajectory that holds its first frame for `steps` periods, then plays
+/// (frame j at time j·dt).
 pub fn delayed(traj: &Trajectory, steps: usize) -> Trajectory {
     if steps == 0 {
         return traj.clone();
@@ -289,10 +321,10 @@ pub fn delayed(traj: &Trajectory, steps: usize) -> Trajectory {
         f.time_s = i as f64 * traj.dt;
         frames.push(f);
     }
-    let shift = steps as f64 * traj.dt;
-    for f in &traj.frames {
+    // Times by index, as the pipeline's own frames have them.
+    for (i, f) in traj.frames.iter().enumerate() {
         let mut f = *f;
-        f.time_s += shift;
+        f.time_s = (steps + i) as f64 * traj.dt;
         frames.push(f);
     }
     Trajectory {
