@@ -180,6 +180,44 @@ fn bad_group_input_exits_2_naming_the_field() {
         assert!(err.contains("robot[0].heading_rad"), "{err}");
     }
     assert!(!Path::new("/tmp/unused-group-export").exists());
+    // A run's [dance] group: alone, with the group's own robots.
+    let trio = repo("models/motions/trio.toml").display().to_string();
+    let mixed = dir.join("mixed.toml");
+    std::fs::write(
+        &mixed,
+        format!(
+            "[[robot]]\nmotion = {dance:?}\nx_m = 0.0\ny_m = 0.0\n\n\
+             [[robot]]\nmotion = {:?}\nx_m = 0.0\ny_m = 0.6\n",
+            repo("models/motions/stand.toml").display().to_string()
+        ),
+    )
+    .unwrap();
+    for (table, says) in [
+        (
+            format!("[dance]\ngroup = {trio:?}\nmotion = {dance:?}\n"),
+            "dance.group",
+        ),
+        (
+            format!("[dance]\ngroup = {trio:?}\n[robots]\ncount = 3\n"),
+            "dance.group",
+        ),
+        (
+            format!("[dance]\ngroup = {:?}\n", mixed.display().to_string()),
+            "one motion file",
+        ),
+    ] {
+        let config = dir.join("config.toml");
+        std::fs::write(&config, &table).unwrap();
+        let out = run(bin()
+            .args(["run", "--task", "dance", "--config"])
+            .arg(&config)
+            .arg("--out")
+            .arg(dir.join("never")));
+        assert_eq!(out.status.code(), Some(2), "{table}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{table}: {err}");
+        assert!(!dir.join("never").join("front.json").exists());
+    }
     let good = repo("models/motions/trio.toml");
     for flags in [
         vec!["--robots", "3"],
@@ -193,5 +231,79 @@ fn bad_group_input_exits_2_naming_the_field() {
             "{flags:?}"
         );
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_group_dance_runs_and_its_member_is_a_group_file_that_evaluate_and_export_take() {
+    let dir = scratch("run");
+    let config = dir.join("group.toml");
+    std::fs::write(
+        &config,
+        format!(
+            "[dance]\ngroup = {:?}\n",
+            repo("models/motions/trio.toml").display().to_string()
+        ),
+    )
+    .unwrap();
+    let out_dir = dir.join("run");
+    let out = run(bin()
+        .args([
+            "run",
+            "--task",
+            "dance",
+            "--algorithm",
+            "nsga2",
+            "--islands",
+            "1",
+        ])
+        .args(["--population", "6", "--generations", "2", "--seed", "5"])
+        .args(["--backend", "threads", "--config"])
+        .arg(&config)
+        .arg("--out")
+        .arg(&out_dir));
+    assert!(out.status.success());
+    let front: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("front.json")).unwrap())
+            .unwrap();
+    let members = front["front"].as_array().unwrap();
+    assert!(!members.is_empty());
+    for m in members {
+        assert_eq!(m["status"], "Ok", "{m}");
+        assert_eq!(m["metrics"]["standing"], 3.0, "{m}");
+    }
+    // Every robot's values are in evaluations.csv.
+    let csv = std::fs::read_to_string(out_dir.join("evaluations.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    for k in 0..3 {
+        assert!(header.contains(&format!("robot{k}.fell")), "{header}");
+    }
+    let member = dir.join("member.toml");
+    let out = run(bin()
+        .arg("extract")
+        .arg(&out_dir)
+        .args(["--member", "0", "--out"])
+        .arg(&member));
+    assert!(out.status.success());
+    assert!(dir.join("member.motion.toml").is_file());
+    let r = json(&run(bin().args(["--json", "evaluate"]).arg(&member)));
+    assert_eq!(r["status"], "ok", "{r}");
+    assert_eq!(r["standing"], 3);
+    // The member's chest speed, as the run measured it, is the group's
+    // fastest robot's.
+    let fastest = r["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["chest_vmax_mps"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert_eq!(fastest, members[0]["objectives"][1].as_f64().unwrap());
+    let out = run(bin()
+        .arg("export")
+        .arg(&member)
+        .arg("--out")
+        .arg(dir.join("export")));
+    assert!(out.status.success());
+    assert!(dir.join("export/robot2/joints.csv").is_file());
     std::fs::remove_dir_all(&dir).unwrap();
 }

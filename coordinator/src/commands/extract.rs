@@ -4,7 +4,8 @@
 //! (kick, dance), or, for a sit run, whose genomes are joint-space splines and
 //! not keyframe motions, as a sit genome file (`NAME.genes.toml`, the format
 //! of the run's `best.genes.toml`) that `evaluate --task sit` and
-//! `sit-figures` take.
+//! `sit-figures` take. A member of a group dance (`[dance] group`) is a
+//! group file at FILE with its dance beside it (`NAME.motion.toml`).
 
 use std::path::Path;
 
@@ -44,13 +45,32 @@ pub(crate) fn run(args: &ExtractArgs, ctx: Context) -> Result<(), Failure> {
         TaskSpec::Sit(sit) => sit_genes_text(sit, &genes, &which)?,
         _ => motion_text(args, &task, &genes, &which)?,
     };
-    std::fs::write(&args.out, text)
-        .map_err(|e| Failure::Input(anyhow!("--out {}: {e}", args.out.display())))?;
+    let write = |path: &Path, text: &str| {
+        std::fs::write(path, text)
+            .map_err(|e| Failure::Input(anyhow!("--out {}: {e}", path.display())))
+    };
+    // A group dance's member is a group file, with the dance beside it.
+    let group_motion = match &task {
+        TaskSpec::Dance(d) => d.group.as_ref().map(|g| (g, motion_beside(&args.out))),
+        _ => None,
+    };
+    match &group_motion {
+        Some((group, (motion_path, motion_name))) => {
+            write(motion_path, &text)?;
+            let mut group = (*group).clone();
+            for m in &mut group.members {
+                m.motion_file = motion_name.clone();
+            }
+            write(&args.out, &group.to_toml_string())?;
+        }
+        None => write(&args.out, &text)?,
+    }
     if ctx.json {
         return print_json(&serde_json::json!({
             "run_dir": args.dir.display().to_string(),
             "extracted": which,
             "out": args.out.display().to_string(),
+            "motion_out": group_motion.map(|(_, (p, _))| p.display().to_string()),
         }));
     }
     println!(
@@ -59,6 +79,16 @@ pub(crate) fn run(args: &ExtractArgs, ctx: Context) -> Result<(), Failure> {
         args.out.display()
     );
     Ok(())
+}
+
+/// Where a group file's motion goes: NAME.motion.toml beside NAME.toml
+/// (its path, and its name as the group file refers to it).
+fn motion_beside(out: &Path) -> (std::path::PathBuf, String) {
+    let stem = out
+        .file_stem()
+        .map_or_else(|| "group".into(), |s| s.to_string_lossy().into_owned());
+    let name = format!("{stem}.motion.toml");
+    (out.with_file_name(&name), name)
 }
 
 /// The motion file of `genes`, for the tasks whose genomes are motions.

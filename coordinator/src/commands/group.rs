@@ -94,12 +94,7 @@ pub(crate) fn evaluate(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure>
     let servo = args.servo.unwrap_or_default();
     let limits = super::evaluate::joint_limits(args);
     let nominal = RobotInstance::hoap1().with_servo(servo.params());
-    let duration = g
-        .members
-        .iter()
-        .map(|m| m.offset_s + m.motion.duration())
-        .fold(0.0, f64::max);
-    let samples = g.robots(&nominal, duration);
+    let samples = g.robots(&nominal, g.duration());
     let mut report = GroupReport {
         group: what.clone(),
         servo: servo.name(),

@@ -123,6 +123,9 @@ pub struct DanceOptions {
     /// 3 keyframes; 10 genes per middle keyframe); absent: the built-in
     /// models/motions/dance.toml.
     pub motion: Option<PathBuf>,
+    /// A group file whose robots all play one motion file: the group dances
+    /// it, and that motion is the base (instead of `motion`).
+    pub group: Option<PathBuf>,
     /// The joint servos: `hoap1` (the default) or `paper`.
     pub servo: ServoProfile,
 }
@@ -461,6 +464,20 @@ impl TaskTables {
         if !(self.limits.share > 0.0 && self.limits.share <= 1.0) {
             return bad("limits.share", "must lie in (0, 1]");
         }
+        if self.dance.group.is_some() {
+            if self.dance.motion.is_some() {
+                return bad(
+                    "dance.group",
+                    "a group dances its own motion file; leave out dance.motion",
+                );
+            }
+            if self.robots.sampled() {
+                return bad(
+                    "dance.group",
+                    "a group's robots are its own (its file's [differ]); leave out [robots]",
+                );
+            }
+        }
         self.robots.validate(task)
     }
 
@@ -471,6 +488,7 @@ impl TaskTables {
             ("kick.motion", &mut self.kick.motion),
             ("sit.motion", &mut self.sit.motion),
             ("dance.motion", &mut self.dance.motion),
+            ("dance.group", &mut self.dance.group),
         ]
     }
 }
@@ -523,9 +541,19 @@ impl TaskSpec {
                 .with_limits(options.limits.joint_limits()),
             ),
             TaskKind::Dance => TaskSpec::Dance(
-                match &options.dance.motion {
-                    None => DanceTask::builtin(),
-                    Some(path) => dance_on(path)?,
+                match (&options.dance.motion, &options.dance.group) {
+                    (None, None) => DanceTask::builtin(),
+                    (Some(path), None) => dance_on(path)?,
+                    (None, Some(path)) => DanceTask::on_group(
+                        crate::group::Group::load(path)?,
+                        &path.display().to_string(),
+                    )?,
+                    (Some(_), Some(_)) => {
+                        return Err(TaskError::Settings(
+                            "dance.group: a group dances its own motion file; leave out dance.motion"
+                                .into(),
+                        ));
+                    }
                 }
                 .with_servo(options.dance.servo)
                 .with_limits(options.limits.joint_limits()),
@@ -557,20 +585,8 @@ impl TaskSpec {
 /// The dance task on the motion file at `path`: a feasible motion of at least
 /// 3 keyframes, whose middle ones the genes vary.
 fn dance_on(path: &Path) -> Result<DanceTask, TaskError> {
-    let base = hoap_pipeline::Motion::load(path)?;
-    let source = path.display().to_string();
-    if base.keyframes.len() < 3 {
-        return Err(TaskError::BadBase {
-            source_name: source,
-            message: format!(
-                "a dance needs at least 3 keyframes (its middle ones are evolved), got {}",
-                base.keyframes.len()
-            ),
-        });
-    }
-    crate::simulate::plan_motion(&base).map_err(|e| TaskError::infeasible(&source, e))?;
-    Ok(DanceTask {
-        base,
-        ..DanceTask::builtin()
-    })
+    DanceTask::on(
+        hoap_pipeline::Motion::load(path)?,
+        &path.display().to_string(),
+    )
 }

@@ -10,16 +10,27 @@
 //! the chest link's peak speed (minimised, reference `kick::V_LIMIT_MPS`: a
 //! smooth one). A fall is infeasible. No scalar fitness: a task for MOGA and
 //! NSGA-II.
+//!
+//! **A group dance** (`[dance] group`, a group file whose robots all play
+//! one motion file): the genes vary that shared dance, and every robot of
+//! the group plays it as its group file says (mirrored, later), all in one
+//! world, on the group's robots (`[differ]`: robots that differ). The arms'
+//! travel is the plan's (every robot's alike); the chest's speed is the
+//! fastest robot's; a fall of any robot makes the genome `Fell`, robots
+//! that would touch make it lethal (`RobotsCollide`). The motion metrics are
+//! the worst robot's, then how many stand and the sync error; each robot's
+//! chest speed and fall are its per-robot values.
 
 use serde::{Deserialize, Serialize};
 
 use super::kick::{Measured, MotionReport, evaluate_motion_with, motion_metrics, robot_values};
 use super::robust::{Aggregate, Robustness};
 use super::simulate::genome_ok;
-use super::{Better, Headline, Objective, Quantity, Sense, TaskDescription};
+use super::{Better, Headline, MetricSpec, Objective, Quantity, Sense, TaskDescription};
+use crate::TaskError;
 use crate::cpu::thread_cpu_seconds;
 use crate::kick::V_LIMIT_MPS;
-use hoap_evaluation::{Evaluation, LethalReason, Status};
+use hoap_evaluation::{ErrorKind, Evaluation, LethalReason, Status};
 use hoap_pipeline::{Motion, Trajectory};
 use hoap_sim::SceneParams;
 use hoap_sim::SimSettings;
@@ -58,6 +69,8 @@ pub struct DanceTask {
     pub limits: Option<hoap_pipeline::JointLimits>,
     /// The robots a genome is scored on (`[robots]`); `None`: the nominal one.
     pub robustness: Option<Robustness>,
+    /// Danced by a group (`[dance] group`); `None`: by the scene's robot.
+    pub group: Option<crate::group::Group>,
 }
 
 impl DanceTask {
@@ -69,7 +82,53 @@ impl DanceTask {
             settings: SimSettings::new(SceneParams::plain()),
             limits: None,
             robustness: None,
+            group: None,
         }
+    }
+
+    /// The dance of `group`, whose robots all play one motion file: that
+    /// motion is the base (at least 3 keyframes, feasible for the group).
+    pub fn on_group(group: crate::group::Group, source: &str) -> Result<DanceTask, TaskError> {
+        let base = group.members[0].motion.clone();
+        if let Some(m) = group.members.iter().find(|m| m.motion != base) {
+            return Err(TaskError::BadBase {
+                source_name: source.to_string(),
+                message: format!(
+                    "a group dance needs every robot to play one motion file: {} differs from {}",
+                    m.motion_file, group.members[0].motion_file
+                ),
+            });
+        }
+        let task = DanceTask::on(base, source)?;
+        group.plan(None).map_err(|e| TaskError::Infeasible {
+            source_name: source.to_string(),
+            reason: e.reason,
+            time_s: e.time_s,
+            detail: e.detail,
+        })?;
+        Ok(DanceTask {
+            group: Some(group),
+            ..task
+        })
+    }
+
+    /// The dance task on `base`: a feasible motion of at least 3 keyframes,
+    /// whose middle ones the genes vary.
+    pub(crate) fn on(base: Motion, source: &str) -> Result<DanceTask, TaskError> {
+        if base.keyframes.len() < 3 {
+            return Err(TaskError::BadBase {
+                source_name: source.to_string(),
+                message: format!(
+                    "a dance needs at least 3 keyframes (its middle ones are evolved), got {}",
+                    base.keyframes.len()
+                ),
+            });
+        }
+        crate::simulate::plan_motion(&base).map_err(|e| TaskError::infeasible(source, e))?;
+        Ok(DanceTask {
+            base,
+            ..DanceTask::builtin()
+        })
     }
 
     pub fn gene_count(&self) -> usize {
@@ -138,9 +197,21 @@ impl DanceTask {
                     Better::Smaller,
                 ),
             ],
-            metrics: motion_metrics(),
-            robot_values: robot_values(self.robustness.as_ref(), OBJECTIVES),
-            robot_count: self.robustness.as_ref().map_or(0, |r| r.robots.len()),
+            metrics: match self.group {
+                None => motion_metrics(),
+                Some(_) => group_metrics(),
+            },
+            robot_values: match &self.group {
+                None => robot_values(self.robustness.as_ref(), OBJECTIVES),
+                Some(_) => vec![
+                    MetricSpec::new("chest_vmax_mps", "m/s", None, "this robot's chest V_max"),
+                    MetricSpec::new("fell", "", None, "1 if this robot fell, else 0"),
+                ],
+            },
+            robot_count: match &self.group {
+                None => self.robustness.as_ref().map_or(0, |r| r.robots.len()),
+                Some(g) => g.members.len(),
+            },
         }
     }
 
@@ -193,8 +264,12 @@ impl DanceTask {
         e
     }
 
-    /// Simulates and scores a dance on the plain floor.
+    /// Simulates and scores a dance on the plain floor (by the group, if
+    /// the task has one: the trace is then robot 0's).
     pub fn evaluate_motion(&self, motion: &Motion, record: bool) -> MotionReport {
+        if let Some(group) = &self.group {
+            return self.evaluate_group(group, motion);
+        }
         evaluate_motion_with(
             &self.settings,
             self.limits,
@@ -205,6 +280,120 @@ impl DanceTask {
             score_dance,
         )
     }
+}
+
+impl DanceTask {
+    /// The group's robots: the scene's robot, or drawn around it.
+    pub fn group_robots(&self, group: &crate::group::Group) -> Vec<hoap_sim::RobotInstance> {
+        group
+            .robots(self.settings.robot(), group.duration())
+            .into_iter()
+            .map(|s| s.robot)
+            .collect()
+    }
+
+    /// Scores `motion` danced by every robot of `group`.
+    fn evaluate_group(&self, group: &crate::group::Group, motion: &Motion) -> MotionReport {
+        let cpu0 = thread_cpu_seconds();
+        let n = OBJECTIVES.len();
+        let group = group.with_motion(motion);
+        let plan = match group.plan(self.limits) {
+            Ok(p) => p,
+            Err(e) => {
+                return MotionReport {
+                    evaluation: Evaluation {
+                        lethal: e.data,
+                        ..Evaluation::rejected(Status::Lethal(e.reason), n)
+                    },
+                    trajectory: None,
+                    trace: Vec::new(),
+                    planned: None,
+                };
+            }
+        };
+        let robots = self.group_robots(&group);
+        let mut run = match crate::group::play(&group.settings(&robots), &plan) {
+            Ok(run) => run,
+            Err(_) => {
+                return MotionReport {
+                    evaluation: Evaluation::rejected(Status::Error(ErrorKind::Failed), n),
+                    trajectory: plan.trajectories.first().cloned(),
+                    trace: Vec::new(),
+                    planned: plan.peaks.first().copied(),
+                };
+            }
+        };
+        let first_fall = run
+            .robots
+            .iter()
+            .filter_map(|r| r.fell_at_s)
+            .reduce(f64::min);
+        let status = match (run.error, first_fall) {
+            (Some(e), _) => Status::Error(e),
+            (None, Some(at_s)) => Status::Fell { at_s },
+            (None, None) => Status::Ok,
+        };
+        let worst = |f: fn(&crate::group::MemberResult) -> f64| {
+            run.robots.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
+        };
+        let travel = if status == Status::Ok {
+            arm_travel_rad(&plan.trajectories[0])
+        } else {
+            0.0
+        };
+        let objectives = vec![travel, worst(|r| r.chest_vmax_mps)];
+        let metrics = vec![
+            worst(|r| r.max_tilt_rad),
+            run.robots
+                .iter()
+                .map(|r| r.min_zmp_margin_m)
+                .fold(f64::INFINITY, f64::min),
+            plan.max_zmp_error_m.iter().copied().fold(0.0, f64::max),
+            plan.trajectories
+                .iter()
+                .map(Trajectory::duration)
+                .fold(0.0, f64::max),
+            worst(|r| r.max_tracking_error_rad),
+            worst(|r| r.planned_max_joint_speed_rad_s),
+            worst(|r| r.planned_max_joint_torque_nm),
+            run.standing as f64,
+            run.sync_error_s.unwrap_or(0.0),
+        ];
+        let mut evaluation = crate::simulate::finish(status, objectives, metrics, run.steps, 0.0);
+        if !matches!(evaluation.status, Status::Error(_)) {
+            evaluation.robots = run
+                .robots
+                .iter()
+                .map(|r| vec![r.chest_vmax_mps, f64::from(u8::from(r.fell_at_s.is_some()))])
+                .collect();
+        }
+        evaluation.cpu_s = thread_cpu_seconds() - cpu0;
+        MotionReport {
+            evaluation,
+            trajectory: plan.trajectories.first().cloned(),
+            trace: std::mem::take(&mut run.traces[0]),
+            planned: plan.peaks.first().copied(),
+        }
+    }
+}
+
+/// A group dance's metrics: the motion metrics (the worst robot's), how
+/// many robots stand and the sync error.
+fn group_metrics() -> Vec<MetricSpec> {
+    let mut m = motion_metrics();
+    m.push(MetricSpec::new(
+        "standing",
+        "",
+        Some(Better::Larger),
+        "robots of the group that did not fall",
+    ));
+    m.push(MetricSpec::new(
+        "sync_error_s",
+        "s",
+        Some(Better::Smaller),
+        "largest spread of the standing robots' lags at one keyframe",
+    ));
+    m
 }
 
 /// The dance's objectives (the arms' travel, V_max) and the motion metrics.

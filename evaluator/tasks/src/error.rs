@@ -8,6 +8,9 @@ pub enum TaskError {
     /// The base motion file is unreadable or malformed.
     #[error(transparent)]
     Motion(#[from] MotionError),
+    /// The group file is unreadable or malformed.
+    #[error(transparent)]
+    Group(#[from] crate::group::GroupError),
     /// The base motion is well-formed but the pipeline rejects it.
     #[error(
         "{source_name}: the base motion is infeasible at t = {time_s:.3} s: {reason:?}: {detail}"

@@ -50,10 +50,10 @@ use hoap_sim::{
     BodyError, FallCause, Placement, RobotInstance, RobotMotion, RobotSample, RobotTouch,
     SceneParams, SimSettings, TraceRow,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One robot of a group: what it plays and where.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Member {
     pub motion: Motion,
     /// The motion file, as the group file names it (relative to it).
@@ -66,7 +66,7 @@ pub struct Member {
 }
 
 /// Robots that dance together.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Group {
     pub members: Vec<Member>,
     /// The robots differ, drawn from the default distribution; `None`:
@@ -76,7 +76,7 @@ pub struct Group {
 
 /// How a group's robots are drawn: robot k is draw k of `seed` from the
 /// default [`hoap_sim::RobotDistribution`] scaled by `scale`, on a level floor.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Differ {
     pub seed: u64,
     pub scale: f64,
@@ -103,6 +103,8 @@ pub struct GroupPlan {
     pub peaks: Vec<PlannedPeaks>,
     /// Every robot's keyframes' due times on the group's clock [s].
     pub due_s: Vec<Vec<f64>>,
+    /// Every robot's largest |desired − computed| ZMP of its plan [m].
+    pub max_zmp_error_m: Vec<f64>,
 }
 
 /// What one robot of a played group did.
@@ -113,6 +115,8 @@ pub struct MemberResult {
     pub fall_cause: Option<String>,
     pub chest_vmax_mps: f64,
     pub max_tilt_rad: f64,
+    /// Smallest margin of its measured ZMP inside its support polygon [m].
+    pub min_zmp_margin_m: f64,
     pub max_tracking_error_rad: f64,
     /// The first touch of another robot: time [s] and the other robot.
     pub touched_at_s: Option<f64>,
@@ -205,6 +209,23 @@ impl Group {
         settings
     }
 
+    /// The group with every robot playing `motion`.
+    pub fn with_motion(&self, motion: &Motion) -> Group {
+        let mut g = self.clone();
+        for m in &mut g.members {
+            m.motion = motion.clone();
+        }
+        g
+    }
+
+    /// The longest of the robots' motions, each from its start [s].
+    pub fn duration(&self) -> f64 {
+        self.members
+            .iter()
+            .map(|m| m.offset_s + m.motion.duration())
+            .fold(0.0, f64::max)
+    }
+
     /// Plans every robot's motion (each distinct one once), mirrors and
     /// delays it, and checks that no two robots' planned bodies meet.
     pub fn plan(&self, limits: Option<JointLimits>) -> Result<GroupPlan, GroupInfeasible> {
@@ -217,6 +238,7 @@ impl Group {
             trajectories: Vec::new(),
             peaks: Vec::new(),
             due_s: Vec::new(),
+            max_zmp_error_m: Vec::new(),
         };
         for (k, m) in self.members.iter().enumerate() {
             let plan = match planned.iter().find(|(motion, _)| **motion == m.motion) {
@@ -255,6 +277,7 @@ impl Group {
             );
             out.trajectories.push(traj);
             out.peaks.push(peaks);
+            out.max_zmp_error_m.push(plan.report.max_zmp_error_m);
         }
         if let Some(c) = first_collision(robot, &self.placements(), &out.trajectories) {
             return Err(GroupInfeasible {
@@ -368,6 +391,7 @@ pub fn play(settings: &SimSettings, plan: &GroupPlan) -> Result<GroupRun, BodyEr
             fall_cause: o.fell.map(|(_, c): (f64, FallCause)| format!("{c:?}")),
             chest_vmax_mps: o.chest_vmax_mps,
             max_tilt_rad: o.max_tilt_rad,
+            min_zmp_margin_m: o.min_zmp_margin_m,
             max_tracking_error_rad: o.max_tracking_error_rad,
             touched_at_s: o.touched.map(|t: RobotTouch| t.at_s),
             touched_robot: o.touched.map(|t| t.other),
