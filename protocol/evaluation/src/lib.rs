@@ -113,8 +113,8 @@ pub struct LethalDetail {
     pub value: f64,
     /// The limit it broke.
     pub limit: f64,
-    /// The two robots concerned, by their index in the group.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// The two robots concerned, by their index in the group. (Always
+    /// serialised: checkpoints use bincode, which cannot skip a field.)
     pub robots: Option<[u32; 2]>,
 }
 
@@ -217,5 +217,28 @@ mod tests {
         }
         assert_eq!(LethalReason::from_code(0), None);
         assert_eq!(ErrorKind::from_code(99), None);
+    }
+
+    /// Checkpoints and the task file are bincode, which has no field names:
+    /// every field must be written for the evaluation to read back.
+    #[test]
+    fn a_lethal_detail_survives_bincode() {
+        let config = bincode::config::standard();
+        for robots in [None, Some([0, 2])] {
+            let e = Evaluation {
+                lethal: Some(LethalDetail {
+                    joint: Some(2),
+                    at_s: Some(1.64),
+                    value: 20.6,
+                    limit: 4.5,
+                    robots,
+                }),
+                ..Evaluation::rejected(Status::Lethal(LethalReason::JointSpeed), 2)
+            };
+            let bytes = bincode::serde::encode_to_vec(&e, config).unwrap();
+            let (back, _): (Evaluation, _) =
+                bincode::serde::decode_from_slice(&bytes, config).unwrap();
+            assert_eq!(back, e);
+        }
     }
 }
