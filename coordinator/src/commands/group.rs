@@ -23,12 +23,10 @@ use crate::error::{Failure, ResultExt};
 /// motion; a file that cannot be read is not one (the motion reader then
 /// says why it cannot be read).
 pub(crate) fn is_group_file(path: &Path) -> bool {
-    use std::io::Read;
-    let mut text = String::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(group::MAX_GROUP_BYTES + 1).read_to_string(&mut text))
-        .is_ok()
-        && group::is_group_text(&text)
+    hoap_pipeline::read_at_most(path, group::MAX_GROUP_BYTES)
+        .ok()
+        .flatten()
+        .is_some_and(|text| group::is_group_text(&text))
 }
 
 /// What `evaluate GROUP.toml` prints.
@@ -59,9 +57,9 @@ struct GroupReport {
     cpu_s: f64,
 }
 
-/// One robot's row of a [`GroupReport`].
+/// A robot of a group as its group file places it.
 #[derive(Debug, Serialize)]
-struct RobotReport {
+struct Placed {
     index: usize,
     motion: String,
     x_m: f64,
@@ -69,6 +67,27 @@ struct RobotReport {
     heading_rad: f64,
     mirror: bool,
     offset_s: f64,
+}
+
+impl Placed {
+    fn of(index: usize, m: &group::Member) -> Placed {
+        Placed {
+            index,
+            motion: m.motion_file.clone(),
+            x_m: m.placement.x_m,
+            y_m: m.placement.y_m,
+            heading_rad: m.placement.heading_rad,
+            mirror: m.mirror,
+            offset_s: m.offset_s,
+        }
+    }
+}
+
+/// One robot's row of a [`GroupReport`].
+#[derive(Debug, Serialize)]
+struct RobotReport {
+    #[serde(flatten)]
+    placed: Placed,
     parameters: RobotParameters,
     /// Absent for a refused plan.
     #[serde(flatten)]
@@ -115,13 +134,7 @@ pub(crate) fn evaluate(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure>
             .zip(&samples)
             .enumerate()
             .map(|(index, (m, s))| RobotReport {
-                index,
-                motion: m.motion_file.clone(),
-                x_m: m.placement.x_m,
-                y_m: m.placement.y_m,
-                heading_rad: m.placement.heading_rad,
-                mirror: m.mirror,
-                offset_s: m.offset_s,
+                placed: Placed::of(index, m),
                 parameters: s.parameters(&nominal),
                 result: None,
             })
@@ -223,7 +236,7 @@ fn print_text(r: &GroupReport) {
         println!(
             "robot {}           {fell}{touched}; chest V_max {:.3} m/s, tilt {:.3} rad, lag {lag}, \
              latency {} steps, mass x{:.3}",
-            row.index,
+            row.placed.index,
             m.chest_vmax_mps,
             m.max_tilt_rad,
             row.parameters.latency_steps,
@@ -246,14 +259,9 @@ struct GroupExport {
 
 #[derive(Debug, Serialize)]
 struct ExportedRobot {
-    index: usize,
+    #[serde(flatten)]
+    placed: Placed,
     dir: String,
-    motion: String,
-    x_m: f64,
-    y_m: f64,
-    heading_rad: f64,
-    mirror: bool,
-    offset_s: f64,
     over_limits: Option<String>,
 }
 
@@ -283,21 +291,15 @@ pub(crate) fn export(args: &ExportArgs, ctx: Context) -> Result<(), Failure> {
             )));
         }
         rows.push(ExportedRobot {
-            index: k,
+            placed: Placed::of(k, m),
             dir: format!("robot{k}"),
-            motion: m.motion_file.clone(),
-            x_m: m.placement.x_m,
-            y_m: m.placement.y_m,
-            heading_rad: m.placement.heading_rad,
-            mirror: m.mirror,
-            offset_s: m.offset_s,
             over_limits: over,
         });
     }
     for (row, traj) in rows.iter().zip(&trajectories) {
         let dir = args.out.join(&row.dir);
         let source = Provenance {
-            motion: format!("{what} robot {}", row.index),
+            motion: format!("{what} robot {}", row.placed.index),
             urdf: export::HOAP1_URDF_PATH.to_string(),
             over_limits: row.over_limits.clone(),
         };

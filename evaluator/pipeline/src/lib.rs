@@ -37,7 +37,7 @@ pub use hoap_evaluation::LethalReason;
 pub use motion::{
     Keyframe, MAX_KEYFRAMES, MAX_MOTION_BYTES, MAX_MOTION_DURATION_S, MAX_PLAN_DURATION_S,
     MIN_KEYFRAME_GAP_S, Motion, MotionError, THREE_KEYFRAME_TIMES, random_three_keyframe_motion,
-    three_keyframe_motion,
+    read_at_most, three_keyframe_motion,
 };
 pub use pose::{
     Arms, GENE_COUNT, Landing, ParamRange, Pose, RANGES, SupportType, Swing, WAIST_WIDTH_M, Waist,

@@ -223,6 +223,17 @@ pub fn random_three_keyframe_motion(genes: &[f64]) -> Motion {
     three_keyframe_motion(Pose::from_genes(genes))
 }
 
+/// The text of the file at `path` if it has at most `max_bytes` bytes
+/// (`None` if it has more; only `max_bytes + 1` are read to find out).
+pub fn read_at_most(path: &Path, max_bytes: u64) -> std::io::Result<Option<String>> {
+    use std::io::Read;
+    let mut text = String::new();
+    std::fs::File::open(path)?
+        .take(max_bytes + 1)
+        .read_to_string(&mut text)?;
+    Ok((text.len() as u64 <= max_bytes).then_some(text))
+}
+
 impl Motion {
     /// Reads and validates a motion file.
     pub fn load(path: impl AsRef<Path>) -> Result<Motion, MotionError> {
@@ -232,23 +243,14 @@ impl Motion {
             file: file.clone(),
             source,
         };
-        let mut text = String::new();
-        {
-            use std::io::Read;
-            std::fs::File::open(path)
-                .map_err(io)?
-                .take(MAX_MOTION_BYTES + 1)
-                .read_to_string(&mut text)
-                .map_err(io)?;
-        }
-        if text.len() as u64 > MAX_MOTION_BYTES {
+        let Some(text) = read_at_most(path, MAX_MOTION_BYTES).map_err(io)? else {
             return Err(MotionError::Invalid {
                 file,
                 line: 1,
                 field: "(file)".into(),
                 message: format!("is larger than {MAX_MOTION_BYTES} bytes"),
             });
-        }
+        };
         Motion::from_toml_str(&text, &file)
     }
 

@@ -128,27 +128,18 @@ pub fn is_group_text(text: &str) -> bool {
 
 /// Reads the text of a group file, at most [`MAX_GROUP_BYTES`].
 pub(super) fn read_text(path: &Path) -> Result<String, GroupError> {
-    use std::io::Read;
     let file = path.display().to_string();
-    let io = |source| GroupError::Io {
-        file: file.clone(),
-        source,
-    };
-    let mut text = String::new();
-    std::fs::File::open(path)
-        .map_err(io)?
-        .take(MAX_GROUP_BYTES + 1)
-        .read_to_string(&mut text)
-        .map_err(io)?;
-    if text.len() as u64 > MAX_GROUP_BYTES {
-        return Err(GroupError::Invalid {
+    hoap_pipeline::read_at_most(path, MAX_GROUP_BYTES)
+        .map_err(|source| GroupError::Io {
+            file: file.clone(),
+            source,
+        })?
+        .ok_or_else(|| GroupError::Invalid {
             file,
             line: 1,
             field: "(file)".into(),
             message: format!("is larger than {MAX_GROUP_BYTES} bytes"),
-        });
-    }
-    Ok(text)
+        })
 }
 
 /// Parses and validates group text; `source_name` names it in errors, and
