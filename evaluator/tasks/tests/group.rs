@@ -213,3 +213,30 @@ fn a_group_file_written_reads_back_the_same() {
         &std::fs::read_to_string(motions().join("dance.toml")).unwrap()
     ));
 }
+
+#[test]
+fn differ_draws_each_robot_and_can_leave_out_the_pushes() {
+    let text = |pushes: &str| {
+        format!(
+            "[[robot]]\nmotion = \"dance.toml\"\nx_m = 0.0\ny_m = 0.0\n\n\
+             [[robot]]\nmotion = \"dance.toml\"\nx_m = 0.0\ny_m = 0.6\n\n\
+             [differ]\nseed = 3\nscale = 2.0\n{pushes}"
+        )
+    };
+    let nominal = RobotInstance::hoap1();
+    let with = Group::from_toml_str(&text(""), "g.toml", &motions()).unwrap();
+    let without = Group::from_toml_str(&text("pushes = false\n"), "g.toml", &motions()).unwrap();
+    let (a, b) = (with.robots(&nominal, 6.4), without.robots(&nominal, 6.4));
+    assert_ne!(a[0].robot, a[1].robot, "the robots differ");
+    assert_ne!(a[0].robot, nominal);
+    for (x, y) in a.iter().zip(&b) {
+        assert!(!x.robot.pushes.is_empty());
+        assert!(y.robot.pushes.is_empty());
+        assert_eq!(x.floor_tilt_rad, [0.0, 0.0], "one level floor");
+        let mut x = x.robot.clone();
+        x.pushes.clear();
+        assert_eq!(x, y.robot, "the other draws are the same");
+    }
+    let again = Group::from_toml_str(&without.to_toml_string(), "again.toml", &motions()).unwrap();
+    assert_eq!(again, without);
+}

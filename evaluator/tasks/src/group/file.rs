@@ -14,6 +14,7 @@
 //! [differ]                # optional: robots that differ (docs/robots.md)
 //! seed = 7                # robot k is draw k of this seed
 //! scale = 1.0             # optional, default 1: every range times this
+//! pushes = false          # optional, default true: the distribution's pushes
 //! ```
 //!
 //! Without `[differ]` every robot is the nominal HOAP-1. With it, robot k
@@ -102,6 +103,8 @@ struct DifferT {
     seed: u64,
     #[serde(default)]
     scale: Option<Spanned<f64>>,
+    #[serde(default)]
+    pushes: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -253,6 +256,7 @@ pub(super) fn parse(text: &str, source_name: &str, base_dir: &Path) -> Result<Gr
             Some(super::Differ {
                 seed: d.seed,
                 scale,
+                pushes: d.pushes.unwrap_or(true),
             })
         }
     };
@@ -292,8 +296,8 @@ pub(super) fn to_text(group: &Group) -> String {
     }
     if let Some(d) = group.differ {
         out.push_str(&format!(
-            "\n[differ]\nseed = {}\nscale = {:?}\n",
-            d.seed, d.scale
+            "\n[differ]\nseed = {}\nscale = {:?}\npushes = {}\n",
+            d.seed, d.scale, d.pushes
         ));
     }
     out

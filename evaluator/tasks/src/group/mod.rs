@@ -75,11 +75,14 @@ pub struct Group {
 }
 
 /// How a group's robots are drawn: robot k is draw k of `seed` from the
-/// default [`hoap_sim::RobotDistribution`] scaled by `scale`, on a level floor.
+/// default [`hoap_sim::RobotDistribution`] scaled by `scale`, on a level
+/// floor, with its pushes or without (`pushes`: the robots differ, nothing
+/// pushes them; the other parameters keep their draws).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Differ {
     pub seed: u64,
     pub scale: f64,
+    pub pushes: bool,
 }
 
 /// Why a group cannot be played: a robot's motion is infeasible, or two
@@ -186,12 +189,16 @@ impl Group {
                     robot: nominal.clone(),
                     floor_tilt_rad: [0.0, 0.0],
                 },
-                Some(d) => RobotSample {
-                    floor_tilt_rad: [0.0, 0.0],
-                    ..hoap_sim::RobotDistribution::default()
+                Some(d) => {
+                    let mut s = hoap_sim::RobotDistribution::default()
                         .scaled(d.scale)
-                        .sample(nominal, d.seed, k, duration_s)
-                },
+                        .sample(nominal, d.seed, k, duration_s);
+                    s.floor_tilt_rad = [0.0, 0.0];
+                    if !d.pushes {
+                        s.robot.pushes.clear();
+                    }
+                    s
+                }
             })
             .collect()
     }
