@@ -219,6 +219,13 @@ fn bad_group_input_exits_2_naming_the_field() {
         assert!(!dir.join("never").join("front.json").exists());
     }
     let good = repo("models/motions/trio.toml");
+    let out = run(bin()
+        .arg("view")
+        .arg(&good)
+        .arg("--html")
+        .arg(dir.join("view.html")));
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("a group file"));
     for flags in [
         vec!["--robots", "3"],
         vec!["--trace", "/tmp/unused-group-trace"],

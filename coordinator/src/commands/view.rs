@@ -144,6 +144,12 @@ fn open(args: &ViewArgs) -> Result<Arc<dyn Source>, Failure> {
             "--robots: {name} is not a motion file (only a motion file is played on robots that differ)"
         )));
     }
+    if meta.is_file() && super::group::is_group_file(target) {
+        return Err(Failure::Input(anyhow!(
+            "{name}: a group file; the viewer does not draw a group yet (`hoap-evo evaluate {name}` \
+             plays it, `hoap-evo export` writes each robot's trajectory)"
+        )));
+    }
     if meta.is_file() {
         let motion = Motion::load(target).input()?;
         let mut data = simulate_motion(&motion, task, &name);
