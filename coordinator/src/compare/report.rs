@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::measures;
-use super::runs::ComparedRun;
+use super::runs::{ComparedRun, algorithm_order};
 use super::stats::{Spread, UTest, mann_whitney};
 
 /// Fractions of the way from the first objective's reference to the
@@ -40,6 +40,13 @@ pub struct RunEntry {
     pub evaluations: usize,
     /// Its value of every measure, by name.
     pub values: BTreeMap<String, f64>,
+    /// An external run's CPU and wall seconds and its program, as it reports them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cpu_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub software: Option<String>,
 }
 
 /// A two-sided Mann–Whitney U test of one measure between two algorithms.
@@ -74,11 +81,10 @@ pub struct Report {
 
 /// The algorithms of `runs` in their canonical order (ga, moga, nsga2).
 pub(super) fn algorithms(runs: &[ComparedRun]) -> Vec<String> {
-    let mut names: Vec<&'static str> = runs.iter().map(|r| r.algorithm()).collect();
-    let order = |n: &str| ["ga", "moga", "nsga2"].iter().position(|&a| a == n);
-    names.sort_by_key(|n| order(n));
+    let mut names: Vec<String> = runs.iter().map(|r| r.algorithm().to_string()).collect();
+    names.sort_by_key(|n| algorithm_order(n));
     names.dedup();
-    names.into_iter().map(String::from).collect()
+    names
 }
 
 /// A measure (without its spreads) and how to take it from a run.
@@ -179,6 +185,9 @@ pub fn compare(runs: &[ComparedRun]) -> Report {
             seed: r.seed(),
             evaluations: r.rows.len(),
             values: BTreeMap::new(),
+            cpu_s: r.cpu_s,
+            wall_s: r.wall_s,
+            software: r.software.clone(),
         })
         .collect();
     let mut measures_out = Vec::new();

@@ -1,20 +1,78 @@
 //! The runs of a comparison, read back from their directories (config.toml
 //! and evaluations.csv), and the checks that make them comparable: one task,
 //! one evaluation budget, every run finished.
+//!
+//! A directory with `external.toml` in place of config.toml holds a run of
+//! another program on a benchmark problem (pymoo's NSGA-II, written by
+//! scripts/pymoo_nsga2.py): its algorithm's name, task, gene count, seed,
+//! population and generations, and an evaluations.csv with the columns
+//! generation, evaluation, status and the task's objectives (no genes). It
+//! is compared as this project's runs are, from its evaluations.
 
 use std::path::{Path, PathBuf};
 
-use hoap_tasks::{TaskDescription, TaskSpec};
+use serde::Deserialize;
+
+use hoap_tasks::{TaskDescription, TaskKind, TaskSpec, TaskTables, ZdtOptions};
 
 use crate::figures::{EvaluationRow, read_evaluations};
-use crate::run::config::RunConfig;
 use crate::run::session::read_run_config;
+
+/// The file that marks a run of another program.
+pub(super) const EXTERNAL_FILE: &str = "external.toml";
+
+/// This project's algorithms, in the order of every table; other
+/// programs' (external runs) follow, by name.
+const OWN_ALGORITHMS: [&str; 3] = ["ga", "moga", "nsga2"];
+
+/// The sort key of an algorithm's name: this project's first, in their
+/// order, then the others by name.
+pub(super) fn algorithm_order(name: &str) -> (usize, String) {
+    let own = OWN_ALGORITHMS.iter().position(|&a| a == name);
+    (own.unwrap_or(OWN_ALGORITHMS.len()), name.to_string())
+}
+
+/// `external.toml`: a finished run of another program.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExternalRun {
+    /// Its name in the tables (`pymoo-nsga2`): lower-case letters, digits
+    /// and `-`, none of this project's algorithms.
+    algorithm: String,
+    task: TaskKind,
+    seed: u64,
+    /// Individuals per generation.
+    population: usize,
+    /// Generations after the initial one.
+    generations: usize,
+    /// The run's CPU and wall seconds, as the program measured them.
+    cpu_s: Option<f64>,
+    wall_s: Option<f64>,
+    /// The program and its version.
+    software: Option<String>,
+    #[serde(default)]
+    zdt: ZdtOptions,
+}
 
 /// One finished run, as the comparison uses it.
 #[derive(Clone, Debug)]
 pub struct ComparedRun {
     pub dir: PathBuf,
-    pub config: RunConfig,
+    /// Its algorithm's name: config.toml's (`ga`, `moga`, `nsga2`) or an
+    /// external run's (`pymoo-nsga2`).
+    pub algorithm: String,
+    pub seed: u64,
+    /// Individuals per generation (all islands).
+    pub individuals: usize,
+    /// Generations after the first.
+    pub generations: usize,
+    /// The CPU and wall seconds an external run reports, and its program
+    /// (none for this project's runs).
+    pub cpu_s: Option<f64>,
+    pub wall_s: Option<f64>,
+    pub software: Option<String>,
+    /// Whether it is another program's run (external.toml).
+    pub external: bool,
     pub task: TaskSpec,
     pub description: TaskDescription,
     /// Its evaluations in the order they were numbered.
@@ -25,6 +83,9 @@ impl ComparedRun {
     /// Reads the configuration of the run in `dir` (its evaluations come
     /// with [`ComparedRun::read_evaluations`]); an error names the file at fault.
     fn open(dir: &Path) -> Result<ComparedRun, String> {
+        if dir.join(EXTERNAL_FILE).exists() {
+            return Self::open_external(dir);
+        }
         let (config, _) = read_run_config(dir).map_err(|e| e.to_string())?;
         let task = config
             .build_task()
@@ -32,7 +93,72 @@ impl ComparedRun {
         let description = task.describe();
         Ok(ComparedRun {
             dir: dir.to_path_buf(),
-            config,
+            algorithm: config.algorithm.name().to_string(),
+            seed: config.seed,
+            individuals: config.islands * config.population,
+            generations: config.generations,
+            cpu_s: None,
+            wall_s: None,
+            software: None,
+            external: false,
+            task,
+            description,
+            rows: Vec::new(),
+        })
+    }
+
+    /// Reads `dir/external.toml`; an error names the file and the field.
+    fn open_external(dir: &Path) -> Result<ComparedRun, String> {
+        let path = dir.join(EXTERNAL_FILE);
+        let fail = |what: String| format!("{}: {what}", path.display());
+        let text = std::fs::read_to_string(&path).map_err(|e| fail(e.to_string()))?;
+        let run: ExternalRun = toml::from_str(&text).map_err(|e| fail(e.to_string()))?;
+        let name_ok = !run.algorithm.is_empty()
+            && run
+                .algorithm
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-');
+        if !name_ok || OWN_ALGORITHMS.contains(&run.algorithm.as_str()) {
+            return Err(fail(format!(
+                "algorithm {:?}: give another program's algorithm a name of lower-case \
+                 letters, digits and '-' that is none of {}",
+                run.algorithm,
+                OWN_ALGORITHMS.join(", ")
+            )));
+        }
+        if matches!(run.task, TaskKind::Kick | TaskKind::Sit | TaskKind::Dance) {
+            return Err(fail(format!(
+                "task {}: an external run must be of a benchmark problem (zdt1-zdt4, zdt6, dtlz2)",
+                run.task.name()
+            )));
+        }
+        if run.population == 0 {
+            return Err(fail("population: must be at least 1".into()));
+        }
+        for (field, value) in [("cpu_s", run.cpu_s), ("wall_s", run.wall_s)] {
+            if let Some(v) = value.filter(|v| !(v.is_finite() && *v >= 0.0)) {
+                return Err(fail(format!(
+                    "{field} {v}: must be a number of seconds >= 0"
+                )));
+            }
+        }
+        let tables = TaskTables {
+            zdt: run.zdt,
+            ..TaskTables::default()
+        };
+        tables.validate(run.task).map_err(|e| fail(e.to_string()))?;
+        let task = TaskSpec::build(run.task, &tables).map_err(|e| fail(e.to_string()))?;
+        let description = task.describe();
+        Ok(ComparedRun {
+            dir: dir.to_path_buf(),
+            algorithm: run.algorithm,
+            seed: run.seed,
+            individuals: run.population,
+            generations: run.generations,
+            cpu_s: run.cpu_s,
+            wall_s: run.wall_s,
+            software: run.software,
+            external: true,
             task,
             description,
             rows: Vec::new(),
@@ -42,16 +168,47 @@ impl ComparedRun {
     /// Reads evaluations.csv, in evaluation order; refuses an unfinished run.
     fn read_evaluations(&mut self) -> Result<(), String> {
         let dir = &self.dir;
-        let mut rows = read_evaluations(&dir.join("evaluations.csv"), &self.description)?;
+        let path = dir.join("evaluations.csv");
+        let mut rows = if self.external {
+            // Another program's evaluations carry no genes.
+            let mut columns = self.description.clone();
+            columns.gene_names.clear();
+            read_evaluations(&path, &columns)?
+        } else {
+            read_evaluations(&path, &self.description)?
+        };
         rows.sort_by_key(|r| r.evaluation);
         let done = rows.iter().map(|r| r.generation).max();
-        if done != Some(self.config.generations) {
+        if self.external && done == Some(self.generations) {
+            let wanted = (self.generations + 1) * self.individuals;
+            if rows.len() != wanted {
+                return Err(format!(
+                    "{}: {} evaluations, but {} says {} generations after the first of {}: \
+                     {wanted} expected",
+                    path.display(),
+                    rows.len(),
+                    EXTERNAL_FILE,
+                    self.generations,
+                    self.individuals
+                ));
+            }
+        }
+        if done != Some(self.generations) && self.external {
+            return Err(format!(
+                "{}: the run is not finished ({} of {} generations in evaluations.csv); \
+                 run it again (scripts/pymoo_nsga2.py)",
+                path.display(),
+                done.map_or("none".to_string(), |g| (g + 1).to_string()),
+                self.generations + 1,
+            ));
+        }
+        if done != Some(self.generations) {
             return Err(format!(
                 "{}: the run is not finished ({} of {} generations in evaluations.csv); \
                  finish it with `hoap-evo resume {}`",
                 dir.display(),
                 done.map_or("none".to_string(), |g| (g + 1).to_string()),
-                self.config.generations + 1,
+                self.generations + 1,
                 dir.display()
             ));
         }
@@ -59,21 +216,19 @@ impl ComparedRun {
         Ok(())
     }
 
-    /// Its algorithm's name, as config.toml writes it (`ga`, `moga`, `nsga2`).
-    pub fn algorithm(&self) -> &'static str {
-        self.config.algorithm.name()
+    /// Its algorithm's name, as config.toml writes it (`ga`, `moga`,
+    /// `nsga2`) or external.toml (`pymoo-nsga2`).
+    pub fn algorithm(&self) -> &str {
+        &self.algorithm
     }
 
     pub fn seed(&self) -> u64 {
-        self.config.seed
+        self.seed
     }
 
     /// Individuals per generation (all islands) and generations after the first.
     pub fn budget(&self) -> (usize, usize) {
-        (
-            self.config.islands * self.config.population,
-            self.config.generations,
-        )
+        (self.individuals, self.generations)
     }
 
     /// Its name in the report: `<algorithm> seed <seed>`.

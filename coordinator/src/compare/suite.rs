@@ -13,6 +13,7 @@ use super::friedman::{Friedman, friedman, holm_against_control, nemenyi_cd};
 use super::holm::holm;
 use super::ranksum::{RankSum, rank_sum};
 use super::report::Report;
+use super::runs::algorithm_order;
 use super::stats::Spread;
 use super::verdict::{Verdict, tally};
 
@@ -104,8 +105,7 @@ fn all_algorithms(reports: &[Report]) -> Vec<String> {
         .iter()
         .flat_map(|r| r.algorithms.iter().cloned())
         .collect();
-    let order = |n: &str| ["ga", "moga", "nsga2"].iter().position(|&a| a == n);
-    names.sort_by_key(|n| (order(n), n.clone()));
+    names.sort_by_key(|n| algorithm_order(n));
     names.dedup();
     names
 }

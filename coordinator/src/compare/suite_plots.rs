@@ -27,6 +27,7 @@ fn colour(algorithm: &str) -> RGBColor {
     match algorithm {
         "ga" => RGBColor(31, 119, 180),
         "moga" => RGBColor(214, 39, 40),
+        "pymoo-nsga2" => RGBColor(255, 127, 14),
         "nsga2" => RGBColor(44, 160, 44),
         _ => RGBColor(100, 100, 100),
     }
