@@ -187,7 +187,11 @@ fn hypervolume_and_igd_plus_match_pymoo() {
         let (hv, igd) = ours(&d, &population, &front);
         // Not the trivial case: the final population dominates part of the
         // reference box.
-        assert!(hv > 0.0, "{}: pymoo's run reached no hypervolume", kind.name());
+        assert!(
+            hv > 0.0,
+            "{}: pymoo's run reached no hypervolume",
+            kind.name()
+        );
         run_cases.push(json!({
             "dir": run_dir,
             "task": kind.name(),

@@ -10,7 +10,7 @@
 //! the machine. ZDT1 keeps the runs short.
 
 use std::collections::BTreeSet;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use hoap_tests::{
     Background, PoolRun, RunFlags, alive, describe, evaluator_children, files_below, front,
@@ -199,6 +199,61 @@ fn a_sigkilled_coordinators_evaluators_exit_and_the_next_run_is_clean() {
     let s: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
     assert_eq!(s["finished"], true, "{s}");
     assert_eq!(s["lost_evaluations"], 0, "{s}");
+    assert_nothing_left(&seen);
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// How long a run may take to stop after SIGTERM while it ranks (issue 30:
+/// "within 5 s"; the ranking asks for a stop every 4,096 individuals or
+/// more often, milliseconds apart, so this holds on a loaded machine).
+const STOP_WITHIN: Duration = Duration::from_secs(5);
+
+/// Issue 30's large population: ZDT1 with the default MOGA and one island
+/// of 100,000. SIGTERM as soon as generation 0 is recorded (its row in
+/// generations.csv), when MOGA ranks it and shares its fitness to breed
+/// generation 1: the run stops within 5 s with exit 130, generation 1 not
+/// done, and leaves no evaluator, shared memory or pool file.
+#[test]
+fn sigterm_while_moga_ranks_100000_stops_within_5_s_and_cleans_up() {
+    let root = scratch_dir("clean-rank");
+    let out = root.join("run");
+    let flags = RunFlags {
+        task: "zdt1",
+        algorithm: "moga",
+        islands: 1,
+        population: 100_000,
+        generations: 3,
+        seed: 6,
+        backend: "processes",
+        evaluators: 2,
+    };
+    let mut run = Background::start(&flags.args(&out), &root, "run");
+    let generations = out.join("generations.csv");
+    let seen = observe(run.pid(), || {
+        std::fs::read_to_string(&generations).is_ok_and(|t| t.lines().any(|l| l.starts_with("0,")))
+    });
+    signal(run.pid(), "-TERM");
+    let sent = Instant::now();
+    let exited = wait_for(STOP_WITHIN, || run.child.try_wait().ok().flatten());
+    let took = sent.elapsed();
+    if exited.is_none() {
+        // Today's failure: make sure nothing of it outlives the test.
+        signal(run.pid(), "-9");
+    }
+    let done = run.finish();
+    assert!(
+        exited.is_some(),
+        "the run had not stopped {took:?} after SIGTERM (it was ranking generation 0 of \
+         100,000); killed:\n{done}"
+    );
+    assert_eq!(done.code, Some(130), "{done}");
+    let s = done.summary();
+    assert_eq!(s["finished"], false, "{s}");
+    assert_eq!(
+        s["generations"], 0,
+        "stopped before generation 1 completed: {s}"
+    );
+    println!("stopped {took:?} after SIGTERM");
     assert_nothing_left(&seen);
     let _ = std::fs::remove_dir_all(&root);
 }

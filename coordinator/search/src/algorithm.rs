@@ -22,6 +22,7 @@ use super::moga::{self, MogaConfig};
 use super::nsga2;
 use super::operators::{CrossoverConfig, MutationConfig};
 use super::problem::Individual;
+use super::stop::{Interrupted, Stop};
 
 /// A population-based algorithm run on one island.
 pub trait Algorithm {
@@ -31,21 +32,25 @@ pub trait Algorithm {
     /// The state of an island whose initial population has just been evaluated.
     fn start(&self, population: &[Individual]) -> Self::State;
 
-    /// Offspring genomes of a population.
+    /// Offspring genomes of a population; `Err(Interrupted)` if `stop`
+    /// asks for it part way (its ranking, sharing or sorting).
     fn breed(
         &self,
         population: &[Individual],
         state: &Self::State,
         rng: &mut ChaCha8Rng,
-    ) -> Vec<Vec<f64>>;
+        stop: Stop<'_>,
+    ) -> Result<Vec<Vec<f64>>, Interrupted>;
 
-    /// The next population from the parents and their evaluated offspring.
+    /// The next population from the parents and their evaluated offspring;
+    /// `Err(Interrupted)` if `stop` asks for it part way.
     fn survive(
         &self,
         parents: Vec<Individual>,
         offspring: Vec<Individual>,
         state: &mut Self::State,
-    ) -> Vec<Individual>;
+        stop: Stop<'_>,
+    ) -> Result<Vec<Individual>, Interrupted>;
 
     /// A population's indices from best to worst, as the algorithm sees them.
     fn order(&self, population: &[Individual]) -> Vec<usize>;
@@ -108,8 +113,20 @@ impl Algorithm for Ga {
 
     fn start(&self, _: &[Individual]) {}
 
-    fn breed(&self, pop: &[Individual], _: &(), rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
-        ga::breed(&self.ga, &self.crossover, &self.mutation, pop, rng)
+    fn breed(
+        &self,
+        pop: &[Individual],
+        _: &(),
+        rng: &mut ChaCha8Rng,
+        _: Stop<'_>,
+    ) -> Result<Vec<Vec<f64>>, Interrupted> {
+        Ok(ga::breed(
+            &self.ga,
+            &self.crossover,
+            &self.mutation,
+            pop,
+            rng,
+        ))
     }
 
     fn survive(
@@ -117,8 +134,9 @@ impl Algorithm for Ga {
         parents: Vec<Individual>,
         offspring: Vec<Individual>,
         _: &mut (),
-    ) -> Vec<Individual> {
-        ga::survive(&self.ga, parents, offspring)
+        _: Stop<'_>,
+    ) -> Result<Vec<Individual>, Interrupted> {
+        Ok(ga::survive(&self.ga, parents, offspring))
     }
 
     fn order(&self, pop: &[Individual]) -> Vec<usize> {
@@ -131,8 +149,14 @@ impl Algorithm for Moga {
 
     fn start(&self, _: &[Individual]) {}
 
-    fn breed(&self, pop: &[Individual], _: &(), rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
-        moga::breed(&self.moga, &self.crossover, &self.mutation, pop, rng)
+    fn breed(
+        &self,
+        pop: &[Individual],
+        _: &(),
+        rng: &mut ChaCha8Rng,
+        stop: Stop<'_>,
+    ) -> Result<Vec<Vec<f64>>, Interrupted> {
+        moga::breed(&self.moga, &self.crossover, &self.mutation, pop, rng, stop)
     }
 
     fn survive(
@@ -140,12 +164,13 @@ impl Algorithm for Moga {
         parents: Vec<Individual>,
         offspring: Vec<Individual>,
         _: &mut (),
-    ) -> Vec<Individual> {
-        moga::survive(parents, offspring)
+        _: Stop<'_>,
+    ) -> Result<Vec<Individual>, Interrupted> {
+        Ok(moga::survive(parents, offspring))
     }
 
     fn order(&self, pop: &[Individual]) -> Vec<usize> {
-        crowded_order(pop)
+        crowded_order(pop, Stop::never()).expect("never stopped")
     }
 }
 
@@ -154,8 +179,14 @@ impl Algorithm for Nsga2 {
 
     fn start(&self, _: &[Individual]) {}
 
-    fn breed(&self, pop: &[Individual], _: &(), rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
-        nsga2::breed(&self.crossover, &self.mutation, pop, rng)
+    fn breed(
+        &self,
+        pop: &[Individual],
+        _: &(),
+        rng: &mut ChaCha8Rng,
+        stop: Stop<'_>,
+    ) -> Result<Vec<Vec<f64>>, Interrupted> {
+        nsga2::breed(&self.crossover, &self.mutation, pop, rng, stop)
     }
 
     fn survive(
@@ -163,11 +194,12 @@ impl Algorithm for Nsga2 {
         parents: Vec<Individual>,
         offspring: Vec<Individual>,
         _: &mut (),
-    ) -> Vec<Individual> {
-        nsga2::survive(parents, offspring)
+        stop: Stop<'_>,
+    ) -> Result<Vec<Individual>, Interrupted> {
+        nsga2::survive(parents, offspring, stop)
     }
 
     fn order(&self, pop: &[Individual]) -> Vec<usize> {
-        crowded_order(pop)
+        crowded_order(pop, Stop::never()).expect("never stopped")
     }
 }

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::dominance::{constraint_dominates, crowded_order};
 use super::problem::Individual;
+use super::stop::Stop;
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Archive {
@@ -53,7 +54,7 @@ impl Archive {
     }
 
     fn truncate(&mut self) {
-        let keep = crowded_order(&self.members);
+        let keep = crowded_order(&self.members, Stop::never()).expect("never stopped");
         let mut keep: Vec<usize> = keep.into_iter().take(self.capacity).collect();
         keep.sort_unstable();
         let mut slots: Vec<Option<Individual>> = self.members.drain(..).map(Some).collect();

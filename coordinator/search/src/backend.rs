@@ -122,6 +122,14 @@ pub trait Backend {
         )
     }
 
+    /// Whether the run has been asked to stop: the search's long
+    /// computations between evaluations (ranking, sharing, sorting; see
+    /// [`Stop`](crate::Stop)) ask it and give up with
+    /// [`BackendError::Interrupted`]. A backend that cannot be stopped says no.
+    fn stop_requested(&self) -> bool {
+        false
+    }
+
     /// Counters so far.
     fn stats(&self) -> BackendStats;
 

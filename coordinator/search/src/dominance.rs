@@ -11,6 +11,7 @@
 use std::cmp::Ordering;
 
 use super::problem::Individual;
+use super::stop::{Interrupted, Stop};
 
 /// Whether cost vector `a` Pareto-dominates `b`: no worse in every objective and better in one.
 pub(crate) fn dominates(a: &[f64], b: &[f64]) -> bool {
@@ -37,12 +38,17 @@ pub(crate) fn constraint_dominates(a: &Individual, b: &Individual) -> bool {
 }
 
 /// Deb's fast non-dominated sort under constraint domination: the fronts, best
-/// first, each a list of indices in increasing order.
-pub(crate) fn non_dominated_fronts(pop: &[Individual]) -> Vec<Vec<usize>> {
+/// first, each a list of indices in increasing order. Asks `stop` before
+/// each individual's comparisons.
+pub(crate) fn non_dominated_fronts(
+    pop: &[Individual],
+    stop: Stop<'_>,
+) -> Result<Vec<Vec<usize>>, Interrupted> {
     let n = pop.len();
     let mut dominated_by_me: Vec<Vec<usize>> = vec![Vec::new(); n];
     let mut domination_count = vec![0usize; n];
     for i in 0..n {
+        stop.check()?;
         for j in (i + 1)..n {
             if constraint_dominates(&pop[i], &pop[j]) {
                 dominated_by_me[i].push(j);
@@ -69,7 +75,7 @@ pub(crate) fn non_dominated_fronts(pop: &[Individual]) -> Vec<Vec<usize>> {
         fronts.push(current);
         current = next;
     }
-    fronts
+    Ok(fronts)
 }
 
 /// Crowding distance of the members `front` (indices into `pop`), in the
@@ -106,23 +112,26 @@ pub(crate) fn crowding_distance(pop: &[Individual], front: &[usize]) -> Vec<f64>
 }
 
 /// Rank and crowding distance of every individual of `pop`.
-pub(crate) fn rank_and_crowding(pop: &[Individual]) -> (Vec<usize>, Vec<f64>) {
+pub(crate) fn rank_and_crowding(
+    pop: &[Individual],
+    stop: Stop<'_>,
+) -> Result<(Vec<usize>, Vec<f64>), Interrupted> {
     let mut rank = vec![0; pop.len()];
     let mut crowd = vec![0.0; pop.len()];
-    for (r, front) in non_dominated_fronts(pop).iter().enumerate() {
+    for (r, front) in non_dominated_fronts(pop, stop)?.iter().enumerate() {
         let d = crowding_distance(pop, front);
         for (&i, di) in front.iter().zip(d) {
             rank[i] = r;
             crowd[i] = di;
         }
     }
-    (rank, crowd)
+    Ok((rank, crowd))
 }
 
 /// Indices of `pop` from best to worst by (front, crowding distance
 /// descending, index): the order NSGA-II survives by.
-pub(crate) fn crowded_order(pop: &[Individual]) -> Vec<usize> {
-    let (rank, crowd) = rank_and_crowding(pop);
+pub(crate) fn crowded_order(pop: &[Individual], stop: Stop<'_>) -> Result<Vec<usize>, Interrupted> {
+    let (rank, crowd) = rank_and_crowding(pop, stop)?;
     let mut order: Vec<usize> = (0..pop.len()).collect();
     order.sort_by(|&a, &b| {
         rank[a]
@@ -130,7 +139,7 @@ pub(crate) fn crowded_order(pop: &[Individual]) -> Vec<usize> {
             .then(crowd[b].total_cmp(&crowd[a]))
             .then(a.cmp(&b))
     });
-    order
+    Ok(order)
 }
 
 #[cfg(test)]
@@ -189,7 +198,7 @@ pub(crate) mod tests {
             ind(&[4.0, 4.0]),                       // 4: dominated by 1, 2 -> front 2
             infeasible(Status::Fell { at_s: 1.0 }), // 5: front 3
         ];
-        let fronts = non_dominated_fronts(&pop);
+        let fronts = non_dominated_fronts(&pop, Stop::never()).unwrap();
         assert_eq!(fronts, vec![vec![0, 1, 3], vec![2], vec![4], vec![5]]);
     }
 
@@ -206,6 +215,9 @@ pub(crate) mod tests {
         // point 1: (3-0)/4 + (4-1)/4 = 1.5; point 2: (4-1)/4 + (2-0)/4 = 1.25
         assert!((d[1] - 1.5).abs() < 1e-12);
         assert!((d[2] - 1.25).abs() < 1e-12);
-        assert_eq!(crowded_order(&pop), vec![0, 3, 1, 2]);
+        assert_eq!(
+            crowded_order(&pop, Stop::never()).unwrap(),
+            vec![0, 3, 1, 2]
+        );
     }
 }

@@ -24,6 +24,7 @@ use super::live::{Context, Islands, Snapshot, island_rng};
 use super::moga::MogaConfig;
 use super::operators::{CrossoverConfig, MutationConfig};
 use super::problem::{Individual, Problem, ViolationClass};
+use super::stop::Stop;
 use crate::backend::{Backend, BackendError};
 use hoap_indicators::hypervolume_of_costs;
 
@@ -483,8 +484,9 @@ impl<A: Algorithm> Evolution<A> {
                     live.outstanding()
                 )));
             }
+            let asked = || backend.stop_requested();
             for (ticket, evaluation) in arrived {
-                live.place(&cx, ticket, evaluation);
+                live.place(&cx, ticket, evaluation, Stop::new(&asked))?;
             }
         }
     }

@@ -18,6 +18,7 @@ pub(crate) mod nsga2;
 pub(crate) mod operators;
 pub(crate) mod problem;
 pub(crate) mod selection;
+pub(crate) mod stop;
 
 pub use algorithm::Algorithm;
 pub use engine::InitConfig;
@@ -36,3 +37,4 @@ pub use problem::{Individual, Problem, ProblemError};
 pub use archive::Archive;
 pub use backend::{Backend, BackendError, BackendStats, Finished, HostUsage, collect_batch};
 pub use ga::better;
+pub use stop::{Interrupted, Stop};

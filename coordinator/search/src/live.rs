@@ -22,6 +22,7 @@ use super::algorithm::Algorithm;
 use super::engine::{RngState, SearchConfig, SearchState};
 use super::island::{self, destinations};
 use super::problem::{Individual, Problem};
+use super::stop::{Interrupted, Stop};
 use crate::backend::{Backend, BackendError};
 use hoap_tasks::Evaluation;
 
@@ -150,8 +151,13 @@ impl<S: Clone> Islands<S> {
             let island = &mut self.islands[i];
             let genomes = match (&island.completed, &island.state) {
                 (Some(_), Some(state)) => {
-                    cx.algorithm
-                        .breed(&island.population, state, &mut island.rng)
+                    let asked = || backend.stop_requested();
+                    cx.algorithm.breed(
+                        &island.population,
+                        state,
+                        &mut island.rng,
+                        Stop::new(&asked),
+                    )?
                 }
                 _ => initial_genomes(cx, &mut island.rng),
             };
@@ -170,35 +176,39 @@ impl<S: Clone> Islands<S> {
                 missing: count,
             };
             if count == 0 {
-                self.evaluated(cx, i);
+                let asked = || backend.stop_requested();
+                self.evaluated(cx, i, Stop::new(&asked))?;
             }
         }
         Ok(())
     }
 
-    /// Takes in the result of `ticket` (one of another search's is ignored).
+    /// Takes in the result of `ticket` (one of another search's is ignored);
+    /// `Err(Interrupted)` if `stop` ends the survival it completes.
     pub(crate) fn place<A: Algorithm<State = S>>(
         &mut self,
         cx: &Context<'_, A>,
         ticket: u64,
         evaluation: Evaluation,
-    ) {
+        stop: Stop<'_>,
+    ) -> Result<(), Interrupted> {
         let Some((i, j)) = self.tickets.remove(&ticket) else {
-            return;
+            return Ok(());
         };
         let Phase::Evaluating {
             results, missing, ..
         } = &mut self.islands[i].phase
         else {
-            return;
+            return Ok(());
         };
         if results[j].is_none() {
             results[j] = Some(evaluation);
             *missing -= 1;
             if *missing == 0 {
-                self.evaluated(cx, i);
+                self.evaluated(cx, i, stop)?;
             }
         }
+        Ok(())
     }
 
     /// The snapshots of generation `generation` of every island, once every
@@ -219,7 +229,12 @@ impl<S: Clone> Islands<S> {
     }
 
     /// Island `i`'s offspring are all back: survival, then migration or completion.
-    fn evaluated<A: Algorithm<State = S>>(&mut self, cx: &Context<'_, A>, i: usize) {
+    fn evaluated<A: Algorithm<State = S>>(
+        &mut self,
+        cx: &Context<'_, A>,
+        i: usize,
+        stop: Stop<'_>,
+    ) -> Result<(), Interrupted> {
         let island = &mut self.islands[i];
         let Phase::Evaluating {
             genomes, results, ..
@@ -235,7 +250,9 @@ impl<S: Clone> Islands<S> {
         let generation = match (island.completed, island.state.as_mut()) {
             (Some(g), Some(state)) => {
                 let parents = std::mem::take(&mut island.population);
-                island.population = cx.algorithm.survive(parents, offspring.clone(), state);
+                island.population =
+                    cx.algorithm
+                        .survive(parents, offspring.clone(), state, stop)?;
                 g + 1
             }
             _ => {
@@ -262,6 +279,7 @@ impl<S: Clone> Islands<S> {
         } else {
             self.complete(cx, i, generation, offspring);
         }
+        Ok(())
     }
 
     /// Lets every island whose immigrants have all been sent take them in.

@@ -32,6 +32,10 @@ use super::dominance::dominates;
 use super::operators::{CrossoverConfig, MutationConfig, breed_pairs};
 use super::problem::Individual;
 use super::selection::{roulette, shuffle, stochastic_universal};
+use super::stop::{Interrupted, Stop};
+
+/// Units of the O(N log N) sweeps between two questions to [`Stop`].
+const STOP_EVERY: usize = 4096;
 
 /// How MOGA picks parents from the shared fitness.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -69,7 +73,7 @@ impl MogaConfig {
 }
 
 /// Fonseca-Fleming ranks: 1 + the number of individuals that dominate each.
-pub(crate) fn ranks(pop: &[Individual]) -> Vec<usize> {
+pub(crate) fn ranks(pop: &[Individual], stop: Stop<'_>) -> Result<Vec<usize>, Interrupted> {
     let mut dominators = vec![0usize; pop.len()];
     let feasible: Vec<usize> = (0..pop.len()).filter(|&i| pop[i].is_feasible()).collect();
     let infeasible: Vec<usize> = (0..pop.len()).filter(|&i| !pop[i].is_feasible()).collect();
@@ -91,12 +95,13 @@ pub(crate) fn ranks(pop: &[Individual]) -> Vec<usize> {
         start = end;
     }
     let objectives = feasible.first().map_or(0, |&i| pop[i].costs.len());
+    stop.check()?;
     if objectives == 2 {
-        count_dominators_2d(pop, &feasible, &mut dominators);
+        count_dominators_2d(pop, &feasible, &mut dominators, stop)?;
     } else {
-        count_dominators_sorted(pop, &feasible, &mut dominators);
+        count_dominators_sorted(pop, &feasible, &mut dominators, stop)?;
     }
-    dominators.into_iter().map(|d| 1 + d).collect()
+    Ok(dominators.into_iter().map(|d| 1 + d).collect())
 }
 
 /// Fonseca-Fleming ranks by comparing every pair (the definition; the
@@ -119,7 +124,12 @@ fn key(v: f64) -> f64 {
 
 /// Two objectives: the dominators of each feasible individual are those no
 /// worse in both costs minus its exact copies (itself included).
-fn count_dominators_2d(pop: &[Individual], feasible: &[usize], dominators: &mut [usize]) {
+fn count_dominators_2d(
+    pop: &[Individual],
+    feasible: &[usize],
+    dominators: &mut [usize],
+    stop: Stop<'_>,
+) -> Result<(), Interrupted> {
     let mut order = feasible.to_vec();
     let xy = |i: usize| (key(pop[i].costs[0]), key(pop[i].costs[1]));
     order.sort_by(|&a, &b| {
@@ -132,7 +142,10 @@ fn count_dominators_2d(pop: &[Individual], feasible: &[usize], dominators: &mut 
     let slot = |y: f64| ys.partition_point(|&v| v < y); // 0-based index of y
     let mut tree = vec![0usize; ys.len() + 1];
     let mut start = 0;
+    let mut groups = 0;
     while start < order.len() {
+        stop.every(groups, STOP_EVERY)?;
+        groups += 1;
         let x = xy(order[start]).0;
         let end = start + order[start..].iter().take_while(|&&i| xy(i).0 == x).count();
         for &i in &order[start..end] {
@@ -164,15 +177,22 @@ fn count_dominators_2d(pop: &[Individual], feasible: &[usize], dominators: &mut 
         }
         start = end;
     }
+    Ok(())
 }
 
 /// Any number of objectives: each feasible individual against those no
 /// worse in the first cost (sorted by it), by Pareto dominance.
-fn count_dominators_sorted(pop: &[Individual], feasible: &[usize], dominators: &mut [usize]) {
+fn count_dominators_sorted(
+    pop: &[Individual],
+    feasible: &[usize],
+    dominators: &mut [usize],
+    stop: Stop<'_>,
+) -> Result<(), Interrupted> {
     let mut order = feasible.to_vec();
     order.sort_by(|&a, &b| key(pop[a].costs[0]).total_cmp(&key(pop[b].costs[0])));
     let first = |i: usize| key(pop[i].costs.first().copied().unwrap_or(0.0));
     for (p, &i) in order.iter().enumerate() {
+        stop.check()?;
         // Everything after the last individual with the same first cost is worse in it.
         let limit = p + order[p..]
             .iter()
@@ -183,12 +203,17 @@ fn count_dominators_sorted(pop: &[Individual], feasible: &[usize], dominators: &
             .filter(|&&j| j != i && dominates(&pop[j].costs, &pop[i].costs))
             .count();
     }
+    Ok(())
 }
 
 /// The MOGA fitness of every individual (higher is better, all positive).
-pub(crate) fn fitness(pop: &[Individual], sigma_share: f64) -> Vec<f64> {
+pub(crate) fn fitness(
+    pop: &[Individual],
+    sigma_share: f64,
+    stop: Stop<'_>,
+) -> Result<Vec<f64>, Interrupted> {
     let n = pop.len();
-    let rank = ranks(pop);
+    let rank = ranks(pop, stop)?;
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| rank[a].cmp(&rank[b]).then(a.cmp(&b)));
 
@@ -202,13 +227,13 @@ pub(crate) fn fitness(pop: &[Individual], sigma_share: f64) -> Vec<f64> {
         let end = start + order[start..].iter().take_while(|&&i| rank[i] == r).count();
         let group = &order[start..end];
         let mean = (start..end).map(|p| (n - p) as f64).sum::<f64>() / group.len() as f64;
-        let shared = share(pop, group, mean, sigma_share, &norm);
+        let shared = share(pop, group, mean, sigma_share, &norm, stop)?;
         for (&i, f) in group.iter().zip(shared) {
             fit[i] = f;
         }
         start = end;
     }
-    fit
+    Ok(fit)
 }
 
 /// Per-objective (min, range) over the feasible individuals.
@@ -254,11 +279,18 @@ const GRID_MAX_OBJECTIVES: usize = 3;
 
 /// Niche counts of `group`'s members: the sum over the members (in their
 /// order) of the sharing function, over the grid's neighbours only when
-/// that is possible, else over every member.
-fn niche_counts(pop: &[Individual], group: &[usize], sigma: f64, norm: &[(f64, f64)]) -> Vec<f64> {
+/// that is possible, else over every member. Asks `stop` before each
+/// member's sum.
+fn niche_counts(
+    pop: &[Individual],
+    group: &[usize],
+    sigma: f64,
+    norm: &[(f64, f64)],
+    stop: Stop<'_>,
+) -> Result<Vec<f64>, Interrupted> {
     let shared_dims: Vec<usize> = (0..norm.len()).filter(|&k| norm[k].1 > 0.0).collect();
     if shared_dims.is_empty() || shared_dims.len() > GRID_MAX_OBJECTIVES || group.len() < 64 {
-        return niche_counts_all_pairs(pop, group, sigma, norm);
+        return niche_counts_all_pairs(pop, group, sigma, norm, stop);
     }
     // Cells a little wider than sigma: members two cells apart differ by
     // more than sigma in that objective, well beyond rounding.
@@ -289,6 +321,7 @@ fn niche_counts(pop: &[Individual], group: &[usize], sigma: f64, norm: &[(f64, f
     let mut neighbour = vec![0i64; shared_dims.len()];
     (0..group.len())
         .map(|p| {
+            stop.check()?;
             near.clear();
             for offset in &offsets {
                 for (n, (c, o)) in neighbour.iter_mut().zip(cells[p].iter().zip(offset)) {
@@ -301,10 +334,11 @@ fn niche_counts(pop: &[Individual], group: &[usize], sigma: f64, norm: &[(f64, f
             // In the members' order, as the all-pairs sum adds them.
             near.sort_unstable();
             let i = group[p];
-            near.iter()
+            Ok(near
+                .iter()
                 .map(|&q| sharing(distance(norm, &pop[i], &pop[group[q]]), sigma))
                 .filter(|&s| s != 0.0)
-                .fold(-0.0, |a, b| a + b)
+                .fold(-0.0, |a, b| a + b))
         })
         .collect()
 }
@@ -315,14 +349,16 @@ fn niche_counts_all_pairs(
     group: &[usize],
     sigma: f64,
     norm: &[(f64, f64)],
-) -> Vec<f64> {
+    stop: Stop<'_>,
+) -> Result<Vec<f64>, Interrupted> {
     group
         .iter()
         .map(|&i| {
-            group
+            stop.check()?;
+            Ok(group
                 .iter()
                 .map(|&j| sharing(distance(norm, &pop[i], &pop[j]), sigma))
-                .sum()
+                .sum())
         })
         .collect()
 }
@@ -334,20 +370,21 @@ fn share(
     mean: f64,
     sigma: f64,
     norm: &[(f64, f64)],
-) -> Vec<f64> {
+    stop: Stop<'_>,
+) -> Result<Vec<f64>, Interrupted> {
     if group.iter().any(|&i| !pop[i].is_feasible()) || sigma <= 0.0 {
-        return vec![mean; group.len()];
+        return Ok(vec![mean; group.len()]);
     }
-    let shared: Vec<f64> = niche_counts(pop, group, sigma, norm)
+    let shared: Vec<f64> = niche_counts(pop, group, sigma, norm, stop)?
         .into_iter()
         .map(|niche| mean / niche)
         .collect();
     let total_before = mean * group.len() as f64;
     let total_after: f64 = shared.iter().sum();
-    shared
+    Ok(shared
         .iter()
         .map(|s| s * total_before / total_after)
-        .collect()
+        .collect())
 }
 
 /// Offspring genomes: as many as the population, parents by roulette or SUS.
@@ -357,9 +394,10 @@ pub(crate) fn breed(
     mutation: &MutationConfig,
     pop: &[Individual],
     rng: &mut ChaCha8Rng,
-) -> Vec<Vec<f64>> {
+    stop: Stop<'_>,
+) -> Result<Vec<Vec<f64>>, Interrupted> {
     let n = pop.len();
-    let fit = fitness(pop, config.sigma_for(n));
+    let fit = fitness(pop, config.sigma_for(n), stop)?;
     let count = n + n % 2;
     let mut parents = match config.selection {
         MogaSelection::Roulette => roulette(&fit, count, rng),
@@ -368,9 +406,9 @@ pub(crate) fn breed(
     shuffle(&mut parents, rng);
     // `count` is even: the pairs are the shuffled parents two by two.
     let mut pairs = parents.chunks_exact(2).map(|p| (p[0], p[1]));
-    breed_pairs(n, cx, mutation, pop, rng, |_| {
+    Ok(breed_pairs(n, cx, mutation, pop, rng, |_| {
         pairs.next().expect("count / 2 pairs make n children")
-    })
+    }))
 }
 
 /// Generational replacement: the offspring are the next population.
@@ -392,7 +430,7 @@ mod tests {
             ind(&[1.0, 1.0]),
             ind(&[2.0, 2.0]),
         ];
-        assert_eq!(ranks(&pop), vec![1, 1, 3, 4]);
+        assert_eq!(ranks(&pop, Stop::never()).unwrap(), vec![1, 1, 3, 4]);
     }
 
     #[test]
@@ -405,7 +443,7 @@ mod tests {
             ind(&[1.0, 1.0]),
         ];
         let sigma = 2.0 / 3.0; // 2 / (N - 1), N = 4
-        let f = fitness(&pop, sigma);
+        let f = fitness(&pop, sigma, Stop::never()).unwrap();
         // Rank 1 holds positions 0..3: fitness 4, 3, 2, averaged 3 each; D gets 1.
         // Normalised ranges are 1 in both objectives: d(A,B) = sqrt(0.02), the
         // other pairs are beyond sigma. Niche counts: A, B: m = 1 + sh, C: 1.
@@ -430,8 +468,8 @@ mod tests {
             infeasible(Status::Fell { at_s: 2.0 }),
             infeasible(Status::Fell { at_s: 2.0 }),
         ];
-        assert_eq!(ranks(&pop), vec![4, 1, 2, 2]);
-        let f = fitness(&pop, 1.0);
+        assert_eq!(ranks(&pop, Stop::never()).unwrap(), vec![4, 1, 2, 2]);
+        let f = fitness(&pop, 1.0, Stop::never()).unwrap();
         assert_eq!(f, vec![1.0, 4.0, 2.5, 2.5]);
     }
 
@@ -472,9 +510,13 @@ mod tests {
             .enumerate()
         {
             let pop = population(n, m, 0x5eed + case as u64);
-            assert_eq!(ranks(&pop), ranks_all_pairs(&pop), "n {n}, m {m}");
+            assert_eq!(
+                ranks(&pop, Stop::never()).unwrap(),
+                ranks_all_pairs(&pop),
+                "n {n}, m {m}"
+            );
         }
-        assert!(ranks(&[]).is_empty());
+        assert!(ranks(&[], Stop::never()).unwrap().is_empty());
     }
 
     #[test]
@@ -494,10 +536,57 @@ mod tests {
                 .collect();
             let group: Vec<usize> = (0..pop.len()).collect();
             let norm = normaliser(&pop);
-            let fast = niche_counts(&pop, &group, sigma, &norm);
-            let slow = niche_counts_all_pairs(&pop, &group, sigma, &norm);
+            let fast = niche_counts(&pop, &group, sigma, &norm, Stop::never()).unwrap();
+            let slow = niche_counts_all_pairs(&pop, &group, sigma, &norm, Stop::never()).unwrap();
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&fast), bits(&slow), "case {case}");
+        }
+    }
+
+    #[test]
+    fn a_stop_request_ends_ranking_and_sharing_part_way() {
+        use std::cell::Cell;
+        for m in [2, 3] {
+            let pop = population(3000, m, 0x5709 + m as u64);
+            // Asked often enough: at least once per 4096 individuals in two
+            // objectives, once per individual in more.
+            let asked = Cell::new(0usize);
+            let count = || {
+                asked.set(asked.get() + 1);
+                false
+            };
+            let quiet = fitness(&pop, 0.01, Stop::new(&count)).unwrap();
+            assert!(
+                asked.get() >= if m == 2 { 2 } else { 3000 },
+                "m {m}: asked {}",
+                asked.get()
+            );
+            // Being asked changes nothing.
+            let never = fitness(&pop, 0.01, Stop::never()).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&quiet), bits(&never));
+            // A request after k questions ends the work at the next one.
+            for k in [0, 1, asked.get() / 2, asked.get() - 1] {
+                let left = Cell::new(k);
+                let after_k = || {
+                    let l = left.get();
+                    left.set(l.saturating_sub(1));
+                    l == 0
+                };
+                assert_eq!(
+                    fitness(&pop, 0.01, Stop::new(&after_k)),
+                    Err(Interrupted),
+                    "m {m}, k {k}"
+                );
+            }
+            let group: Vec<usize> = (0..pop.len()).filter(|&i| pop[i].is_feasible()).collect();
+            let norm = normaliser(&pop);
+            let yes = || true;
+            assert_eq!(
+                niche_counts(&pop, &group, 0.01, &norm, Stop::new(&yes)),
+                Err(Interrupted)
+            );
+            assert_eq!(ranks(&pop, Stop::new(&yes)), Err(Interrupted));
         }
     }
 }

@@ -298,6 +298,10 @@ impl Backend for ProcessPool {
             .collect())
     }
 
+    fn stop_requested(&self) -> bool {
+        crate::interrupt::requested()
+    }
+
     fn stats(&self) -> BackendStats {
         self.scheduler.stats()
     }

@@ -126,6 +126,10 @@ impl Backend for ThreadsBackend {
         Ok(arrived)
     }
 
+    fn stop_requested(&self) -> bool {
+        crate::interrupt::requested()
+    }
+
     fn stats(&self) -> BackendStats {
         self.stats
     }

@@ -147,6 +147,10 @@ impl Backend for Counted<'_> {
         Ok(arrived)
     }
 
+    fn stop_requested(&self) -> bool {
+        self.inner.stop_requested()
+    }
+
     fn stats(&self) -> BackendStats {
         self.inner.stats()
     }
