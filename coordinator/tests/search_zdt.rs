@@ -316,3 +316,70 @@ fn islands_breed_without_a_barrier_and_the_order_of_results_changes_nothing() {
         );
     }
 }
+
+/// A backend that says a stop was requested once it has returned
+/// `stop_after` results, and counts the genomes submitted to it.
+struct Stoppable {
+    inner: ThreadsBackend,
+    stop_after: Option<usize>,
+    returned: usize,
+    submitted: usize,
+}
+
+impl search::Backend for Stoppable {
+    fn submit(&mut self, genomes: Vec<Vec<f64>>) -> Result<u64, search::BackendError> {
+        self.submitted += genomes.len();
+        self.inner.submit(genomes)
+    }
+
+    fn next_results(&mut self) -> Result<Vec<(u64, hoap_tasks::Evaluation)>, search::BackendError> {
+        let arrived = self.inner.next_results()?;
+        self.returned += arrived.len();
+        Ok(arrived)
+    }
+
+    fn stop_requested(&self) -> bool {
+        self.stop_after.is_some_and(|n| self.returned >= n)
+    }
+
+    fn stats(&self) -> search::BackendStats {
+        self.inner.stats()
+    }
+}
+
+/// Issue 30: a stop requested once generation 0's results are all in ends
+/// the step in the ranking that breeds generation 1 (MOGA's ranking and
+/// sharing, NSGA-II's sort): nothing of generation 1 is submitted. Started
+/// again, the search ends on the front of a run never stopped.
+#[test]
+fn a_stop_request_ends_the_ranking_before_anything_is_submitted() {
+    for algorithm in [AlgorithmKind::Moga, AlgorithmKind::Nsga2] {
+        let task = TaskSpec::Zdt(ZdtTask {
+            problem: Zdt::Zdt1,
+            genes: 30,
+        });
+        let p = Problem::new(task.describe()).unwrap();
+        let mut backend = Stoppable {
+            inner: ThreadsBackend::new(task, 2).unwrap(),
+            stop_after: Some(200),
+            returned: 0,
+            submitted: 0,
+        };
+        let mut s = search::start(config(algorithm, 1, 200, 5, 3), p, None).unwrap();
+        let stopped = s.step(&mut backend);
+        assert!(
+            matches!(stopped, Err(search::BackendError::Interrupted)),
+            "{algorithm:?}: not interrupted ({:?})",
+            stopped.map(|r| r.generation)
+        );
+        assert_eq!(backend.returned, 200);
+        assert_eq!(backend.submitted, 200, "{algorithm:?} bred generation 1");
+        assert_eq!(s.generation(), None);
+        backend.stop_after = None;
+        while !s.is_finished() {
+            s.step(&mut backend).unwrap();
+        }
+        let (_, _, straight) = run(Zdt::Zdt1, config(algorithm, 1, 200, 5, 3));
+        assert_eq!(s.islands(), straight.islands(), "{algorithm:?}");
+    }
+}

@@ -203,18 +203,19 @@ fn a_sigkilled_coordinators_evaluators_exit_and_the_next_run_is_clean() {
     let _ = std::fs::remove_dir_all(&root);
 }
 
-/// How long a run may take to stop after SIGTERM while it ranks (issue 30:
-/// "within 5 s"; the ranking asks for a stop every 4,096 individuals or
-/// more often, milliseconds apart, so this holds on a loaded machine).
+/// How long a run may take to stop after SIGTERM (issue 30: "within 5 s";
+/// the ranking asks for a stop every 4,096 individuals or more often, the
+/// pool between jobs, milliseconds apart, so this holds on a loaded machine).
 const STOP_WITHIN: Duration = Duration::from_secs(5);
 
 /// Issue 30's large population: ZDT1 with the default MOGA and one island
 /// of 100,000. SIGTERM as soon as generation 0 is recorded (its row in
-/// generations.csv), when MOGA ranks it and shares its fitness to breed
-/// generation 1: the run stops within 5 s with exit 130, generation 1 not
-/// done, and leaves no evaluator, shared memory or pool file.
+/// generations.csv; MOGA has ranked it and bred generation 1, whose
+/// 100,000 evaluations are under way): the run stops within 5 s with exit
+/// 130, generation 1 not done, and leaves no evaluator, shared memory or
+/// pool file.
 #[test]
-fn sigterm_while_moga_ranks_100000_stops_within_5_s_and_cleans_up() {
+fn sigterm_to_a_moga_run_of_100000_stops_it_within_5_s_and_cleans_up() {
     let root = scratch_dir("clean-rank");
     let out = root.join("run");
     let flags = RunFlags {
@@ -243,8 +244,7 @@ fn sigterm_while_moga_ranks_100000_stops_within_5_s_and_cleans_up() {
     let done = run.finish();
     assert!(
         exited.is_some(),
-        "the run had not stopped {took:?} after SIGTERM (it was ranking generation 0 of \
-         100,000); killed:\n{done}"
+        "the run had not stopped {took:?} after SIGTERM (population 100,000); killed:\n{done}"
     );
     assert_eq!(done.code, Some(130), "{done}");
     let s = done.summary();
