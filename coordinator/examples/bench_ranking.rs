@@ -1,14 +1,18 @@
 //! Benchmark of ranking time against the population size N, for MOGA and
 //! NSGA-II, on ZDT1 (30 genes; an evaluation costs about a microsecond, so a
-//! generation's time is its ranking, sharing, selection and breeding).
+//! generation's time is its ranking, sharing, selection and breeding), or
+//! with `--dtlz2` on DTLZ2 (12 genes, 3 objectives: MOGA's ranks by
+//! comparing each individual with those no worse in the first cost).
 //! Measures, asserts nothing. Driven by scripts/bench_ranking.sh.
 //!
-//! `bench_ranking [--nsga2-max N] N...`
+//! `bench_ranking [--dtlz2] [--nsga2-max N] N...`
 //!   For every N: one island of N, the threads backend with one worker; the
-//!   wall time of the initial generation (evaluation; for NSGA-II also its
-//!   first sort of N) and of generation 1 (MOGA: ranking and sharing of N,
-//!   roulette, breeding, evaluation; NSGA-II: tournament on the ranks,
-//!   breeding, evaluation, and the non-dominated sort of 2N). NSGA-II's sort
+//!   wall time of the first step and of the second. An island breeds as
+//!   soon as its generation is in, so the first step is the evaluation of
+//!   N and the breeding of generation 1 (MOGA: ranking and sharing of N,
+//!   roulette; NSGA-II: the non-dominated sort of N, tournament), the
+//!   second the evaluation of generation 1, the survival (NSGA-II: the sort
+//!   of 2N) and the breeding of generation 2. NSGA-II's sort
 //!   keeps every domination list (O(N^2) memory), so it runs only up to
 //!   `--nsga2-max` (default 10000).
 
@@ -19,7 +23,7 @@ use hoap_coordinator::search::{
     self, AlgorithmKind, CrossoverConfig, GaConfig, InitConfig, MigrationConfig, MogaConfig,
     MutationConfig, Problem, SearchConfig,
 };
-use hoap_tasks::{TaskSpec, Zdt, ZdtTask};
+use hoap_tasks::{DtlzTask, TaskSpec, Zdt, ZdtTask};
 
 fn config(algorithm: AlgorithmKind, population: usize) -> SearchConfig {
     SearchConfig {
@@ -39,12 +43,9 @@ fn config(algorithm: AlgorithmKind, population: usize) -> SearchConfig {
 }
 
 /// Seconds of the initial generation and of generation 1.
-fn time(algorithm: AlgorithmKind, population: usize) -> (f64, f64) {
-    let task = TaskSpec::Zdt(ZdtTask {
-        problem: Zdt::Zdt1,
-        genes: 30,
-    });
-    let problem = Problem::new(task.describe()).expect("ZDT1 is a problem");
+fn time(task: &TaskSpec, algorithm: AlgorithmKind, population: usize) -> (f64, f64) {
+    let task = task.clone();
+    let problem = Problem::new(task.describe()).expect("a benchmark problem");
     let mut backend = ThreadsBackend::new(task, 1).expect("a threads backend");
     let mut s = search::start(config(algorithm, population), problem, None).expect("valid");
     let t0 = Instant::now();
@@ -59,8 +60,14 @@ fn main() {
     let mut args = std::env::args().skip(1).peekable();
     let mut nsga2_max = 10_000usize;
     let mut sizes = Vec::new();
+    let mut task = TaskSpec::Zdt(ZdtTask {
+        problem: Zdt::Zdt1,
+        genes: 30,
+    });
     while let Some(a) = args.next() {
-        if a == "--nsga2-max" {
+        if a == "--dtlz2" {
+            task = TaskSpec::Dtlz(DtlzTask { genes: 12 });
+        } else if a == "--nsga2-max" {
             nsga2_max = args
                 .next()
                 .and_then(|v| v.parse().ok())
@@ -72,6 +79,7 @@ fn main() {
     if sizes.is_empty() {
         sizes = vec![1_000, 3_000, 10_000, 30_000, 100_000];
     }
+    println!("{}", task.describe().name);
     println!("algorithm  population  generation0_s  generation1_s");
     for &n in &sizes {
         for algorithm in [AlgorithmKind::Moga, AlgorithmKind::Nsga2] {
@@ -82,7 +90,7 @@ fn main() {
                 );
                 continue;
             }
-            let (g0, g1) = time(algorithm, n);
+            let (g0, g1) = time(&task, algorithm, n);
             println!("{:<9}  {n:>10}  {g0:>13.3}  {g1:>13.3}", algorithm.name());
         }
     }
