@@ -500,3 +500,102 @@ fn a_kick_benchmark_draws_fig21_and_a_sit_comparison_fig16() {
     assert!(md.contains("fig16_ga_waist_path.svg") && md.contains("drop, linear"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A run of another program (external.toml, an evaluations.csv without
+/// genes: what scripts/pymoo_nsga2.py writes) is compared beside this
+/// project's: here the same evaluations as an NSGA-II run, so it scores the
+/// same; bad external.toml files are refused with exit 2, naming the file
+/// and the field.
+#[test]
+fn an_external_run_is_compared_beside_this_projects_runs() {
+    let dir = temp_dir("compare", "external");
+    let own = dir.join("nsga2");
+    let o = hoap_evo(&[
+        "run",
+        "--task",
+        "zdt1",
+        "--algorithm",
+        "nsga2",
+        "--islands",
+        "1",
+        "--population",
+        "8",
+        "--generations",
+        "2",
+        "--backend",
+        "threads",
+        "--out",
+        own.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let ext = dir.join("ext");
+    std::fs::create_dir_all(&ext).unwrap();
+    let mut reader = csv::Reader::from_path(own.join("evaluations.csv")).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let keep: Vec<usize> = ["generation", "evaluation", "status", "f1", "f2"]
+        .iter()
+        .map(|n| header.iter().position(|h| h == *n).unwrap())
+        .collect();
+    let mut text = String::from("generation,evaluation,status,f1,f2\n");
+    for r in reader.records() {
+        let r = r.unwrap();
+        let cells: Vec<&str> = keep.iter().map(|&i| &r[i]).collect();
+        text.push_str(&(cells.join(",") + "\n"));
+    }
+    std::fs::write(ext.join("evaluations.csv"), &text).unwrap();
+    let toml = |algorithm: &str, extra: &str| {
+        format!(
+            "algorithm = \"{algorithm}\"\ntask = \"zdt1\"\nseed = 1\npopulation = 8\n\
+             generations = 2\ncpu_s = 0.25\n{extra}[zdt]\ngenes = 30\n"
+        )
+    };
+    std::fs::write(ext.join("external.toml"), toml("pymoo-nsga2", "")).unwrap();
+    let out = dir.join("report");
+    let (a, b, o) = (
+        own.to_str().unwrap(),
+        ext.to_str().unwrap(),
+        out.to_str().unwrap(),
+    );
+    let report = json(&hoap_evo(&["--json", "compare", a, b, "--out", o]));
+    let r = &report["report"];
+    assert_eq!(r["algorithms"], serde_json::json!(["nsga2", "pymoo-nsga2"]));
+    let runs = r["runs"].as_array().unwrap();
+    assert_eq!(runs[1]["algorithm"], "pymoo-nsga2");
+    assert_eq!(runs[1]["cpu_s"], 0.25);
+    for measure in ["hypervolume", "igd_plus"] {
+        assert!(runs[0]["values"][measure].as_f64().unwrap().is_finite());
+        assert_eq!(
+            runs[0]["values"][measure], runs[1]["values"][measure],
+            "{measure}"
+        );
+    }
+    assert_eq!(
+        report["suite"]["algorithms"],
+        serde_json::json!(["nsga2", "pymoo-nsga2"])
+    );
+    // Refused: this project's name, an unknown field, a robot task, a missing evaluation.
+    let refuse = |toml_text: String, csv_text: &str, why: &str| {
+        std::fs::write(ext.join("external.toml"), toml_text).unwrap();
+        std::fs::write(ext.join("evaluations.csv"), csv_text).unwrap();
+        refused(&hoap_evo(&["compare", a, b, "--out", o]), why);
+    };
+    refuse(toml("moga", ""), &text, "external.toml: algorithm \"moga\"");
+    refuse(toml("x", "colour = 3\n"), &text, "unknown field `colour`");
+    refuse(
+        toml("x", "").replace("zdt1", "kick"),
+        &text,
+        "external.toml: task kick: an external run must be of a benchmark problem",
+    );
+    let short = text
+        .lines()
+        .take(text.lines().count() - 1)
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n";
+    refuse(
+        toml("x", ""),
+        &short,
+        "23 evaluations, but external.toml says 2 generations",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
