@@ -47,7 +47,11 @@ impl<'a> Stop<'a> {
     /// [`Stop::check`] on every `every`-th of the counts `i` (for loops
     /// whose units of work are too small to ask each time).
     pub(crate) fn every(self, i: usize, every: usize) -> Result<(), Interrupted> {
-        if i % every == 0 { self.check() } else { Ok(()) }
+        if i.is_multiple_of(every) {
+            self.check()
+        } else {
+            Ok(())
+        }
     }
 }
 
