@@ -257,3 +257,60 @@ fn sigterm_to_a_moga_run_of_100000_stops_it_within_5_s_and_cleans_up() {
     assert_nothing_left(&seen);
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// DTLZ2, the default MOGA, one island of 30,000: SIGTERM once generation
+/// 0 is evaluated and MOGA ranks it (the evaluators' CPU time stands still
+/// for half a second while the coordinator's grows): the run stops within
+/// 5 s, exit 130, no generation done, nothing left.
+#[test]
+fn sigterm_while_moga_ranks_dtlz2_stops_within_5_s_and_cleans_up() {
+    let root = scratch_dir("clean-rank3");
+    let out = root.join("run");
+    let flags = RunFlags {
+        task: "dtlz2",
+        algorithm: "moga",
+        islands: 1,
+        population: 30_000,
+        generations: 2,
+        seed: 6,
+        backend: "processes",
+        evaluators: 2,
+    };
+    let mut run = Background::start(&flags.args(&out), &root, "run");
+    let coordinator = run.pid();
+    let seen = observe(coordinator, || true);
+    let ticks = |pids: &[u32]| -> u64 {
+        pids.iter()
+            .filter_map(|&p| proc_stat(p))
+            .map(|s| s.cpu_ticks)
+            .sum()
+    };
+    let evaluators: Vec<u32> = seen.evaluators.iter().copied().collect();
+    let ranking = wait_for(Duration::from_secs(120), || {
+        let (e0, c0) = (ticks(&evaluators), ticks(&[coordinator]));
+        std::thread::sleep(Duration::from_millis(500));
+        let (e1, c1) = (ticks(&evaluators), ticks(&[coordinator]));
+        // Clock ticks of 10 ms: the evaluators idle, the coordinator busy.
+        (e0 > 0 && e1 - e0 <= 2 && c1 - c0 >= 15).then_some(())
+    });
+    assert!(ranking.is_some(), "never saw the coordinator rank alone");
+    signal(coordinator, "-TERM");
+    let sent = Instant::now();
+    let exited = wait_for(STOP_WITHIN, || run.child.try_wait().ok().flatten());
+    let took = sent.elapsed();
+    if exited.is_none() {
+        signal(coordinator, "-9");
+    }
+    let done = run.finish();
+    assert!(
+        exited.is_some(),
+        "the run had not stopped {took:?} after SIGTERM while MOGA ranked 30,000; killed:\n{done}"
+    );
+    assert_eq!(done.code, Some(130), "{done}");
+    let s = done.summary();
+    assert_eq!(s["finished"], false, "{s}");
+    assert_eq!(s["generations"], 0, "{s}");
+    println!("stopped {took:?} after SIGTERM");
+    assert_nothing_left(&seen);
+    let _ = std::fs::remove_dir_all(&root);
+}

@@ -298,8 +298,16 @@ impl Backend for ProcessPool {
             .collect())
     }
 
+    /// Ctrl-C or SIGTERM, which iceoryx2's signal handler takes while the
+    /// pool is up: asked of the transport too, as the scheduler does
+    /// between jobs, and made the process's.
     fn stop_requested(&self) -> bool {
-        crate::interrupt::requested()
+        use self::transport::Transport;
+        if crate::interrupt::requested() || self.scheduler.transport().stop_requested() {
+            crate::interrupt::request();
+            return true;
+        }
+        false
     }
 
     fn stats(&self) -> BackendStats {
