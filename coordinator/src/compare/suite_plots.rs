@@ -10,6 +10,7 @@ use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::quantile;
 use super::report::Report;
@@ -59,7 +60,14 @@ pub(super) fn cd_svg(path: &Path, suite: &Suite, table: &IndicatorTable) -> Resu
     order.sort_by(|&a, &b| f.average_ranks[a].total_cmp(&f.average_ranks[b]));
     let sorted: Vec<f64> = order.iter().map(|&i| f.average_ranks[i]).collect();
     let groups = cliques(&sorted, cd);
-    let (width, left, right, axis_y) = (800i32, 150i32, 650i32, 90i32);
+    // Room for the longest label at either side (about 8 px a character at 14 px).
+    let longest = (0..k)
+        .map(|i| format!("{} ({:.2})", suite.algorithms[i], f.average_ranks[i]).len())
+        .max()
+        .unwrap_or(0) as i32;
+    let left = 150i32.max(50 + 8 * longest);
+    let (right, axis_y) = (left + 500, 90i32);
+    let width = right + 46 + 8 * longest;
     let height = axis_y + 40 + 14 * groups.len() as i32 + 28 * k.div_ceil(2) as i32 + 30;
     let x_of =
         |rank: f64| left + ((rank - 1.0) / (k as f64 - 1.0) * f64::from(right - left)) as i32;
@@ -119,7 +127,7 @@ pub(super) fn cd_svg(path: &Path, suite: &Suite, table: &IndicatorTable) -> Resu
             let c = colour(name);
             let (y, end, label_x) = if pos < half {
                 let y = top + 28 * pos as i32;
-                (y, left - 30, 10)
+                (y, left - 30, left - 36 - 8 * longest)
             } else {
                 let y = top + 28 * (k - 1 - pos) as i32;
                 (y, right + 30, right + 36)
@@ -203,7 +211,7 @@ fn boxplot_panel<'a>(
     let mut chart = ChartBuilder::on(area)
         .caption(problem, ("sans-serif", 16))
         .margin(10)
-        .x_label_area_size(30)
+        .x_label_area_size(38)
         .y_label_area_size(70)
         .build_cartesian_2d(0.0..k, y0..y1)?;
     chart
@@ -241,12 +249,18 @@ fn boxplot_panel<'a>(
                     .map(|&v| Circle::new((centre, v), 3, c.stroke_width(1))),
             )?;
         }
-        // The algorithm's name under its box, in the whole figure's pixels.
+        // The algorithm's name and its count under its box, centred, in the
+        // whole figure's pixels.
         let (px, py) = chart.backend_coord(&(centre, y0));
+        let style = ("sans-serif", 13)
+            .into_font()
+            .color(&c)
+            .pos(Pos::new(HPos::Center, VPos::Top));
+        root.draw(&Text::new(name.to_string(), (px, py + 6), style.clone()))?;
         root.draw(&Text::new(
-            format!("{name} (n={})", values.len()),
-            (px - 30, py + 8),
-            ("sans-serif", 13).into_font().color(&c),
+            format!("n={}", values.len()),
+            (px, py + 21),
+            style,
         ))?;
     }
     Ok(())
