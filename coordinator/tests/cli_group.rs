@@ -220,12 +220,13 @@ fn bad_group_input_exits_2_naming_the_field() {
     }
     let good = repo("models/motions/trio.toml");
     let out = run(bin()
-        .arg("view")
+        .args(["view", "--robots", "3"])
         .arg(&good)
         .arg("--html")
         .arg(dir.join("view.html")));
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("a group file"));
+    assert!(!dir.join("view.html").exists());
     for flags in [
         vec!["--robots", "3"],
         vec!["--trace", "/tmp/unused-group-trace"],

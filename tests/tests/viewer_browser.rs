@@ -79,6 +79,11 @@ fn brief(s: &Value) -> String {
             o.remove("q");
         }
     }
+    if let Some(g) = s.get_mut("group").and_then(Value::as_array_mut) {
+        for o in g.iter_mut().filter_map(Value::as_object_mut) {
+            o.remove("q");
+        }
+    }
     s.to_string()
 }
 
@@ -334,6 +339,67 @@ fn motion_view_plays_the_worst_robot_beside_the_nominal_one() {
     }
     screenshot(&tab, "motion_robots.png");
     viewer.stop();
+}
+
+#[test]
+fn group_view_draws_every_robot_at_its_place_with_its_exported_joints() {
+    let trio = repo_root().join("models/motions/trio.toml");
+    let out = scratch_dir("group-export");
+    let o = output(hoap_evo().arg("export").arg(&trio).arg("--out").arg(&out));
+    assert!(o.status.success(), "export: {}", describe(&o));
+    let joints: Vec<Csv> = (0..3)
+        .map(|k| read_csv(&out.join(format!("robot{k}/joints.csv"))))
+        .collect();
+    let viewer = Viewer::start_with(&trio, &[]);
+    let b = browser("group", false);
+    let tab = open(&b, &viewer.url);
+    let s = wait_for(&tab, 180, "the group drawn", |s| {
+        s["robot_drawn"] == true && s["group"].as_array().is_some_and(|g| g.len() == 3)
+    });
+    assert_eq!(s["group"][0]["selected"], true, "{}", brief(&s));
+    // Three robot roots at the formation's places (trio.toml: y = -0.55, 0,
+    // 0.55), in planned mode at the start.
+    js(&tab, "window.hoapViewer.setMode('planned')");
+    let s = js(&tab, "window.hoapViewer.seek(0)");
+    for (k, y) in [-0.55, 0.0, 0.55].into_iter().enumerate() {
+        let root = floats(&s["group"][k]["root"]);
+        assert!(
+            root[0].abs() < 0.05 && (root[1] - y).abs() < 0.02,
+            "robot {k}'s root at {root:?}, its place is y = {y}"
+        );
+    }
+    // Each robot's drawn joints against its exported joints.csv, at 3 times
+    // (robot 1 is still until 0.8 s, robot 2 mirrors robot 0).
+    for t in [0.5, 1.6, 4.0] {
+        let s = js(&tab, &format!("window.hoapViewer.seek({t})"));
+        for (k, csv) in joints.iter().enumerate() {
+            assert_close(
+                &format!("robot {k}'s planned q at {t} s"),
+                &floats(&s["group"][k]["q"]),
+                &csv.at(t)[1..21],
+            );
+        }
+    }
+    // Selecting robot 2 makes it the motion: its plan feeds the numbers.
+    let s = js(&tab, "window.hoapViewer.selectRobot(2)");
+    assert_eq!(s["group"][2]["selected"], true, "{}", brief(&s));
+    let s = js(&tab, "window.hoapViewer.seek(1.6)");
+    assert_close(
+        "the selected robot's planned q",
+        &floats(&s["planned"]["q"]),
+        &joints[2].at(1.6)[1..21],
+    );
+    js(&tab, "window.hoapViewer.setMode('both')");
+    js(&tab, "window.hoapViewer.seek(1.6)");
+    std::thread::sleep(Duration::from_millis(300));
+    let metrics = js(&tab, "document.getElementById('metrics').innerText");
+    assert!(
+        metrics.as_str().unwrap_or_default().contains("standing"),
+        "{metrics}"
+    );
+    screenshot(&tab, "group_trio.png");
+    viewer.stop();
+    std::fs::remove_dir_all(&out).unwrap();
 }
 
 #[test]

@@ -29,9 +29,9 @@ use hoap_tasks::{Better, Quantity, TaskDescription};
 use hoap_tasks::{DanceTask, SitTask};
 use hoap_tasks::{KickTask, MotionReport, Robustness};
 use hoap_web::{
-    ApiError, Ball, Beside, BoxProp, FrontMember, GenerationRow, HeadlineInfo, Metric, Model,
-    MotionData, Planned, RunData, Scene, ServeOptions, Simulated, Source, SupportSpan, ViewInfo,
-    ViewKind,
+    ApiError, Ball, Beside, BoxProp, FrontMember, GenerationRow, GroupRobot, HeadlineInfo, Metric,
+    Model, MotionData, Planned, RunData, Scene, ServeOptions, Simulated, Source, SupportSpan,
+    ViewInfo, ViewKind,
 };
 use nalgebra::Isometry3;
 
@@ -145,9 +145,15 @@ fn open(args: &ViewArgs) -> Result<Arc<dyn Source>, Failure> {
         )));
     }
     if meta.is_file() && super::group::is_group_file(target) {
-        return Err(Failure::Input(anyhow!(
-            "{name}: a group file; the viewer does not draw a group yet (`hoap-evo evaluate {name}` \
-             plays it, `hoap-evo export` writes each robot's trajectory)"
+        if args.population.robots.is_some() {
+            return Err(Failure::Input(anyhow!(
+                "--robots: {name} is a group file; its robots are its own ([differ] draws them)"
+            )));
+        }
+        let group = hoap_tasks::group::Group::load(target).input()?;
+        return Ok(Arc::new(MotionSource::new(
+            name.clone(),
+            group_data(&group, &name)?,
         )));
     }
     if meta.is_file() {
@@ -333,6 +339,7 @@ fn motion_data(
         simulated,
         metrics: metrics(description, e),
         beside: None,
+        group: Vec::new(),
     }
 }
 
@@ -634,7 +641,105 @@ fn read_trace(dir: &Path) -> anyhow::Result<MotionData> {
         simulated: Some(sim),
         metrics: Vec::new(),
         beside: None,
+        group: Vec::new(),
     })
+}
+
+// ---- a group ----
+
+/// A group file's robots played together (nominal servos, unlimited plans,
+/// as a motion file is viewed): robot 0 is the one shown first, every robot
+/// is in `group`, its plan carried into the world by its place.
+fn group_data(group: &hoap_tasks::group::Group, title: &str) -> Result<MotionData, Failure> {
+    let scene = SceneParams::plain();
+    let first = &group.members[0].motion;
+    let mut data = MotionData {
+        title: title.to_string(),
+        task: "dance".into(),
+        source_toml: None,
+        keyframes: first.keyframes.iter().map(|k| k.time_s).collect(),
+        scene: Scene::default(),
+        ..MotionData::default()
+    };
+    let plan = match group.plan(None) {
+        Ok(p) => p,
+        Err(e) => {
+            data.infeasible = Some(format!("{:?} at {:.3} s: {}", e.reason, e.time_s, e.detail));
+            return Ok(data);
+        }
+    };
+    let nominal = hoap_sim::RobotInstance::hoap1();
+    let robots: Vec<_> = group
+        .robots(&nominal, group.duration())
+        .into_iter()
+        .map(|s| s.robot)
+        .collect();
+    let run = hoap_tasks::group::play(&group.settings(&robots), &plan)
+        .map_err(|e| anyhow!("{title}: cannot build the scene: {e}"))
+        .internal()?;
+    for (k, ((m, traj), r)) in group
+        .members
+        .iter()
+        .zip(&plan.trajectories)
+        .zip(&run.robots)
+        .enumerate()
+    {
+        let status = match r.fell_at_s {
+            Some(at_s) => Status::Fell { at_s },
+            None => Status::Ok,
+        };
+        let e = Evaluation {
+            status,
+            ..Evaluation::ok(Vec::new())
+        };
+        let mut label = format!("robot {k}: {}", m.motion_file);
+        if m.mirror {
+            label.push_str(", mirrored");
+        }
+        if m.offset_s > 0.0 {
+            label.push_str(&format!(", from {:.2} s", m.offset_s));
+        }
+        data.group.push(GroupRobot {
+            label,
+            planned: planned(&placed(traj, &m.placement)),
+            simulated: simulated(&run.traces[k], &scene, &e),
+        });
+    }
+    data.scene = scene_props(&scene, plan.trajectories.first(), &run.traces[0]);
+    data.planned = Some(data.group[0].planned.clone());
+    data.simulated = Some(data.group[0].simulated.clone());
+    let metric = |name: &str, value: Option<f64>, unit: &str| Metric {
+        name: name.into(),
+        value,
+        unit: unit.into(),
+    };
+    data.metrics = vec![
+        metric("robots", Some(group.members.len() as f64), ""),
+        metric("standing", Some(run.standing as f64), ""),
+        metric("sync_error_s", run.sync_error_s, "s"),
+        metric("due_spread_s", Some(run.due_spread_s), "s"),
+    ];
+    Ok(data)
+}
+
+/// A trajectory in the robot's own frame carried into the world by its place.
+fn placed(t: &Trajectory, place: &hoap_sim::Placement) -> Trajectory {
+    let to = place.isometry();
+    let point2 = |p: [f64; 2]| {
+        let w = to * nalgebra::Point3::new(p[0], p[1], 0.0);
+        [w.x, w.y]
+    };
+    let mut out = t.clone();
+    for f in &mut out.frames {
+        f.waist = to * f.waist;
+        f.zmp_desired = point2(f.zmp_desired);
+        f.zmp_computed = point2(f.zmp_computed);
+        let c = to * nalgebra::Point3::from(f.com);
+        f.com = [c.x, c.y, c.z];
+        f.support.left = f.support.left.map(|p| to * p);
+        f.support.right = f.support.right.map(|p| to * p);
+    }
+    out
 }
 
 // ---- a run directory ----

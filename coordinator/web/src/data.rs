@@ -145,6 +145,21 @@ pub struct MotionData {
     /// (`view MOTION --robots N`: the worst of N robots that differ).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub beside: Option<Beside>,
+    /// Every robot of a group (`view GROUP.toml`), each in the world at its
+    /// place; `planned` and `simulated` are then robot 0's, the one selected
+    /// first.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub group: Vec<GroupRobot>,
+}
+
+/// One robot of a group, drawn with the others.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GroupRobot {
+    /// What it is ("robot 1: dance.toml, mirrored, from 0.8 s").
+    pub label: String,
+    /// Its plan, in the world (its place applied).
+    pub planned: Planned,
+    pub simulated: Simulated,
 }
 
 /// A second robot's simulation of a motion, shown beside the first.

@@ -1,7 +1,8 @@
 // The viewer page: a motion (planned and simulated), or a run (its progress
 // plots and front; a clicked front member's motion plays). Exposes
 // `window.hoapViewer` for tests and scripts: state(), seek(t), play(),
-// pause(), setMode(m), setSpeed(s), selectMember(i), and `ready`, a promise.
+// pause(), setMode(m), setSpeed(s), selectMember(i), selectRobot(k) (of a
+// group), and `ready`, a promise.
 
 import * as api from 'hoap/api.js';
 import { Scene3D } from 'hoap/scene.js';
@@ -165,7 +166,7 @@ async function boot() {
   page.scene.loadRobot(model.urdf);
   page.player = new Player({
     play: $('play'), speed: $('speed'), mode: $('mode'), time: $('time'), timeline: $('timeline'),
-    numbers: $('numbers'),
+    numbers: $('numbers'), robot: $('robot'),
     layers: { support: $('layer-support'), zmp: $('layer-zmp'), cop: $('layer-cop') },
   }, page.scene, model);
   if (view.kind === 'motion') {
@@ -222,4 +223,5 @@ window.hoapViewer = {
   setMode: (m) => page.player.setMode(m),
   setSpeed: (s) => { page.player.speed = s; $('speed').value = String(s); },
   selectMember,
+  selectRobot: (k) => { page.player.selectRobot(k); return page.player.state(); },
 };

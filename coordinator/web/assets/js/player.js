@@ -91,6 +91,7 @@ export class Player {
     this.motion = motion;
     const key = document.getElementById('key-beside');
     if (key) key.hidden = !motion.beside;
+    this.loadGroup(motion);
     this.scene.setProps(motion.scene);
     this.scene.setHistories(motion.planned, motion.simulated);
     this.el.mode.disabled = !motion.simulated;
@@ -98,6 +99,40 @@ export class Player {
     this.setMode(motion.simulated ? this.mode : 'planned');
     this.drawTimeline();
     this.draw();
+  }
+
+  /** A group's robots: the selected one drawn as the motion, the others beside it. */
+  loadGroup(motion) {
+    const group = motion.group || [];
+    this.selected = 0;
+    this.scene.setOthers(Math.max(0, group.length - 1));
+    const select = this.el.robot;
+    const key = document.getElementById('key-group');
+    if (key) key.hidden = !group.length;
+    if (!select) return;
+    select.parentElement.hidden = !group.length;
+    select.innerHTML = group.map((g, k) => `<option value="${k}">${g.label}</option>`).join('');
+    select.onchange = () => this.selectRobot(Number(select.value));
+  }
+
+  /** Shows robot `k` of a group as the motion (its plots and numbers), the others beside it. */
+  selectRobot(k) {
+    const m = this.motion;
+    if (!m || !m.group || !m.group[k]) return;
+    this.selected = k;
+    m.planned = m.group[k].planned;
+    m.simulated = m.group[k].simulated;
+    if (this.el.robot) this.el.robot.value = String(k);
+    this.scene.setHistories(m.planned, m.simulated);
+    this.draw();
+  }
+
+  /** The group's robots other than the selected one, with their drawn models. */
+  others() {
+    const m = this.motion;
+    if (!m || !m.group) return [];
+    return m.group.map((g, k) => [g, k]).filter(([, k]) => k !== this.selected)
+      .map(([g, k], i) => ({ g, k, robot: this.scene.others[i] }));
   }
 
   setMode(mode) {
@@ -156,6 +191,16 @@ export class Player {
     this.scene.setMode(this.mode, !!(s && si >= 0));
     const simShown = s && si >= 0 && this.mode !== 'planned';
     this.scene.setBall(simShown ? s.ball[si] : null);
+    for (const { g, robot } of this.others()) {
+      const showSim = this.mode !== 'planned' && g.simulated.time.length && si >= 0;
+      if (showSim) {
+        const i = Math.min(si, g.simulated.time.length - 1);
+        Scene3D.pose(robot, g.simulated.q[i], g.simulated.root[i], this.names);
+      } else {
+        const i = Math.min(pi, g.planned.time.length - 1);
+        Scene3D.pose(robot, g.planned.q[i], g.planned.root[i], this.names);
+      }
+    }
     const b = m.beside;
     const bi = b && si >= 0 && this.mode !== 'planned' ? Math.min(si, b.simulated.time.length - 1) : -1;
     if (bi >= 0) this.scene.setBeside(b.simulated.q[bi], b.simulated.root[bi], b.offset_m, this.names, b.simulated.ball[bi]);
@@ -318,6 +363,13 @@ export class Player {
       planned: m && m.planned ? { frame: pi, frame_time: m.planned.time[pi], visible: this.scene.planned.visible, ...read(this.scene.planned) } : null,
       simulated: m && m.simulated && si >= 0 ? { frame: si, frame_time: m.simulated.time[si], visible: this.scene.simulated.visible, ...read(this.scene.simulated) } : null,
       beside: m && m.beside ? { label: m.beside.label, visible: this.scene.beside.visible, ...read(this.scene.beside) } : null,
+      // Every robot of a group as drawn: the selected one by the mode (its
+      // planned model in 'planned', else its simulated one), the others alike.
+      group: m && m.group ? m.group.map((g, k) => {
+        const other = this.others().find((o) => o.k === k);
+        const model = other ? other.robot : (this.mode === 'planned' ? this.scene.planned : this.scene.simulated);
+        return { label: g.label, selected: k === this.selected, ...read(model) };
+      }) : null,
     };
   }
 }

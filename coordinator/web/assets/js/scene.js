@@ -15,6 +15,7 @@ export const COLORS = {
   support: 0x5ad17a,
   sim: 0xff9d5c,
   beside: 0xe0525e,
+  group: 0x6fc2a8,
   ball: 0xe8e8e8,
   box: 0x8a6a4a,
 };
@@ -142,6 +143,8 @@ export class Scene3D {
 
   /** Builds both robots from the URDF text. */
   loadRobot(urdf) {
+    this.urdf = urdf;
+    this.others = [];
     this.planned = parseRobot(urdf);
     this.simulated = parseRobot(urdf);
     // The planned robot keeps the URDF's colours, and becomes a blue ghost
@@ -175,6 +178,20 @@ export class Scene3D {
     });
     this.beside.visible = false;
     this.scene.add(this.planned, this.simulated, this.beside);
+  }
+
+  /** Makes `count` more robots (green), for the other robots of a group. */
+  setOthers(count) {
+    for (const r of this.others) this.scene.remove(r);
+    this.others = [];
+    for (let i = 0; i < count; i += 1) {
+      const r = parseRobot(this.urdf);
+      r.traverse((o) => {
+        if (o.isMesh) o.material = new THREE.MeshStandardMaterial({ color: COLORS.group, roughness: 0.55, metalness: 0.05 });
+      });
+      this.scene.add(r);
+      this.others.push(r);
+    }
   }
 
   /** Poses the robot beside at `q`, `root` moved by `offset` (x, y), or hides it. */
