@@ -403,6 +403,74 @@ fn group_view_draws_every_robot_at_its_place_with_its_exported_joints() {
 }
 
 #[test]
+fn a_group_dance_runs_front_member_plays_as_the_whole_group() {
+    let dir = scratch_dir("view-group-run");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("group.toml");
+    let trio = repo_root().join("models/motions/trio.toml");
+    std::fs::write(
+        &config,
+        format!("[dance]\ngroup = {:?}\n", trio.display().to_string()),
+    )
+    .unwrap();
+    let run = dir.join("run");
+    let o = output(
+        hoap_evo()
+            .args(["run", "--task", "dance", "--algorithm", "nsga2"])
+            .args(["--islands", "1", "--population", "4", "--generations", "1"])
+            .args(["--backend", "threads", "--seed", "4", "--config"])
+            .arg(&config)
+            .arg("--out")
+            .arg(&run),
+    );
+    assert!(o.status.success(), "group run: {}", describe(&o));
+    let viewer = Viewer::start(&run);
+    let b = browser("group-run", false);
+    let tab = open(&b, &viewer.url);
+    wait_for(&tab, 120, "the run loaded", |s| {
+        s["run"]["front"].as_u64().unwrap_or(0) > 0
+    });
+    tab.find_element("#front-table tr[data-member='0']")
+        .expect("the first member's row")
+        .click()
+        .expect("clicks");
+    let s = wait_for(&tab, 180, "the member's group playing", |s| {
+        s["member"] == 0
+            && s["loading"] == false
+            && s["group"].as_array().is_some_and(|g| g.len() == 3)
+    });
+    // Every robot of the group at its place, planned and simulated alike
+    // (the dance sways the waist by a few centimetres; the robots stand
+    // 0.55 m apart).
+    js(&tab, "window.hoapViewer.setMode('simulated')");
+    let s2 = js(&tab, "window.hoapViewer.seek(0.5)");
+    for (k, y) in [-0.55, 0.0, 0.55].into_iter().enumerate() {
+        let root = floats(&s2["group"][k]["root"]);
+        assert!(
+            (root[1] - y).abs() < 0.06,
+            "robot {k} at {root:?}: {}",
+            brief(&s)
+        );
+    }
+    let sim = floats(&s2["simulated"]["root"]);
+    assert!((sim[1] + 0.55).abs() < 0.06, "robot 0 simulated at {sim:?}");
+    js(&tab, "window.hoapViewer.setMode('planned')");
+    let s3 = js(&tab, "window.hoapViewer.seek(0.5)");
+    let planned = floats(&s3["planned"]["root"]);
+    assert!(
+        (planned[1] + 0.55).abs() < 0.06,
+        "robot 0 planned at {planned:?}"
+    );
+    // Planned and simulated robot 0 stand together (the plan is in the world too).
+    assert!(
+        (planned[1] - sim[1]).abs() < 0.01,
+        "{planned:?} against {sim:?}"
+    );
+    viewer.stop();
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn html_file_opens_from_disk_without_network_and_shows_the_same_frames() {
     let dir = scratch_dir("view-html");
     let joints = export(&kick_motion(), &dir.join("export"));

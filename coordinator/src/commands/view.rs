@@ -151,10 +151,16 @@ fn open(args: &ViewArgs) -> Result<Arc<dyn Source>, Failure> {
             )));
         }
         let group = hoap_tasks::group::Group::load(target).input()?;
-        return Ok(Arc::new(MotionSource::new(
-            name.clone(),
-            group_data(&group, &name)?,
-        )));
+        let nominal = hoap_sim::RobotInstance::hoap1();
+        let robots: Vec<_> = group
+            .robots(&nominal, group.duration())
+            .into_iter()
+            .map(|s| s.robot)
+            .collect();
+        let data = group_data(&group, &robots, None, &name)
+            .map_err(|e| anyhow!(e))
+            .internal()?;
+        return Ok(Arc::new(MotionSource::new(name.clone(), data)));
     }
     if meta.is_file() {
         let motion = Motion::load(target).input()?;
@@ -647,10 +653,15 @@ fn read_trace(dir: &Path) -> anyhow::Result<MotionData> {
 
 // ---- a group ----
 
-/// A group file's robots played together (nominal servos, unlimited plans,
-/// as a motion file is viewed): robot 0 is the one shown first, every robot
-/// is in `group`, its plan carried into the world by its place.
-fn group_data(group: &hoap_tasks::group::Group, title: &str) -> Result<MotionData, Failure> {
+/// A group's robots (`robots[k]` at member k's place) played together, the
+/// plans held to `limits`: robot 0 is the one shown first, every robot is in
+/// `group`, its plan carried into the world by its place.
+fn group_data(
+    group: &hoap_tasks::group::Group,
+    robots: &[hoap_sim::RobotInstance],
+    limits: Option<hoap_pipeline::JointLimits>,
+    title: &str,
+) -> Result<MotionData, String> {
     let scene = SceneParams::plain();
     let first = &group.members[0].motion;
     let mut data = MotionData {
@@ -661,22 +672,15 @@ fn group_data(group: &hoap_tasks::group::Group, title: &str) -> Result<MotionDat
         scene: Scene::default(),
         ..MotionData::default()
     };
-    let plan = match group.plan(None) {
+    let plan = match group.plan(limits) {
         Ok(p) => p,
         Err(e) => {
             data.infeasible = Some(format!("{:?} at {:.3} s: {}", e.reason, e.time_s, e.detail));
             return Ok(data);
         }
     };
-    let nominal = hoap_sim::RobotInstance::hoap1();
-    let robots: Vec<_> = group
-        .robots(&nominal, group.duration())
-        .into_iter()
-        .map(|s| s.robot)
-        .collect();
-    let run = hoap_tasks::group::play(&group.settings(&robots), &plan)
-        .map_err(|e| anyhow!("{title}: cannot build the scene: {e}"))
-        .internal()?;
+    let run = hoap_tasks::group::play(&group.settings(robots), &plan)
+        .map_err(|e| format!("{title}: cannot build the scene: {e}"))?;
     for (k, ((m, traj), r)) in group
         .members
         .iter()
@@ -1038,6 +1042,18 @@ impl Source for RunSource {
             shown.join(", ")
         );
         tracing::info!("{title}: planning and simulating");
+        if let TaskSpec::Dance(d) = &self.task
+            && let Some(g) = &d.group
+        {
+            // A group dance's member: the whole group dancing it.
+            let g = g.with_motion(&motion);
+            let data = group_data(&g, &d.group_robots(&g), d.limits, &title)
+                .map_err(ApiError::Internal)?;
+            if let Ok(mut c) = self.cache.lock() {
+                c.insert(key, data.clone());
+            }
+            return Ok(data);
+        }
         let Some((report, scene)) = self.task.evaluate_motion(&motion, true) else {
             unreachable!("a task whose genomes are motions plays them")
         };
