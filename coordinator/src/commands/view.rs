@@ -151,12 +151,7 @@ fn open(args: &ViewArgs) -> Result<Arc<dyn Source>, Failure> {
             )));
         }
         let group = hoap_tasks::group::Group::load(target).input()?;
-        let nominal = hoap_sim::RobotInstance::hoap1();
-        let robots: Vec<_> = group
-            .robots(&nominal, group.duration())
-            .into_iter()
-            .map(|s| s.robot)
-            .collect();
+        let robots = group.instances(&hoap_sim::RobotInstance::hoap1());
         let data = group_data(&group, &robots, None, &name)
             .map_err(|e| anyhow!(e))
             .internal()?;

@@ -285,11 +285,7 @@ impl DanceTask {
 impl DanceTask {
     /// The group's robots: the scene's robot, or drawn around it.
     pub fn group_robots(&self, group: &crate::group::Group) -> Vec<hoap_sim::RobotInstance> {
-        group
-            .robots(self.settings.robot(), group.duration())
-            .into_iter()
-            .map(|s| s.robot)
-            .collect()
+        group.instances(self.settings.robot())
     }
 
     /// Scores `motion` danced by every robot of `group`.
@@ -323,16 +319,7 @@ impl DanceTask {
                 };
             }
         };
-        let first_fall = run
-            .robots
-            .iter()
-            .filter_map(|r| r.fell_at_s)
-            .reduce(f64::min);
-        let status = match (run.error, first_fall) {
-            (Some(e), _) => Status::Error(e),
-            (None, Some(at_s)) => Status::Fell { at_s },
-            (None, None) => Status::Ok,
-        };
+        let status = run.status;
         let worst = |f: fn(&crate::group::MemberResult) -> f64| {
             run.robots.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
         };

@@ -91,6 +91,12 @@ fn a_mirrored_robot_plays_the_mirror_image() {
         assert_eq!(m.waist.translation.y, -f.waist.translation.y);
         assert_eq!(m.support.left.is_some(), f.support.right.is_some());
     }
+    // The mirror's peaks are its own joints': the partners of the original's.
+    let (p0, p1) = (plan.peaks[0], plan.peaks[1]);
+    assert_eq!(p1.speed.joint, map.partner[p0.speed.joint]);
+    assert_eq!(p1.torque.joint, map.partner[p0.torque.joint]);
+    assert_eq!(p1.speed.value.abs(), p0.speed.value.abs());
+    assert_eq!(p1.speed.at_s, p0.speed.at_s);
     // At 1.6 s the dance stands on its left foot; the mirror on its right.
     let k = 800;
     assert!(original.frames[k].support.right.is_none());
@@ -130,8 +136,10 @@ fn the_shipped_trio_stands_in_unison_and_a_lagging_robot_shows_in_the_sync_error
     let group = Group::load(motions().join("trio.toml")).unwrap();
     assert_eq!(group.members.len(), 3);
     let plan = group.plan(None).expect("the trio is feasible");
-    // The middle robot follows 0.8 s later.
+    // The middle robot follows 0.8 s later, its peaks too.
     assert!((plan.due_s[1][1] - plan.due_s[0][1] - 0.8).abs() < 1e-9);
+    assert!((plan.peaks[1].speed.at_s - plan.peaks[0].speed.at_s - 0.8).abs() < 1e-9);
+    assert_eq!(plan.peaks[1].speed.joint, plan.peaks[0].speed.joint);
     let run = play(&group.settings(&nominal(3)), &plan).unwrap();
     assert_eq!(run.error, None);
     assert_eq!(run.standing, 3, "{:?}", run.robots);

@@ -102,7 +102,8 @@ pub struct GroupInfeasible {
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroupPlan {
     pub trajectories: Vec<Trajectory>,
-    /// Every robot's worst planned joint speed and torque.
+    /// Every robot's worst planned joint speed and torque (its own joint, on
+    /// the group's clock).
     pub peaks: Vec<PlannedPeaks>,
     /// Every robot's keyframes' due times on the group's clock [s].
     pub due_s: Vec<Vec<f64>>,
@@ -146,6 +147,8 @@ pub struct GroupRun {
     pub due_spread_s: f64,
     /// The simulation failed (non-finite or exploded state).
     pub error: Option<hoap_evaluation::ErrorKind>,
+    /// The error, else the first fall of any robot, else Ok.
+    pub status: hoap_evaluation::Status,
     pub steps: u64,
     /// Every robot's recorded steps.
     pub traces: Vec<Vec<TraceRow>>,
@@ -177,6 +180,14 @@ impl Group {
 
     pub fn placements(&self) -> Vec<Placement> {
         self.members.iter().map(|m| m.placement).collect()
+    }
+
+    /// [`Group::robots`]' robots alone (pushes within the group's duration).
+    pub fn instances(&self, nominal: &RobotInstance) -> Vec<RobotInstance> {
+        self.robots(nominal, self.duration())
+            .into_iter()
+            .map(|s| s.robot)
+            .collect()
     }
 
     /// The group's robots: `nominal` for each, or with `[differ]` drawn
@@ -240,7 +251,8 @@ impl Group {
         let map = robot
             .mirror_map()
             .expect("the built-in HOAP-1 is left-right symmetric");
-        let mut planned: Vec<(&Motion, hoap_pipeline::Plan)> = Vec::new();
+        // Each distinct motion planned once, with its peaks.
+        let mut planned: Vec<(&Motion, hoap_pipeline::Plan, PlannedPeaks)> = Vec::new();
         let mut out = GroupPlan {
             trajectories: Vec::new(),
             peaks: Vec::new(),
@@ -248,8 +260,8 @@ impl Group {
             max_zmp_error_m: Vec::new(),
         };
         for (k, m) in self.members.iter().enumerate() {
-            let plan = match planned.iter().find(|(motion, _)| **motion == m.motion) {
-                Some((_, p)) => p.clone(),
+            let (plan, peaks) = match planned.iter().find(|(motion, ..)| **motion == m.motion) {
+                Some((_, p, peaks)) => (p.clone(), *peaks),
                 None => {
                     let p = crate::simulate::plan_motion_full(&m.motion, limits).map_err(|e| {
                         GroupInfeasible {
@@ -257,17 +269,26 @@ impl Group {
                             reason: e.reason,
                             time_s: e.time_s + m.offset_s,
                             detail: format!("robot {k} ({}): {}", m.motion_file, e.detail),
-                            data: e.data,
+                            data: e.data.map(|d| LethalDetail {
+                                joint: d.joint.map(|j| {
+                                    if m.mirror {
+                                        map.partner[j as usize] as u32
+                                    } else {
+                                        j
+                                    }
+                                }),
+                                at_s: d.at_s.map(|t| t + m.offset_s),
+                                ..d
+                            }),
                         }
                     })?;
-                    planned.push((&m.motion, p.clone()));
-                    p
+                    let peaks = p.report.peaks.unwrap_or_else(|| {
+                        hoap_pipeline::dynamics::planned_peaks(robot, &p.trajectory)
+                    });
+                    planned.push((&m.motion, p.clone(), peaks));
+                    (p, peaks)
                 }
             };
-            let peaks = plan
-                .report
-                .peaks
-                .unwrap_or_else(|| hoap_pipeline::dynamics::planned_peaks(robot, &plan.trajectory));
             let mut traj = plan.trajectory;
             if m.mirror {
                 traj = mirrored(&traj, &map);
@@ -282,6 +303,21 @@ impl Group {
                     .map(|k| start + k.time_s)
                     .collect(),
             );
+            // The peaks of this robot's plan: its own joint, on the group's clock.
+            let own = |p: hoap_pipeline::dynamics::Peak| hoap_pipeline::dynamics::Peak {
+                joint: if m.mirror {
+                    map.partner[p.joint]
+                } else {
+                    p.joint
+                },
+                at_s: p.at_s + start,
+                ..p
+            };
+            let peaks = PlannedPeaks {
+                speed: own(peaks.speed),
+                torque: own(peaks.torque),
+                ..peaks
+            };
             out.trajectories.push(traj);
             out.peaks.push(peaks);
             out.max_zmp_error_m.push(plan.report.max_zmp_error_m);
@@ -377,6 +413,7 @@ pub fn play(settings: &SimSettings, plan: &GroupPlan) -> Result<GroupRun, BodyEr
         .map(|(root, q0, frames)| RobotMotion { root, q0, frames })
         .collect();
     let mut sim = hoap_sim::simulate(settings, &motions, true)?;
+    let status = crate::simulate::run_status(&sim.outcome);
     let outcome = &mut sim.outcome;
     let mut robots = Vec::with_capacity(outcome.robots.len());
     let mut traces = Vec::with_capacity(outcome.robots.len());
@@ -416,6 +453,7 @@ pub fn play(settings: &SimSettings, plan: &GroupPlan) -> Result<GroupRun, BodyEr
         standing,
         robots,
         error: outcome.error,
+        status,
         steps: outcome.steps,
         traces,
     })
