@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
 use super::pose::{Arms, Pose, RANGES, SupportType, Swing};
-use crate::toml_place::place;
+use crate::toml_place::{field_from_toml_message, place};
 
 /// Largest motion file read [bytes].
 pub const MAX_MOTION_BYTES: u64 = 1 << 20;
@@ -458,19 +458,6 @@ fn swing_t(s: &Swing) -> SwingT<f64> {
         pitch_rad: s.pitch_rad,
         yaw_rad: s.yaw_rad,
     }
-}
-
-/// Pulls a field name out of a toml/serde message (`missing field `x``, `unknown field `x``).
-fn field_from_toml_message(message: &str) -> Option<String> {
-    for marker in ["missing field `", "unknown field `", "unknown variant `"] {
-        if let Some(i) = message.find(marker) {
-            let rest = &message[i + marker.len()..];
-            if let Some(j) = rest.find('`') {
-                return Some(rest[..j].to_string());
-            }
-        }
-    }
-    None
 }
 
 #[cfg(test)]

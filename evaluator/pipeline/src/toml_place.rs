@@ -1,7 +1,7 @@
 //! Locating a place in a TOML text, for error messages that name the file,
 //! the line and the field: the 1-based line and column of a byte offset, and
 //! the dotted key written there (`kick.motion`, `keyframe[2].swing.r_m`).
-//! Shared by the motion files and the run configuration.
+//! Shared by the motion files, the group files and the run configuration.
 
 /// Where a byte offset lies in a TOML text.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -32,6 +32,20 @@ pub fn place(text: &str, at: usize) -> Place {
         path.join(".")
     });
     Place { line, column, key }
+}
+
+/// Pulls a field name out of a toml/serde message (`missing field `x``,
+/// `unknown field `x``, `unknown variant `x``).
+pub fn field_from_toml_message(message: &str) -> Option<String> {
+    for marker in ["missing field `", "unknown field `", "unknown variant `"] {
+        if let Some(i) = message.find(marker) {
+            let rest = &message[i + marker.len()..];
+            if let Some(j) = rest.find('`') {
+                return Some(rest[..j].to_string());
+            }
+        }
+    }
+    None
 }
 
 /// The keys assigned on a line up to column `upto`, outermost first:

@@ -26,7 +26,7 @@
 
 use std::path::{Path, PathBuf};
 
-use hoap_pipeline::toml_place::place;
+use hoap_pipeline::toml_place::{field_from_toml_message, place};
 use hoap_pipeline::{Motion, MotionError};
 use hoap_sim::Placement;
 use serde::Deserialize;
@@ -159,7 +159,7 @@ pub(super) fn parse(text: &str, source_name: &str, base_dir: &Path) -> Result<Gr
     };
     let raw: FileT = toml::from_str(text).map_err(|e| {
         let at = e.span().map_or(0, |s| s.start);
-        let field = quoted_field(e.message())
+        let field = field_from_toml_message(e.message())
             .or(place(text, at).key)
             .unwrap_or_else(|| "(syntax)".into());
         invalid(at, field, e.message().trim().to_string())
@@ -261,19 +261,6 @@ pub(super) fn parse(text: &str, source_name: &str, base_dir: &Path) -> Result<Gr
         }
     };
     Ok(Group { members, differ })
-}
-
-/// The field a TOML message names in backquotes (a missing or unknown field).
-fn quoted_field(message: &str) -> Option<String> {
-    for marker in ["missing field `", "unknown field `"] {
-        if let Some(i) = message.find(marker) {
-            let rest = &message[i + marker.len()..];
-            if let Some(j) = rest.find('`') {
-                return Some(rest[..j].to_string());
-            }
-        }
-    }
-    None
 }
 
 /// The group as file text, naming each robot's motion file as it was read.
