@@ -9,8 +9,10 @@
 //! fails on any difference above 1e-9. Needs python3 with venv and pip's
 //! access to PyPI; it fails (never skips) without them.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
+
+mod common;
 
 use hoap_coordinator::compare::{compare, igd_plus, load_runs};
 use hoap_indicators::hypervolume_of_costs;
@@ -99,13 +101,6 @@ fn point_sets(
     ]
 }
 
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
 /// The objectives of a CSV file with a header (population.csv).
 fn read_points(path: &Path) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap();
@@ -117,7 +112,7 @@ fn read_points(path: &Path) -> Vec<Vec<f64>> {
 
 #[test]
 fn hypervolume_and_igd_plus_match_pymoo() {
-    let root = repo_root();
+    let root = common::repo_root();
     let dir = std::env::temp_dir().join(format!("hoap-evo-indicators-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -209,28 +204,7 @@ fn hypervolume_and_igd_plus_match_pymoo() {
 
     let cases: Value = json!({"sets": set_cases, "runs": run_cases});
     let results: Value = json!({"sets": set_results, "runs": run_results});
-    let cases_path = dir.join("cases.json");
-    let results_path = dir.join("rust.json");
-    std::fs::write(&cases_path, serde_json::to_string(&cases).unwrap()).unwrap();
-    std::fs::write(
-        &results_path,
-        serde_json::to_string_pretty(&results).unwrap(),
-    )
-    .unwrap();
-    let out = Command::new("bash")
-        .arg(root.join("scripts/check_indicators.sh"))
-        .arg(&cases_path)
-        .arg(&results_path)
-        .output()
-        .expect("bash runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success(),
-        "scripts/check_indicators.sh failed (exit {:?}); the data and Rust results are in {}:\n{stdout}\n{stderr}",
-        out.status.code(),
-        dir.display()
-    );
+    let stdout = common::check_with_script("check_indicators.sh", &dir, &cases, &results, &[]);
     // The script names every group it checked: both indicators in 2 and 3
     // dimensions, and every pymoo run.
     for group in [

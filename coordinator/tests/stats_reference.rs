@@ -7,8 +7,9 @@
 //! 1e-9 (absolute, relative above 1). Needs python3 with venv and pip's
 //! access to PyPI; it fails (never skips) without them.
 
-use std::path::{Path, PathBuf};
 use std::process::Command;
+
+mod common;
 
 use hoap_coordinator::compare::{
     chi_square_sf, f_sf, friedman, holm, holm_against_control, nemenyi_q, normal_sf, rank_sum,
@@ -225,13 +226,6 @@ fn cases_and_results() -> (Value, Value) {
     (Value::Object(cases), Value::Object(results))
 }
 
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
 #[test]
 fn statistics_match_scipy_and_statsmodels() {
     let python = std::env::var("HOAP_PYTHON").unwrap_or_else(|_| "python3".into());
@@ -247,29 +241,12 @@ fn statistics_match_scipy_and_statsmodels() {
     let dir = std::env::temp_dir().join(format!("hoap-evo-stats-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (cases, results) = cases_and_results();
-    let cases_path = dir.join("cases.json");
-    let results_path = dir.join("rust.json");
-    std::fs::write(&cases_path, serde_json::to_string_pretty(&cases).unwrap()).unwrap();
-    std::fs::write(
-        &results_path,
-        serde_json::to_string_pretty(&results).unwrap(),
-    )
-    .unwrap();
-    let root = repo_root();
-    let out = Command::new("bash")
-        .arg(root.join("scripts/check_stats.sh"))
-        .arg(&cases_path)
-        .arg(&results_path)
-        .env("HOAP_PYTHON", &python)
-        .output()
-        .expect("bash runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success(),
-        "scripts/check_stats.sh failed (exit {:?}); the data and Rust results are in {}:\n{stdout}\n{stderr}",
-        out.status.code(),
-        dir.display()
+    let stdout = common::check_with_script(
+        "check_stats.sh",
+        &dir,
+        &cases,
+        &results,
+        &[("HOAP_PYTHON", &python)],
     );
     // The script names every statistic it checked.
     for name in [

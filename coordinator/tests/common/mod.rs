@@ -1,9 +1,10 @@
 //! What the command-line tests share: a fresh temporary directory, the
 //! `hoap-evo` binary run with arguments, its JSON answer, and its refusal;
-//! where the `hoap-evaluator` binary is.
+//! where the `hoap-evaluator` binary is; the repository's root, and a
+//! reference script run on this project's values.
 #![allow(dead_code)] // each test file uses its own part
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// `$TMP/hoap-evo-<suite>-<pid>-<name>`, removed if it exists.
@@ -53,4 +54,49 @@ pub(crate) fn evaluator_bin() -> PathBuf {
         bin.display()
     );
     bin
+}
+
+/// The repository's root.
+pub(crate) fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+/// Writes `cases` (the fixed data) and `results` (this project's values) as
+/// DIR/cases.json and DIR/rust.json, runs `bash scripts/SCRIPT CASES
+/// RESULTS` with `env` added, and asserts that it exits 0 (it compares them
+/// with a reference library); its stdout.
+pub(crate) fn check_with_script(
+    script: &str,
+    dir: &Path,
+    cases: &impl serde::Serialize,
+    results: &impl serde::Serialize,
+    env: &[(&str, &str)],
+) -> String {
+    let cases_path = dir.join("cases.json");
+    let results_path = dir.join("rust.json");
+    std::fs::write(&cases_path, serde_json::to_string(cases).unwrap()).unwrap();
+    std::fs::write(
+        &results_path,
+        serde_json::to_string_pretty(results).unwrap(),
+    )
+    .unwrap();
+    let out = Command::new("bash")
+        .arg(repo_root().join("scripts").join(script))
+        .arg(&cases_path)
+        .arg(&results_path)
+        .envs(env.iter().copied())
+        .output()
+        .expect("bash runs");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "scripts/{script} failed (exit {:?}); the data and Rust results are in {}:\n{stdout}\n{stderr}",
+        out.status.code(),
+        dir.display()
+    );
+    stdout
 }
