@@ -189,6 +189,17 @@ fn group_files_name_the_line_and_the_field_of_what_is_wrong() {
     assert!(matches!(e, GroupError::Motion { .. }), "{e}");
     assert_eq!((e.line(), e.field()), (Some(2), Some("robot[0].motion")));
     assert!(e.to_string().contains("nowhere.toml"), "{e}");
+    let robot = "[[robot]]\nmotion = \"arms_forward.toml\"\nx_m = 0.0\ny_m = 0.0\n";
+    let e = err(&format!("{robot}[differ]\nseed = 3\nscale = 20.0\n"));
+    assert_eq!(
+        (e.line(), e.field()),
+        (Some(7), Some("differ.scale")),
+        "{e}"
+    );
+    let e = err(&format!("{robot}[differ]\nseed = -1\n"));
+    assert_eq!(e.line(), Some(6), "{e}");
+    let e = err(&format!("{robot}[differ]\nscale = 1.0\n"));
+    assert_eq!(e.field(), Some("seed"), "{e}");
     let e = err("# nothing\n");
     assert_eq!(e.field(), Some("robot"), "{e}");
     let many = "[[robot]]\nmotion = \"arms_forward.toml\"\nx_m = 0.0\ny_m = 0.0\n".repeat(17);
