@@ -64,10 +64,27 @@ pub struct CompareArgs {
     /// Directory to write the report and its figures into.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub comparison: ComparisonArgs,
+}
+
+/// How runs are compared (`compare` and `benchmark`).
+#[derive(Debug, Args)]
+pub struct ComparisonArgs {
     /// The algorithm every other is tested against (rank-sum tests, +/−/≈,
     /// Holm's post-hoc tests) [default: nsga2 if compared, else the first].
     #[arg(long, value_enum)]
     pub control: Option<AlgorithmName>,
+    /// Take every measure over each run's first N evaluations; a run with
+    /// fewer is refused [default: the least any run made].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub budget: Option<u64>,
+    /// First-objective values (comma-separated, raw units, e.g. ball
+    /// distances in m) at which the best second objective is compared, fixed
+    /// before the runs; a run that reaches none counts as the worst
+    /// [default: 1/4, 1/2, 3/4 and all of the way to the weakest run's best].
+    #[arg(long, value_name = "X,...", value_delimiter = ',', value_parser = finite_number)]
+    pub thresholds: Option<Vec<f64>>,
 }
 
 /// The runs are `OUT/<algorithm>-s<seed>`; the report is `OUT/report`. A run
@@ -110,9 +127,8 @@ pub struct BenchmarkArgs {
     /// Directory of the runs and the report.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// The algorithm every other is tested against [default: nsga2 if compared, else the first].
-    #[arg(long, value_enum)]
-    pub control: Option<AlgorithmName>,
+    #[command(flatten)]
+    pub comparison: ComparisonArgs,
 }
 
 #[derive(Debug, Args)]
@@ -214,6 +230,13 @@ pub struct PopulationArgs {
 pub const MAX_POPULATION: u32 = 100_000;
 
 /// A distribution scale named on the command line.
+fn finite_number(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => Err(format!("{text:?} is not a finite number")),
+    }
+}
+
 fn robots_scale(text: &str) -> Result<f64, String> {
     let x: f64 = text
         .parse()

@@ -377,6 +377,29 @@ fn runs_that_cannot_be_compared_are_refused() {
         "no such run directory",
     );
     refused(&hoap_evo(&["compare", "--out", o]), "RUN_DIR");
+    // A budget no run can reach is refused before the first run.
+    let never = dir.join("never");
+    refused(
+        &hoap_evo(&[
+            "benchmark",
+            "--task",
+            "zdt1",
+            "--islands",
+            "1",
+            "--population",
+            "4",
+            "--generations",
+            "1",
+            "--seeds",
+            "1",
+            "--budget",
+            "100",
+            "--out",
+            never.to_str().unwrap(),
+        ]),
+        "makes at most 8 evaluations",
+    );
+    assert!(!never.join("moga-s1").exists(), "no run was started");
     refused(
         &hoap_evo(&["benchmark", "--seeds", "0", "--out", o]),
         "--seeds 0",
@@ -481,6 +504,7 @@ fn a_kick_benchmark_draws_fig21_and_a_sit_comparison_fig16() {
     }
     let svg = std::fs::read_to_string(kick.join("report/fig21_objectives.svg")).unwrap();
     assert!(svg.contains("V_limit"), "the chest-speed limit is drawn");
+    kick_igd_budget_and_thresholds(report, &kick);
 
     let sit = dir.join("sit");
     let written = tiny_benchmark("sit", "ga", &sit);
@@ -499,6 +523,152 @@ fn a_kick_benchmark_draws_fig21_and_a_sit_comparison_fig16() {
     let md = std::fs::read_to_string(sit.join("report/report.md")).unwrap();
     assert!(md.contains("fig16_ga_waist_path.svg") && md.contains("drop, linear"));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The standing evaluations' (r, V_max) among the first `upto` of a run.
+fn kick_points(dir: &Path, upto: usize) -> Vec<[f64; 2]> {
+    rows(dir, &["ball_distance_m".into(), "chest_vmax_mps".into()])
+        .iter()
+        .take(upto)
+        .filter(|r| r.ok && r.objectives.iter().all(|v| v.is_finite()))
+        .map(|r| [r.objectives[0], r.objectives[1]])
+        .collect()
+}
+
+/// Holm's adjustment, written out again: the i-th smallest of m p-values
+/// times m − i, kept non-decreasing, capped at 1.
+fn holm(p: &[f64]) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    order.sort_by(|&a, &b| p[a].partial_cmp(&p[b]).unwrap());
+    let mut out = vec![0.0; p.len()];
+    let mut running: f64 = 0.0;
+    for (i, &k) in order.iter().enumerate() {
+        running = running.max(((p.len() - i) as f64 * p[k]).min(1.0));
+        out[k] = running;
+    }
+    out
+}
+
+/// A kick comparison's IGD+ is measured against the union of every run's
+/// front, each objective scaled to that front's range (recomputed here);
+/// `--budget` and `--thresholds` (fixed values of r, one of them out of
+/// every run's reach) are honoured, and the thresholds' tests are
+/// Holm-adjusted as one family.
+fn kick_igd_budget_and_thresholds(report: &serde_json::Value, kick: &Path) {
+    let upto = report["common_evaluations"].as_u64().unwrap() as usize;
+    let dirs: Vec<String> = report["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["dir"].as_str().unwrap().to_string())
+        .collect();
+    // Costs, both minimised: −r and V_max.
+    let costs = |dir: &str, upto: usize| -> Vec<[f64; 2]> {
+        kick_points(Path::new(dir), upto)
+            .iter()
+            .map(|p| [-p[0], p[1]])
+            .collect()
+    };
+    let all: Vec<[f64; 2]> = dirs.iter().flat_map(|d| costs(d, upto)).collect();
+    let dominated = |c: &[f64; 2]| {
+        all.iter()
+            .any(|d| d[0] <= c[0] && d[1] <= c[1] && (d[0] < c[0] || d[1] < c[1]))
+    };
+    let mut front: Vec<[f64; 2]> = all.iter().copied().filter(|c| !dominated(c)).collect();
+    front.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    front.dedup();
+    assert!(!front.is_empty(), "some kick stood");
+    let low = [0, 1].map(|i| front.iter().map(|c| c[i]).fold(f64::INFINITY, f64::min));
+    let span = [0, 1].map(|i| {
+        let s = front.iter().map(|c| c[i]).fold(f64::NEG_INFINITY, f64::max) - low[i];
+        if s > 0.0 { s } else { 1.0 }
+    });
+    let scale = |c: &[f64; 2]| [0, 1].map(|i| (c[i] - low[i]) / span[i]);
+    assert!(
+        report["igd_reference"]
+            .as_str()
+            .unwrap()
+            .contains(&format!("the {} non-dominated points", front.len())),
+        "{}",
+        report["igd_reference"]
+    );
+    for (run, dir) in report["runs"].as_array().unwrap().iter().zip(&dirs) {
+        let mine: Vec<[f64; 2]> = costs(dir, upto).iter().map(scale).collect();
+        let igd = front
+            .iter()
+            .map(|z| {
+                let z = scale(z);
+                mine.iter()
+                    .map(|a| {
+                        let d0 = (a[0] - z[0]).max(0.0);
+                        let d1 = (a[1] - z[1]).max(0.0);
+                        (d0 * d0 + d1 * d1).sqrt()
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .sum::<f64>()
+            / front.len() as f64;
+        assert!(
+            close(run["values"]["igd_plus"].as_f64().unwrap(), igd),
+            "{dir}: {} against {igd}",
+            run["values"]["igd_plus"]
+        );
+    }
+
+    // A budget below every run's count, and thresholds fixed in advance.
+    let budget = upto - 1;
+    let out = kick.join("fixed");
+    let mut args: Vec<&str> = vec!["--json", "compare"];
+    args.extend(dirs.iter().map(String::as_str));
+    let budget_text = budget.to_string();
+    let out_text = out.to_str().unwrap().to_string();
+    args.extend(["--out", &out_text, "--budget", &budget_text]);
+    args.extend(["--thresholds", "0,1000", "--control", "moga"]);
+    let fixed = json(&hoap_evo(&args));
+    let fixed = &fixed["report"];
+    assert_eq!(fixed["common_evaluations"].as_u64(), Some(budget as u64));
+    assert_eq!(fixed["thresholds_fixed"], true);
+    for (run, dir) in fixed["runs"].as_array().unwrap().iter().zip(&dirs) {
+        let points = kick_points(Path::new(dir), budget);
+        let least = points.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+        let values = &run["values"];
+        assert_eq!(
+            values["chest_vmax_mps_at_ball_distance_m_1"].as_f64(),
+            Some(least),
+            "{dir}: the least V_max of a kick of r >= 0"
+        );
+        // No kick goes 1000 m: the worst value, infinity, which JSON writes as null.
+        assert!(values["chest_vmax_mps_at_ball_distance_m_2"].is_null());
+    }
+    let family: Vec<&serde_json::Value> = fixed["tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|t| t["family"] == "thresholds")
+        .collect();
+    assert_eq!(family.len(), 2, "one pair at each of two thresholds");
+    let p: Vec<f64> = family
+        .iter()
+        .map(|t| t["test"]["p"].as_f64().unwrap())
+        .collect();
+    assert_eq!(p[1], 1.0, "every run ties at the unreached threshold");
+    for (t, q) in family.iter().zip(holm(&p)) {
+        assert!(close(t["p_holm"].as_f64().unwrap(), q), "{t} vs {q}");
+    }
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("fixed before the runs") && md.contains("| none |"));
+    assert!(md.contains("union of all runs' first"));
+
+    // A budget above a run's count is refused, naming the run.
+    let over = (upto + 1000).to_string();
+    let mut args: Vec<&str> = vec!["compare"];
+    args.extend(dirs.iter().map(String::as_str));
+    args.extend(["--out", &out_text, "--budget", &over]);
+    refused(&hoap_evo(&args), "made only");
+    let mut args: Vec<&str> = vec!["compare"];
+    args.extend(dirs.iter().map(String::as_str));
+    args.extend(["--out", &out_text, "--thresholds", "1,x"]);
+    refused(&hoap_evo(&args), "not a finite number");
 }
 
 /// A run of another program (external.toml, an evaluations.csv without

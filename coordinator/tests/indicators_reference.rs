@@ -173,7 +173,7 @@ fn hypervolume_and_igd_plus_match_pymoo() {
         let runs = load_runs(std::slice::from_ref(&run_dir)).expect("compare reads a pymoo run");
         assert_eq!(runs[0].algorithm(), "pymoo-nsga2");
         assert_eq!(runs[0].rows.len(), 81 * 100);
-        let report = compare(&runs);
+        let report = compare(&runs, &Default::default()).expect("compare");
         let values = &report.runs[0].values;
         let (spec, d) = task(kind);
         let front = spec.true_front().unwrap();

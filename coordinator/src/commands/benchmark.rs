@@ -54,6 +54,19 @@ pub(crate) fn run(args: &BenchmarkArgs, ctx: Context) -> Result<(), Failure> {
             plan.push((config, source, dir));
         }
     }
+    if let (Some(budget), Some((config, _, _))) = (args.comparison.budget, plan.first()) {
+        // Checked before the runs: a run makes at most this many evaluations.
+        let most = config.islands * config.population * (config.generations + 1);
+        if budget as usize > most {
+            return Err(Failure::Input(anyhow!(
+                "--budget {budget}: a run of {} islands of {} for {} generations makes at \
+                 most {most} evaluations",
+                config.islands,
+                config.population,
+                config.generations
+            )));
+        }
+    }
     let total = plan.len();
     let mut dirs = Vec::new();
     for (i, (config, source, dir)) in plan.iter().enumerate() {
@@ -109,7 +122,7 @@ pub(crate) fn run(args: &BenchmarkArgs, ctx: Context) -> Result<(), Failure> {
     }
     let report_dir = args.out.join("report");
     writable_dir(&report_dir, "--out")?;
-    let written = super::compare::compare(&dirs, &report_dir, args.control)?;
+    let written = super::compare::compare(&dirs, &report_dir, &args.comparison)?;
     if ctx.json {
         return print_json(&written);
     }

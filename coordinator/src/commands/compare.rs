@@ -5,8 +5,8 @@
 use std::path::PathBuf;
 
 use super::{Context, print_json, writable_dir};
-use crate::cli::{AlgorithmName, CompareArgs};
-use crate::compare::{Written, write_report};
+use crate::cli::{AlgorithmName, CompareArgs, ComparisonArgs};
+use crate::compare::{CompareOptions, Written, write_report};
 use crate::error::Failure;
 
 pub(crate) fn run(args: &CompareArgs, ctx: Context) -> Result<(), Failure> {
@@ -19,7 +19,7 @@ pub(crate) fn run(args: &CompareArgs, ctx: Context) -> Result<(), Failure> {
         }
     }
     writable_dir(&args.out, "--out")?;
-    let written = compare(&args.dirs, &args.out, args.control)?;
+    let written = compare(&args.dirs, &args.out, &args.comparison)?;
     if ctx.json {
         return print_json(&written);
     }
@@ -36,15 +36,19 @@ pub(crate) fn algorithm_name(a: AlgorithmName) -> &'static str {
     }
 }
 
-/// Writes the report of `dirs` into `out` against `control`, with progress in the log.
+/// Writes the report of `dirs` into `out` as `args` say, with progress in the log.
 pub(crate) fn compare(
     dirs: &[PathBuf],
     out: &std::path::Path,
-    control: Option<AlgorithmName>,
+    args: &ComparisonArgs,
 ) -> Result<Written, Failure> {
     tracing::info!("comparing {} runs into {}", dirs.len(), out.display());
-    write_report(dirs, out, control.map(algorithm_name))
-        .map_err(|e| Failure::Input(anyhow::anyhow!(e)))
+    let options = CompareOptions {
+        control: args.control.map(|a| algorithm_name(a).to_string()),
+        budget: args.budget.map(|n| n as usize),
+        thresholds: args.thresholds.clone(),
+    };
+    write_report(dirs, out, &options).map_err(|e| Failure::Input(anyhow::anyhow!(e)))
 }
 
 /// The measures' medians per algorithm and the files written.

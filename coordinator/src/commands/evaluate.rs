@@ -322,7 +322,7 @@ fn print_report(out: &EvaluateReport, ctx: Context) -> Result<(), Failure> {
         println!("fell              {}", out.fell);
         for name in &out.names {
             if let Some(v) = out.values.get(name).and_then(serde_json::Value::as_f64) {
-                println!("{name:<24}{v:.4}");
+                println!("{name:<31} {v:.4}");
             }
         }
         if out.task == "sit" {

@@ -6,10 +6,13 @@ use std::fmt::Write as _;
 
 use super::report::Report;
 
-/// Formats a value for a table (4 significant decimals, "-" for NaN).
+/// Formats a value for a table (4 decimals, "-" for NaN, "none" for the
+/// infinity of a threshold no kick reached).
 fn num(v: f64) -> String {
     if v.is_nan() {
         "-".into()
+    } else if v.is_infinite() {
+        "none".into()
     } else {
         format!("{v:.4}")
     }
@@ -27,13 +30,29 @@ pub(super) fn render(report: &Report, figures: &[(String, String)], sit: Option<
     let _ = writeln!(
         s,
         "{} runs of {} individuals per generation for {} generations; every measure is taken over \
-         each run's first {} evaluations (the least any run made), so that the algorithms are \
-         compared at equal evaluation counts.\n",
+         each run's first {} evaluations, so that the algorithms are compared at equal \
+         evaluation counts.\n",
         report.runs.len(),
         report.individuals_per_generation,
         report.generations,
         report.common_evaluations
     );
+    if let Some(reference) = &report.igd_reference {
+        let _ = writeln!(s, "IGD+ is measured against {reference}.\n");
+    }
+    if report.tests.iter().any(|t| t.family == "thresholds") {
+        let _ = writeln!(
+            s,
+            "The thresholds of the first objective were {}. A run with no feasible evaluation \
+             reaching a threshold counts as the worst there (\"none\" in the tables), and the \
+             tests at all thresholds form one family for Holm's adjustment.\n",
+            if report.thresholds_fixed {
+                "fixed before the runs (`--thresholds`)"
+            } else {
+                "taken from the runs: fractions of the way to the weakest run's best"
+            }
+        );
+    }
     let _ = writeln!(
         s,
         "Objectives: {}; hypervolume reference point ({}).",
@@ -80,21 +99,26 @@ pub(super) fn render(report: &Report, figures: &[(String, String)], sit: Option<
         s,
         "\n## Two-sided Mann–Whitney U tests\n\nU is the first algorithm's statistic; A is the \
          Vargha–Delaney effect size, the probability that a run of the first algorithm has the \
-         larger value (0.5: no effect).\n"
+         larger value (0.5: no effect). Holm's p is adjusted over the pairs of a measure, and \
+         over every pair at every threshold for the second objective at a threshold.\n"
     );
-    let _ = writeln!(s, "| measure | first | second | U | p | A | method |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| measure | first | second | U | p | Holm's p | A | method |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
     for t in &report.tests {
         match &t.test {
             Some(u) => {
                 let _ = writeln!(
                     s,
-                    "| {} | {} | {} | {} | {} | {} | {:?} |",
+                    "| {} | {} | {} | {} | {} | {} | {} | {:?} |",
                     t.measure,
                     t.first,
                     t.second,
                     u.u,
                     num(u.p),
+                    num(t.p_holm.unwrap_or(f64::NAN)),
                     num(u.a),
                     u.method
                 );
@@ -102,7 +126,7 @@ pub(super) fn render(report: &Report, figures: &[(String, String)], sit: Option<
             None => {
                 let _ = writeln!(
                     s,
-                    "| {} | {} | {} | - | - | - | undefined |",
+                    "| {} | {} | {} | - | - | - | - | undefined |",
                     t.measure, t.first, t.second
                 );
             }

@@ -154,6 +154,93 @@ pub(super) fn second_at_first(run: &ComparedRun, threshold: f64, upto: usize) ->
         .unwrap_or(f64::NAN)
 }
 
+/// The reference of IGD+ for a task without a true front: the
+/// non-dominated costs of the union of every run's feasible first `upto`
+/// evaluations, with each objective scaled to [0, 1] over that front's range
+/// (a constant objective by 1), so that objectives in different units weigh
+/// alike.
+pub(super) struct UnionFront {
+    low: Vec<f64>,
+    span: Vec<f64>,
+    points: Vec<Vec<f64>>,
+}
+
+impl UnionFront {
+    pub(super) fn of(runs: &[ComparedRun], upto: usize) -> UnionFront {
+        let Some(first) = runs.first() else {
+            return UnionFront {
+                low: Vec::new(),
+                span: Vec::new(),
+                points: Vec::new(),
+            };
+        };
+        let costs: Vec<Vec<f64>> = runs
+            .iter()
+            .flat_map(|r| nondominated(r, upto))
+            .map(|raw| first.description.costs(&raw))
+            .collect();
+        let front = nondominated_costs(&costs);
+        let k = first.description.objectives.len();
+        let low: Vec<f64> = (0..k)
+            .map(|i| front.iter().map(|c| c[i]).fold(f64::INFINITY, f64::min))
+            .collect();
+        let span: Vec<f64> = (0..k)
+            .map(|i| {
+                let high = front.iter().map(|c| c[i]).fold(f64::NEG_INFINITY, f64::max);
+                let span = high - low[i];
+                if span > 0.0 { span } else { 1.0 }
+            })
+            .collect();
+        let mut union = UnionFront {
+            low,
+            span,
+            points: Vec::new(),
+        };
+        union.points = front.iter().map(|c| union.scaled(c)).collect();
+        union
+    }
+
+    /// How many points the front has.
+    pub(super) fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    fn scaled(&self, cost: &[f64]) -> Vec<f64> {
+        cost.iter()
+            .zip(self.low.iter().zip(&self.span))
+            .map(|(c, (low, span))| (c - low) / span)
+            .collect()
+    }
+
+    /// IGD+ of `run`'s feasible first `upto` evaluations against the front,
+    /// both scaled; NaN if none stood.
+    pub(super) fn igd_plus(&self, run: &ComparedRun, upto: usize) -> f64 {
+        let costs: Vec<Vec<f64>> = run
+            .rows
+            .iter()
+            .take(upto)
+            .filter(|r| feasible(r))
+            .map(|r| self.scaled(&run.description.costs(&r.objectives)))
+            .collect();
+        super::igd::igd_plus(&costs, &self.points)
+    }
+}
+
+/// The costs no other of `costs` dominates, each once.
+fn nondominated_costs(costs: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let dominates = |a: &[f64], b: &[f64]| {
+        a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
+    };
+    let mut front: Vec<Vec<f64>> = Vec::new();
+    for c in costs {
+        if costs.iter().any(|d| dominates(d, c)) || front.contains(c) {
+            continue;
+        }
+        front.push(c.clone());
+    }
+    front
+}
+
 /// The non-dominated objective vectors among the feasible first `upto`
 /// evaluations (duplicates once), sorted by the first objective.
 pub fn nondominated(run: &ComparedRun, upto: usize) -> Vec<Vec<f64>> {

@@ -49,6 +49,21 @@ pub use stats::{Method, Spread, UTest, mann_whitney, quantile};
 pub use suite::{ALPHA, Cell, FRIEDMAN_POWER_NOTE, IndicatorTable, Suite, SuitePostHoc, suite};
 pub use verdict::{Verdict, tally};
 
+/// How runs are compared; every field has a default.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CompareOptions {
+    /// The algorithm every other is tested against (default: nsga2 if
+    /// compared, else the first algorithm).
+    pub control: Option<String>,
+    /// Every measure over each run's first this many evaluations (default:
+    /// the least any run made); a run with fewer is refused.
+    pub budget: Option<usize>,
+    /// First-objective values at which the best second objective is compared,
+    /// fixed before the runs (default: [`ATTAINMENT_FRACTIONS`] of the way to
+    /// the weakest run's best); runs of one task only.
+    pub thresholds: Option<Vec<f64>>,
+}
+
 /// What `compare` wrote.
 #[derive(Clone, Debug, Serialize)]
 pub struct Written {
@@ -92,13 +107,20 @@ fn write_file(out: &Path, name: &str, text: String) -> Result<PathBuf, String> {
 /// Compares the runs in `dirs` and writes the report into `out` (which
 /// exists): runs of one task as that problem's report; runs of several
 /// tasks, each task's into `out/<task>/`. The suite (over the problems,
-/// against `control`, by default nsga2) goes into `out`.
+/// against the control) goes into `out`.
 pub fn write_report(
     dirs: &[PathBuf],
     out: &Path,
-    control: Option<&str>,
+    options: &CompareOptions,
 ) -> Result<Written, String> {
     let groups = group_by_task(dirs)?;
+    if options.thresholds.is_some() && groups.len() > 1 {
+        return Err(format!(
+            "--thresholds: the runs are of {} tasks; thresholds are values of one task's \
+             first objective, so give the runs of one task",
+            groups.len()
+        ));
+    }
     let mut reports = Vec::new();
     let mut sit = Vec::new();
     let mut files = Vec::new();
@@ -113,12 +135,16 @@ pub fn write_report(
         } else {
             out.to_path_buf()
         };
-        let (report, mut problem_sit, problem_files) = write_problem(&runs, &dir, several)?;
+        let (report, mut problem_sit, problem_files) =
+            write_problem(&runs, options, &dir, several)?;
         sit.append(&mut problem_sit);
         files.extend(problem_files);
         reports.push(report);
     }
-    let control = control.map_or_else(|| default_control(&reports), str::to_string);
+    let control = options
+        .control
+        .clone()
+        .unwrap_or_else(|| default_control(&reports));
     let suite = suite(&reports, &control)?;
     files.extend(write_suite(&suite, &reports, out)?);
     let (report, problems) = if several {
@@ -178,10 +204,11 @@ fn write_suite(suite: &Suite, reports: &[Report], out: &Path) -> Result<Vec<Path
 /// `own_json` its report.json (else the whole comparison's is there).
 fn write_problem(
     runs: &[ComparedRun],
+    options: &CompareOptions,
     out: &Path,
     own_json: bool,
 ) -> Result<(Report, Vec<SitBest>, Vec<PathBuf>), String> {
-    let report = compare(runs);
+    let report = compare(runs, options)?;
     let upto = report.common_evaluations;
     let algorithms = &report.algorithms;
     let mut figures: Vec<(String, String)> = Vec::new();

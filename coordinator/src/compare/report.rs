@@ -1,12 +1,16 @@
 //! The comparison of a set of runs as numbers: for every run its measures
 //! at the common evaluation count, for every algorithm their spread over
 //! seeds, and for every pair of algorithms a Mann–Whitney U test with its
-//! effect size. What `report.json` holds and `report.md` shows.
+//! effect size and Holm's adjustment over its family (a measure's pairs; the
+//! second objective at every threshold and pair together). What
+//! `report.json` holds and `report.md` shows.
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use super::CompareOptions;
+use super::holm::holm;
 use super::measures;
 use super::runs::{ComparedRun, algorithm_order};
 use super::stats::{Spread, UTest, mann_whitney};
@@ -57,6 +61,11 @@ pub struct PairTest {
     pub second: String,
     /// `None` where a sample is empty or undefined.
     pub test: Option<UTest>,
+    /// The tests its p is Holm-adjusted with: the measure's name, or
+    /// `thresholds` for the second objective at every threshold.
+    pub family: String,
+    /// Its p, Holm-adjusted over the defined tests of its family.
+    pub p_holm: Option<f64>,
 }
 
 /// The whole comparison.
@@ -69,9 +78,15 @@ pub struct Report {
     pub fitness_formula: Option<String>,
     pub individuals_per_generation: usize,
     pub generations: usize,
-    /// The least evaluation count of the runs: every measure is taken over
-    /// each run's first this many evaluations.
+    /// Every measure is taken over each run's first this many evaluations:
+    /// the budget asked for, or else the least evaluation count of the runs.
     pub common_evaluations: usize,
+    /// Whether the thresholds of the second objective were given (fixed
+    /// before the runs) rather than taken from the runs.
+    pub thresholds_fixed: bool,
+    /// What IGD+ is measured against, for a task without a true front.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub igd_reference: Option<String>,
     /// Algorithms in the order of the spreads.
     pub algorithms: Vec<String>,
     pub runs: Vec<RunEntry>,
@@ -90,8 +105,13 @@ pub(super) fn algorithms(runs: &[ComparedRun]) -> Vec<String> {
 /// A measure (without its spreads) and how to take it from a run.
 type Definition = (Measure, Box<dyn Fn(&ComparedRun) -> f64>);
 
-/// The measures' definitions (without spreads) for runs of this task.
-fn definitions(runs: &[ComparedRun], upto: usize) -> Vec<Definition> {
+/// The measures' definitions (without spreads) for runs of this task, and
+/// for a task without a true front what IGD+ is measured against.
+fn definitions(
+    runs: &[ComparedRun],
+    upto: usize,
+    thresholds: Option<&[f64]>,
+) -> (Vec<Definition>, Option<String>) {
     let problem = &runs[0].description;
     let mut out: Vec<Definition> = Vec::new();
     let measure = |name: String, label: String, larger_is_better, threshold| Measure {
@@ -107,6 +127,7 @@ fn definitions(runs: &[ComparedRun], upto: usize) -> Vec<Definition> {
             Box::new(move |r| measures::hypervolume(r, upto)),
         ));
     }
+    let mut igd_reference = None;
     if let Some(front) = runs[0].task.true_front() {
         let front: Vec<Vec<f64>> = front.iter().map(|p| problem.costs(p)).collect();
         out.push((
@@ -121,6 +142,26 @@ fn definitions(runs: &[ComparedRun], upto: usize) -> Vec<Definition> {
             ),
             Box::new(move |r| measures::igd_plus(r, &front, upto)),
         ));
+    } else if problem.has_hypervolume && problem.objectives.len() >= 2 {
+        let union = measures::UnionFront::of(runs, upto);
+        let text = format!(
+            "the {} non-dominated points of the union of all runs' first {upto} evaluations, \
+             every objective scaled to [0, 1] over that front's range",
+            union.len()
+        );
+        out.push((
+            measure(
+                "igd_plus".into(),
+                format!(
+                    "final IGD+ (against the {} points of the union front)",
+                    union.len()
+                ),
+                false,
+                None,
+            ),
+            Box::new(move |r| union.igd_plus(r, upto)),
+        ));
+        igd_reference = Some(text);
     }
     if problem.fitness.is_some() {
         out.push((
@@ -151,8 +192,24 @@ fn definitions(runs: &[ComparedRun], upto: usize) -> Vec<Definition> {
                 hoap_tasks::Sense::Minimise => a.max(b),
             })
             .unwrap_or(f64::NAN);
-        for (i, f) in ATTAINMENT_FRACTIONS.iter().enumerate() {
-            let t = first.reference + f * (weakest - first.reference);
+        let taken: Vec<f64>;
+        let values = match thresholds {
+            Some(given) => given,
+            None => {
+                taken = ATTAINMENT_FRACTIONS
+                    .iter()
+                    .map(|f| first.reference + f * (weakest - first.reference))
+                    .collect();
+                &taken
+            }
+        };
+        // A run without a kick that far counts as the worst: given
+        // thresholds need not be reached by every run.
+        let unreached = match second.sense {
+            hoap_tasks::Sense::Maximise => f64::NEG_INFINITY,
+            hoap_tasks::Sense::Minimise => f64::INFINITY,
+        };
+        for (i, &t) in values.iter().enumerate() {
             let cmp = if first.sense == hoap_tasks::Sense::Maximise {
                 ">="
             } else {
@@ -165,16 +222,46 @@ fn definitions(runs: &[ComparedRun], upto: usize) -> Vec<Definition> {
                     second.sense == hoap_tasks::Sense::Maximise,
                     Some(t),
                 ),
-                Box::new(move |r| measures::second_at_first(r, t, upto)),
+                Box::new(move |r| {
+                    let v = measures::second_at_first(r, t, upto);
+                    if v.is_nan() { unreached } else { v }
+                }),
             ));
         }
     }
-    out
+    (out, igd_reference)
 }
 
-/// Compares `runs` (checked by `load_runs`).
-pub fn compare(runs: &[ComparedRun]) -> Report {
-    let upto = runs.iter().map(|r| r.rows.len()).min().unwrap_or(0);
+/// Compares `runs` (checked by `load_runs`) as `options` say (the control
+/// is the suite's); refused if a run has fewer evaluations than the budget.
+pub fn compare(runs: &[ComparedRun], options: &CompareOptions) -> Result<Report, String> {
+    let least = runs.iter().map(|r| r.rows.len()).min().unwrap_or(0);
+    let upto = match options.budget {
+        None => least,
+        Some(budget) => {
+            if let Some(short) = runs.iter().find(|r| r.rows.len() < budget) {
+                return Err(format!(
+                    "--budget {budget}: {} made only {} evaluations",
+                    short.dir.display(),
+                    short.rows.len()
+                ));
+            }
+            budget
+        }
+    };
+    if let Some(t) = options.thresholds.as_deref() {
+        if runs[0].description.objectives.len() != 2 {
+            return Err(format!(
+                "--thresholds: {} has {} objectives; thresholds compare the second of two \
+                 at values of the first",
+                runs[0].description.name,
+                runs[0].description.objectives.len()
+            ));
+        }
+        if t.is_empty() {
+            return Err("--thresholds: give at least one value".into());
+        }
+    }
     let algorithms = algorithms(runs);
     let problem = &runs[0].description;
     let mut entries: Vec<RunEntry> = runs
@@ -192,7 +279,8 @@ pub fn compare(runs: &[ComparedRun]) -> Report {
         .collect();
     let mut measures_out = Vec::new();
     let mut tests = Vec::new();
-    for (mut measure, of) in definitions(runs, upto) {
+    let (definitions, igd_reference) = definitions(runs, upto, options.thresholds.as_deref());
+    for (mut measure, of) in definitions {
         for (entry, run) in entries.iter_mut().zip(runs) {
             entry.values.insert(measure.name.clone(), of(run));
         }
@@ -212,14 +300,21 @@ pub fn compare(runs: &[ComparedRun]) -> Report {
                     first: a.clone(),
                     second: b.clone(),
                     test: mann_whitney(&sample(a), &sample(b)),
+                    family: if measure.threshold.is_some() {
+                        "thresholds".into()
+                    } else {
+                        measure.name.clone()
+                    },
+                    p_holm: None,
                 });
             }
         }
         measures_out.push(measure);
     }
+    adjust_by_family(&mut tests);
     entries.sort_by_key(|e| (algorithms.iter().position(|a| *a == e.algorithm), e.seed));
     let (individuals_per_generation, generations) = runs[0].budget();
-    Report {
+    Ok(Report {
         task: problem.name.clone(),
         objectives: problem.objectives.iter().map(|o| o.name.clone()).collect(),
         hypervolume_reference: problem.objectives.iter().map(|o| o.reference).collect(),
@@ -227,9 +322,30 @@ pub fn compare(runs: &[ComparedRun]) -> Report {
         individuals_per_generation,
         generations,
         common_evaluations: upto,
+        thresholds_fixed: options.thresholds.is_some(),
+        igd_reference,
         algorithms,
         runs: entries,
         measures: measures_out,
         tests,
+    })
+}
+
+/// Sets every test's Holm-adjusted p over the defined tests of its family.
+fn adjust_by_family(tests: &mut [PairTest]) {
+    let mut families: Vec<String> = tests.iter().map(|t| t.family.clone()).collect();
+    families.sort();
+    families.dedup();
+    for family in families {
+        let members: Vec<usize> = (0..tests.len())
+            .filter(|&i| tests[i].family == family && tests[i].test.is_some())
+            .collect();
+        let p: Vec<f64> = members
+            .iter()
+            .filter_map(|&i| tests[i].test.as_ref().map(|t| t.p))
+            .collect();
+        for (&i, q) in members.iter().zip(holm(&p)) {
+            tests[i].p_holm = Some(q);
+        }
     }
 }

@@ -25,6 +25,10 @@ pub fn quantile(values: &[f64], q: f64) -> f64 {
     let pos = q.clamp(0.0, 1.0) * (v.len() - 1) as f64;
     let lo = pos.floor() as usize;
     let hi = pos.ceil() as usize;
+    if v[lo] == v[hi] {
+        // Also for two equal infinities, whose difference is NaN.
+        return v[lo];
+    }
     v[lo] + (v[hi] - v[lo]) * (pos - lo as f64)
 }
 
