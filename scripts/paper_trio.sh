@@ -21,7 +21,10 @@
 #    island of 12, 8 generations, seed 1) optimising the designed dance
 #    (5 cm lifts) on the same three robots ([dance] group); a genome whose
 #    any robot falls is infeasible, so every front member has all three
-#    standing. Its front is printed.
+#    standing. Its front is printed. Its genes are the dance's arms and
+#    waist tilts and, with `lift_genes`, the two foot lifts: a first run
+#    with the arms and waist alone found no genome on which robot 2 stood
+#    in 60 evaluations (every one fell), and was stopped.
 #
 # Servos hoap1, plans held to the hoap1 limits (the defaults). HOAP_EVO names
 # a pinned binary.
@@ -45,7 +48,7 @@ group() {
 import sys
 path, e = sys.argv[1], sys.argv[2]
 text = open(path).read()
-assert text.count("[[robot]]") == 3 and text.rstrip().endswith("offset_s = 0.0"), \
+assert text.count("\n[[robot]]\n") == 3 and text.rstrip().endswith("offset_s = 0.0"), \
     "trio.toml: three robots, the last table robot 2's"
 text = text.rstrip("\n") + (
     "\n\n[robot.differs]\n"
@@ -95,6 +98,7 @@ seed = 1
 
 [dance]
 group = "trio_unstable.toml"
+lift_genes = true
 TOML
 "$HOAP_EVO" -v run --config "$dir/ga-fix.toml" --out "$dir/ga-fix"
 python3 - "$dir/ga-fix/front.json" <<'PY'

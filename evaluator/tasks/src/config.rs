@@ -128,6 +128,10 @@ pub struct DanceOptions {
     pub group: Option<PathBuf>,
     /// The joint servos: `hoap1` (the default) or `paper`.
     pub servo: ServoProfile,
+    /// The genes also set how high each middle single-support keyframe lifts
+    /// its swing foot (the base's height × 0.2 to 1.8); default false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub lift_genes: bool,
 }
 
 impl DanceOptions {
@@ -556,7 +560,8 @@ impl TaskSpec {
                     }
                 }
                 .with_servo(options.dance.servo)
-                .with_limits(options.limits.joint_limits()),
+                .with_limits(options.limits.joint_limits())
+                .with_lift_genes(options.dance.lift_genes),
             )
             .with_robots(&options.robots),
         })

@@ -4,6 +4,9 @@
 //! keyframe: the 8 arm joints (base value ± [`ARM_SPAN_RAD`]) and the waist's
 //! roll and pitch (± [`WAIST_SPAN_RAD`]); gene 0.5 is the base motion. The
 //! support sequence, footsteps, times and waist heights stay the dance's.
+//! With `[dance] lift_genes = true` one more gene per middle single-support
+//! keyframe, after all the others, sets how high its swing foot lifts: the
+//! base height times [`LIFT_SCALE`] (0.2 to 1.8; gene 0.5: the base).
 //!
 //! Objectives: the arms' travel (the summed absolute change of the 8 arm
 //! joints over the planned trajectory [rad], maximised: a livelier dance) and
@@ -52,6 +55,9 @@ pub(crate) const ARM_SPAN_RAD: f64 = 0.6;
 pub(crate) const WAIST_SPAN_RAD: f64 = 0.1;
 /// Genes per middle keyframe.
 const GENES_PER_KEYFRAME: usize = 10;
+/// A lift gene's range: the swing foot's height is the base's times
+/// `LIFT_SCALE.0 + gene * (LIFT_SCALE.1 - LIFT_SCALE.0)`.
+pub(crate) const LIFT_SCALE: (f64, f64) = (0.2, 1.8);
 /// The arm joints in URDF order (right arm 6-9, left arm 16-19).
 const ARM_JOINTS: [usize; 8] = [6, 7, 8, 9, 16, 17, 18, 19];
 
@@ -71,6 +77,9 @@ pub struct DanceTask {
     pub robustness: Option<Robustness>,
     /// Danced by a group (`[dance] group`); `None`: by the scene's robot.
     pub group: Option<crate::group::Group>,
+    /// The genes also set each middle single-support keyframe's foot lift
+    /// (`[dance] lift_genes`).
+    pub lift_genes: bool,
 }
 
 impl DanceTask {
@@ -83,6 +92,7 @@ impl DanceTask {
             limits: None,
             robustness: None,
             group: None,
+            lift_genes: false,
         }
     }
 
@@ -132,7 +142,23 @@ impl DanceTask {
     }
 
     pub fn gene_count(&self) -> usize {
-        self.base.keyframes.len().saturating_sub(2) * GENES_PER_KEYFRAME
+        self.base.keyframes.len().saturating_sub(2) * GENES_PER_KEYFRAME + self.lifts().len()
+    }
+
+    /// The middle keyframes whose swing foot a lift gene sets (none without `lift_genes`).
+    fn lifts(&self) -> Vec<usize> {
+        if !self.lift_genes {
+            return Vec::new();
+        }
+        let last = self.base.keyframes.len().saturating_sub(1);
+        (1..last)
+            .filter(|&k| self.base.keyframes[k].pose.support != hoap_pipeline::SupportType::Both)
+            .collect()
+    }
+
+    /// The task whose genes also set the foot lifts (or not).
+    pub fn with_lift_genes(self, lift_genes: bool) -> DanceTask {
+        DanceTask { lift_genes, ..self }
     }
 
     /// The task with other servos.
@@ -215,7 +241,8 @@ impl DanceTask {
         }
     }
 
-    /// The genes' names: `k1.r_shoulder_pitch` ... `k1.waist_pitch`, per middle keyframe.
+    /// The genes' names: `k1.r_shoulder_pitch` ... `k1.waist_pitch`, per
+    /// middle keyframe, then `kK.lift` for each lift gene.
     fn gene_names(&self) -> Vec<String> {
         let middle = self.base.keyframes.len().saturating_sub(2);
         (1..=middle)
@@ -226,6 +253,7 @@ impl DanceTask {
                     .chain(["waist_roll", "waist_pitch"])
                     .map(move |g| format!("k{k}.{g}"))
             })
+            .chain(self.lifts().into_iter().map(|k| format!("k{k}.lift")))
             .collect()
     }
 
@@ -248,6 +276,11 @@ impl DanceTask {
             k.pose.arms = hoap_pipeline::Arms::from_array(arms);
             k.pose.waist.roll_rad += shift(g[8], WAIST_SPAN_RAD);
             k.pose.waist.pitch_rad += shift(g[9], WAIST_SPAN_RAD);
+        }
+        let lift_genes = &genes[(last - 1) * GENES_PER_KEYFRAME..];
+        for (k, &gene) in self.lifts().iter().zip(lift_genes) {
+            motion.keyframes[*k].pose.swing.h_m *=
+                LIFT_SCALE.0 + gene * (LIFT_SCALE.1 - LIFT_SCALE.0);
         }
         Ok(motion)
     }

@@ -259,3 +259,136 @@ fn differ_draws_each_robot_and_can_leave_out_the_pushes() {
     let again = Group::from_toml_str(&without.to_toml_string(), "again.toml", &motions()).unwrap();
     assert_eq!(again, without);
 }
+
+#[test]
+fn a_robots_own_differences_apply_over_its_draw_and_read_back() {
+    let text = |differs: &str| {
+        format!(
+            "[[robot]]\nmotion = \"dance.toml\"\nx_m = 0.0\ny_m = 0.0\n\n\
+             [[robot]]\nmotion = \"dance.toml\"\nx_m = 0.0\ny_m = 0.6\n{differs}\n\
+             [differ]\nseed = 3\nscale = 1.0\npushes = false\n"
+        )
+    };
+    let differs = "[robot.differs]\n\
+        zero_offsets_rad = { r_ankle_roll = 0.05, l_hip_roll = -0.02 }\n\
+        backlash_rad = { r_knee = 0.03 }\n\
+        servo_gain_scale = 0.5\nsole_friction = 0.6\nlatency_steps = 4\n";
+    let nominal = RobotInstance::hoap1();
+    let plain = Group::from_toml_str(&text(""), "g.toml", &motions()).unwrap();
+    let changed = Group::from_toml_str(&text(differs), "g.toml", &motions()).unwrap();
+    let (a, b) = (plain.robots(&nominal, 6.4), changed.robots(&nominal, 6.4));
+    assert_eq!(
+        a[0].robot, b[0].robot,
+        "robot 0 has no differences of its own"
+    );
+    let joint = |name: &str| {
+        nominal
+            .body
+            .joints
+            .iter()
+            .position(|j| j.name == name)
+            .unwrap()
+    };
+    let (drawn, own) = (&a[1].robot, &b[1].robot);
+    for (name, dx) in [("r_ankle_roll", 0.05), ("l_hip_roll", -0.02)] {
+        let i = joint(name);
+        assert_eq!(
+            own.zero_offsets_rad[i],
+            drawn.zero_offsets_rad[i] + dx,
+            "{name}"
+        );
+    }
+    assert_eq!(own.backlash_rad[joint("r_knee")], 0.03);
+    assert_eq!(own.servo.stiffness, drawn.servo.stiffness * 0.5);
+    assert_eq!(own.servo.damping, drawn.servo.damping * 0.5);
+    assert_eq!(own.sole_friction, 0.6 * hoap_sim::NOMINAL_SOLE_FRICTION);
+    assert_eq!(own.latency_steps, 4);
+    // Everything else is the draw's.
+    let mut undone = own.clone();
+    undone.zero_offsets_rad = drawn.zero_offsets_rad.clone();
+    undone.backlash_rad[joint("r_knee")] = drawn.backlash_rad[joint("r_knee")];
+    undone.servo = drawn.servo;
+    undone.sole_friction = drawn.sole_friction;
+    undone.latency_steps = drawn.latency_steps;
+    assert_eq!(&undone, drawn);
+    let again = Group::from_toml_str(&changed.to_toml_string(), "again.toml", &motions()).unwrap();
+    assert_eq!(again, changed);
+}
+
+#[test]
+fn a_robots_bad_differences_name_the_line_and_the_field() {
+    let err = |differs: &str| {
+        let text = format!(
+            "[[robot]]\nmotion = \"dance.toml\"\nx_m = 0.0\ny_m = 0.0\n[robot.differs]\n{differs}\n"
+        );
+        Group::from_toml_str(&text, "g.toml", &motions())
+            .unwrap_err()
+            .to_string()
+    };
+    for (differs, expected) in [
+        (
+            "zero_offsets_rad = { r_ankel_roll = 0.01 }",
+            "g.toml:6: robot[0].differs.zero_offsets_rad.r_ankel_roll: no such joint",
+        ),
+        (
+            "zero_offsets_rad = { r_ankle_roll = 0.9 }",
+            "g.toml:6: robot[0].differs.zero_offsets_rad.r_ankle_roll: 0.9 is not in [-0.5, 0.5]",
+        ),
+        (
+            "backlash_rad = { r_knee = -0.01 }",
+            "g.toml:6: robot[0].differs.backlash_rad.r_knee: -0.01 is not in [0, 0.1]",
+        ),
+        (
+            "servo_gain_scale = 0.0",
+            "g.toml:6: robot[0].differs.servo_gain_scale: 0 is not a scale in (0, 10]",
+        ),
+        (
+            "sole_friction = 3.0",
+            "g.toml:6: robot[0].differs.sole_friction: 3 is not a friction in [0, 2]",
+        ),
+        (
+            "latency_steps = -1",
+            "g.toml:6: robot[0].differs.latency_steps: -1 is not a latency in [0, 100] steps",
+        ),
+        ("stiffness = 2.0", "g.toml:6: "),
+    ] {
+        let e = err(differs);
+        assert!(e.starts_with(expected), "{differs}: {e}");
+    }
+    assert!(err("stiffness = 2.0").contains("stiffness"));
+}
+
+/// The paper's observation (§3.8), as scripts/paper_trio.sh found it: with
+/// 5 cm foot lifts the robot whose ankle rolls are 0.05 rad off falls and
+/// the other two stand; with 2 cm lifts (the manual fix) all three stand.
+#[test]
+fn the_papers_unstable_robot_falls_when_it_lifts_its_feet_high_and_stands_when_low() {
+    let robots = |group: &Group| {
+        let nominal = RobotInstance::hoap1().with_servo(hoap_sim::ServoProfile::Hoap1.params());
+        group.instances(&nominal)
+    };
+    let run = |file: &str| {
+        let group = Group::load(motions().join(file)).unwrap();
+        let plan = group
+            .plan(Some(hoap_pipeline::JointLimits::HOAP1))
+            .expect("within HOAP-1's limits");
+        play(&group.settings(&robots(&group)), &plan).unwrap()
+    };
+    let high = run("trio_unstable.toml");
+    let fell: Vec<bool> = high.robots.iter().map(|r| r.fell_at_s.is_some()).collect();
+    assert_eq!(fell, [false, false, true], "{:?}", high.robots);
+    let at = high.robots[2].fell_at_s.unwrap();
+    eprintln!("5 cm lifts: robot 2 falls at {at:.2} s");
+    let low = run("trio_unstable_lift2.toml");
+    assert_eq!(low.standing, 3, "{:?}", low.robots);
+    // Without its calibration error, robot 2 stands through the high lifts:
+    // the fall is the offset's, not the draw's.
+    let text = std::fs::read_to_string(motions().join("trio_unstable.toml")).unwrap();
+    let table =
+        "[robot.differs]\nzero_offsets_rad = { r_ankle_roll = 0.05, l_ankle_roll = 0.05 }\n";
+    assert!(text.contains(table));
+    let group = Group::from_toml_str(&text.replace(table, ""), "g.toml", &motions()).unwrap();
+    let plan = group.plan(Some(hoap_pipeline::JointLimits::HOAP1)).unwrap();
+    let calibrated = play(&group.settings(&robots(&group)), &plan).unwrap();
+    assert_eq!(calibrated.standing, 3, "{:?}", calibrated.robots);
+}

@@ -295,6 +295,37 @@ fn the_dance_table_sets_its_motion_and_servos() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `[dance] lift_genes = true` appends one gene per middle single-support
+/// keyframe that scales its swing foot's lift (0.2 to 1.8 times the base's);
+/// gene 0.5 is the base dance, and the other genes keep their places.
+#[test]
+fn lift_genes_set_how_high_each_lifted_foot_goes() {
+    use hoap_tasks::{DanceTask, TaskKind, TaskTables};
+    let tables: TaskTables = toml::from_str("[dance]\nlift_genes = true\n").unwrap();
+    let TaskSpec::Dance(lifts) = TaskSpec::build(TaskKind::Dance, &tables).unwrap() else {
+        panic!("not a dance")
+    };
+    let plain = DanceTask::builtin();
+    // dance.toml: keyframes 1 and 3 stand on one foot.
+    assert_eq!(lifts.gene_count(), plain.gene_count() + 2);
+    let names = lifts.describe().gene_names;
+    assert_eq!(names[plain.gene_count()..], ["k1.lift", "k3.lift"]);
+    assert_eq!(names[..plain.gene_count()], plain.describe().gene_names[..]);
+    let base = lifts.decode_motion(&lifts.seed_genome().unwrap()).unwrap();
+    assert_eq!(base, plain.base, "gene 0.5 is the base dance");
+    let mut genes = vec![0.5; lifts.gene_count()];
+    let n = genes.len();
+    genes[n - 2] = 0.0;
+    genes[n - 1] = 1.0;
+    let m = lifts.decode_motion(&genes).unwrap();
+    let h = |m: &hoap_pipeline::Motion, k: usize| m.keyframes[k].pose.swing.h_m;
+    assert!((h(&m, 1) - 0.2 * h(&plain.base, 1)).abs() < 1e-15);
+    assert!((h(&m, 3) - 1.8 * h(&plain.base, 3)).abs() < 1e-15);
+    // Left out, the table writes no lift_genes: a run's configuration is unchanged.
+    let unset: TaskTables = toml::from_str("[dance]\nservo = \"paper\"\n").unwrap();
+    assert!(!toml::to_string(&unset).unwrap().contains("lift_genes"));
+}
+
 /// The sit's joint-keyframe genomes are checked like the pipeline's plans:
 /// their planned speed and torque (the inverse dynamics of the joint
 /// trajectory with both feet where they start) are metrics.

@@ -11,6 +11,13 @@
 //! mirror = true           # optional, default false: the motion's mirror image
 //! offset_s = 0.5          # optional, default 0: starts this much later [s]
 //!
+//! [robot.differs]         # optional: this robot's own differences
+//! zero_offsets_rad = { r_ankle_roll = 0.02 }  # added to its joints' zero offsets
+//! backlash_rad = { r_ankle_roll = 0.01 }      # its joints' backlash
+//! servo_gain_scale = 0.8  # its servos' stiffness and damping times this
+//! sole_friction = 0.8     # its soles' friction (nominal 1)
+//! latency_steps = 2       # its control latency [2 ms steps]
+//!
 //! [differ]                # optional: robots that differ (docs/robots.md)
 //! seed = 7                # robot k is draw k of this seed
 //! scale = 1.0             # optional, default 1: every range times this
@@ -19,7 +26,8 @@
 //!
 //! Without `[differ]` every robot is the nominal HOAP-1. With it, robot k
 //! is draw k of the default distribution of robots that differ, but for the
-//! floor tilt: the robots share one floor, which stays level.
+//! floor tilt: the robots share one floor, which stays level. A robot's
+//! `[robot.differs]` then changes that robot (nominal or drawn) explicitly.
 //!
 //! Every error names the group file, its line and the field; an error inside
 //! a motion file names that file's own line and field as well.
@@ -32,7 +40,7 @@ use hoap_sim::Placement;
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::{Group, Member};
+use super::{Group, Member, RobotChanges};
 
 /// Largest group file read [bytes].
 pub const MAX_GROUP_BYTES: u64 = 64 << 10;
@@ -119,7 +127,31 @@ struct RobotT {
     mirror: Option<bool>,
     #[serde(default)]
     offset_s: Option<Spanned<f64>>,
+    #[serde(default)]
+    differs: Option<DiffersT>,
 }
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DiffersT {
+    #[serde(default)]
+    zero_offsets_rad: std::collections::BTreeMap<String, Spanned<f64>>,
+    #[serde(default)]
+    backlash_rad: std::collections::BTreeMap<String, Spanned<f64>>,
+    #[serde(default)]
+    servo_gain_scale: Option<Spanned<f64>>,
+    #[serde(default)]
+    sole_friction: Option<Spanned<f64>>,
+    #[serde(default)]
+    latency_steps: Option<Spanned<i64>>,
+}
+
+/// Largest |zero offset| a robot's `differs` adds [rad].
+pub const MAX_ZERO_OFFSET_RAD: f64 = 0.5;
+/// Largest servo gain scale.
+pub const MAX_GAIN_SCALE: f64 = 10.0;
+/// Largest sole friction (relative to the nominal 1).
+pub const MAX_SOLE_FRICTION: f64 = 2.0;
 
 /// Whether a TOML text is a group file rather than a motion file: it has
 /// `[[robot]]` tables (a motion has `[[keyframe]]`s). Text that is not TOML
@@ -228,12 +260,110 @@ pub(super) fn parse(text: &str, source_name: &str, base_dir: &Path) -> Result<Gr
             field: field.clone(),
             source: Box::new(source),
         })?;
+        let changes = match &r.differs {
+            None => RobotChanges::default(),
+            Some(d) => {
+                let joint = |name: &String, v: &Spanned<f64>, table: &str, lo: f64, hi: f64| {
+                    let field = format!("robot[{k}].differs.{table}.{name}");
+                    if !super::joint_names().iter().any(|j| j == name) {
+                        return Err(invalid(
+                            v.span().start,
+                            field,
+                            format!(
+                                "no such joint (HOAP-1's: {})",
+                                super::joint_names().join(", ")
+                            ),
+                        ));
+                    }
+                    let x = *v.get_ref();
+                    if x.is_finite() && (lo..=hi).contains(&x) {
+                        Ok((name.clone(), x))
+                    } else {
+                        Err(invalid(
+                            v.span().start,
+                            field,
+                            format!("{x} is not in [{lo}, {hi}] rad"),
+                        ))
+                    }
+                };
+                let zero_offsets_rad = d
+                    .zero_offsets_rad
+                    .iter()
+                    .map(|(n, v)| {
+                        joint(
+                            n,
+                            v,
+                            "zero_offsets_rad",
+                            -MAX_ZERO_OFFSET_RAD,
+                            MAX_ZERO_OFFSET_RAD,
+                        )
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                let backlash_rad = d
+                    .backlash_rad
+                    .iter()
+                    .map(|(n, v)| joint(n, v, "backlash_rad", 0.0, hoap_sim::MAX_BACKLASH_RAD))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let servo_gain_scale = match &d.servo_gain_scale {
+                    Some(v) if *v.get_ref() <= 0.0 => {
+                        return Err(invalid(
+                            v.span().start,
+                            format!("robot[{k}].differs.servo_gain_scale"),
+                            format!("{} is not a scale in (0, {MAX_GAIN_SCALE}]", v.get_ref()),
+                        ));
+                    }
+                    Some(v) => Some(number(
+                        v,
+                        "differs.servo_gain_scale",
+                        0.0,
+                        MAX_GAIN_SCALE,
+                        "a scale",
+                    )?),
+                    None => None,
+                };
+                let sole_friction = match &d.sole_friction {
+                    Some(v) => Some(number(
+                        v,
+                        "differs.sole_friction",
+                        0.0,
+                        MAX_SOLE_FRICTION,
+                        "a friction",
+                    )?),
+                    None => None,
+                };
+                let latency_steps = match &d.latency_steps {
+                    Some(v) => {
+                        let n = *v.get_ref();
+                        if !(0..=hoap_sim::MAX_LATENCY_STEPS as i64).contains(&n) {
+                            return Err(invalid(
+                                v.span().start,
+                                format!("robot[{k}].differs.latency_steps"),
+                                format!(
+                                    "{n} is not a latency in [0, {}] steps",
+                                    hoap_sim::MAX_LATENCY_STEPS
+                                ),
+                            ));
+                        }
+                        Some(n as usize)
+                    }
+                    None => None,
+                };
+                RobotChanges {
+                    zero_offsets_rad,
+                    backlash_rad,
+                    servo_gain_scale,
+                    sole_friction,
+                    latency_steps,
+                }
+            }
+        };
         members.push(Member {
             motion,
             motion_file,
             placement: Placement::new(x_m, y_m, heading_rad),
             mirror: r.mirror.unwrap_or(false),
             offset_s,
+            changes,
         });
     }
     let differ = match raw.differ {
@@ -280,6 +410,7 @@ pub(super) fn to_text(group: &Group) -> String {
             m.mirror,
             m.offset_s
         ));
+        out.push_str(&m.changes.to_text());
     }
     if let Some(d) = group.differ {
         out.push_str(&format!(

@@ -37,7 +37,8 @@ mod file;
 
 pub use clearance::{Collision, first_collision};
 pub use file::{
-    GroupError, MAX_GROUP_BYTES, MAX_HEADING_RAD, MAX_OFFSET_S, MAX_PLACE_M, is_group_text,
+    GroupError, MAX_GAIN_SCALE, MAX_GROUP_BYTES, MAX_HEADING_RAD, MAX_OFFSET_S, MAX_PLACE_M,
+    MAX_SOLE_FRICTION, MAX_ZERO_OFFSET_RAD, is_group_text,
 };
 
 use std::path::Path;
@@ -63,6 +64,101 @@ pub struct Member {
     pub mirror: bool,
     /// Starts this long after the group's start [s].
     pub offset_s: f64,
+    /// Its own differences from the group's robot (nominal or drawn).
+    pub changes: RobotChanges,
+}
+
+/// Explicit differences of one robot, applied over the robot it would
+/// otherwise be (the nominal one, or its draw of `[differ]`): a group
+/// file's `[robot.differs]`. Empty: no change.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RobotChanges {
+    /// (joint, angle added to its zero offset [rad]), by joint name.
+    pub zero_offsets_rad: Vec<(String, f64)>,
+    /// (joint, its backlash [rad]), by joint name.
+    pub backlash_rad: Vec<(String, f64)>,
+    /// The servos' stiffness and damping times this.
+    pub servo_gain_scale: Option<f64>,
+    /// The soles' friction (relative to the nominal 1).
+    pub sole_friction: Option<f64>,
+    /// The control latency [steps].
+    pub latency_steps: Option<usize>,
+}
+
+impl RobotChanges {
+    /// Whether it changes nothing.
+    pub fn is_empty(&self) -> bool {
+        *self == RobotChanges::default()
+    }
+
+    /// `robot` with these changes (joints by name; a name it lacks is left alone).
+    pub fn apply(&self, mut robot: RobotInstance) -> RobotInstance {
+        let index = |robot: &RobotInstance, name: &str| {
+            robot.body.joints.iter().position(|j| j.name == name)
+        };
+        for (name, x) in &self.zero_offsets_rad {
+            if let Some(i) = index(&robot, name) {
+                robot.zero_offsets_rad[i] += x;
+            }
+        }
+        for (name, x) in &self.backlash_rad {
+            if let Some(i) = index(&robot, name) {
+                robot.backlash_rad[i] = *x;
+            }
+        }
+        if let Some(g) = self.servo_gain_scale {
+            robot.servo.stiffness *= g;
+            robot.servo.damping *= g;
+        }
+        if let Some(f) = self.sole_friction {
+            robot.sole_friction = f * hoap_sim::NOMINAL_SOLE_FRICTION;
+        }
+        if let Some(n) = self.latency_steps {
+            robot.latency_steps = n;
+        }
+        robot
+    }
+
+    /// Its `[robot.differs]` table as group-file text (nothing if empty).
+    fn to_text(&self) -> String {
+        if self.is_empty() {
+            return String::new();
+        }
+        let table = |pairs: &[(String, f64)]| {
+            let items: Vec<String> = pairs.iter().map(|(n, x)| format!("{n} = {x:?}")).collect();
+            format!("{{ {} }}", items.join(", "))
+        };
+        let mut out = String::from("[robot.differs]\n");
+        if !self.zero_offsets_rad.is_empty() {
+            out += &format!("zero_offsets_rad = {}\n", table(&self.zero_offsets_rad));
+        }
+        if !self.backlash_rad.is_empty() {
+            out += &format!("backlash_rad = {}\n", table(&self.backlash_rad));
+        }
+        if let Some(g) = self.servo_gain_scale {
+            out += &format!("servo_gain_scale = {g:?}\n");
+        }
+        if let Some(f) = self.sole_friction {
+            out += &format!("sole_friction = {f:?}\n");
+        }
+        if let Some(n) = self.latency_steps {
+            out += &format!("latency_steps = {n}\n");
+        }
+        out
+    }
+}
+
+/// HOAP-1's joint names, in joint order.
+pub(crate) fn joint_names() -> &'static [String] {
+    static NAMES: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    NAMES.get_or_init(|| {
+        RobotInstance::hoap1()
+            .body
+            .joints
+            .iter()
+            .map(|j| j.name.clone())
+            .collect()
+    })
 }
 
 /// Robots that dance together.
@@ -195,21 +291,25 @@ impl Group {
     /// The floor stays level: its tilt is one for all, and is not drawn.
     pub fn robots(&self, nominal: &RobotInstance, duration_s: f64) -> Vec<RobotSample> {
         (0..self.members.len())
-            .map(|k| match self.differ {
-                None => RobotSample {
-                    robot: nominal.clone(),
-                    floor_tilt_rad: [0.0, 0.0],
-                },
-                Some(d) => {
-                    let mut s = hoap_sim::RobotDistribution::default()
-                        .scaled(d.scale)
-                        .sample(nominal, d.seed, k, duration_s);
-                    s.floor_tilt_rad = [0.0, 0.0];
-                    if !d.pushes {
-                        s.robot.pushes.clear();
+            .map(|k| {
+                let mut s = match self.differ {
+                    None => RobotSample {
+                        robot: nominal.clone(),
+                        floor_tilt_rad: [0.0, 0.0],
+                    },
+                    Some(d) => {
+                        let mut s = hoap_sim::RobotDistribution::default()
+                            .scaled(d.scale)
+                            .sample(nominal, d.seed, k, duration_s);
+                        s.floor_tilt_rad = [0.0, 0.0];
+                        if !d.pushes {
+                            s.robot.pushes.clear();
+                        }
+                        s
                     }
-                    s
-                }
+                };
+                s.robot = self.members[k].changes.apply(s.robot);
+                s
             })
             .collect()
     }
