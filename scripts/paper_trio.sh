@@ -18,13 +18,18 @@
 #    script says so and stops.
 # 3. The manual fix: the same robots dance dance.toml as shipped (2 cm lifts).
 # 4. The GA's fix: `hoap-evo run --config DIR/ga-fix.toml`, NSGA-II (one
-#    island of 12, 8 generations, seed 1) optimising the designed dance
+#    island of 16, 16 generations, seed 1, the initial population spread
+#    around the designed dance with sigma 0.2) optimising the designed dance
 #    (5 cm lifts) on the same three robots ([dance] group); a genome whose
-#    any robot falls is infeasible, so every front member has all three
-#    standing. Its front is printed. Its genes are the dance's arms and
-#    waist tilts and, with `lift_genes`, the two foot lifts: a first run
-#    with the arms and waist alone found no genome on which robot 2 stood
-#    in 60 evaluations (every one fell), and was stopped.
+#    any robot falls is infeasible (the later the fall, the less), so every
+#    front member has all three standing. Its front is printed. Its genes
+#    are the dance's arms and waist tilts and, with `lift_genes`, the two
+#    foot lifts. Two smaller searches came first and found no genome on
+#    which robot 2 stood: the arms and waist alone (12 x 8, sigma 0.05;
+#    stopped after 60 evaluations, all fell), and with the lifts (12 x 8,
+#    sigma 0.05: 108 evaluations, all fell, the latest at 2.35 s against
+#    the designed dance's 2.20 s, the first lift gene down from 0.50 to
+#    0.38).
 #
 # Servos hoap1, plans held to the hoap1 limits (the defaults). HOAP_EVO names
 # a pinned binary.
@@ -92,9 +97,12 @@ cat > "$dir/ga-fix.toml" <<'TOML'
 task = "dance"
 algorithm = "nsga2"
 islands = 1
-population = 12
-generations = 8
+population = 16
+generations = 16
 seed = 1
+
+[init]
+seeded_sigma = 0.2
 
 [dance]
 group = "trio_unstable.toml"
@@ -107,6 +115,7 @@ front = json.load(open(sys.argv[1]))
 members = front["front"]
 print(f"GA's fix: {len(members)} front members")
 for m in members:
-    print("  ", {k: round(v, 4) for k, v in zip(front["objectives"], m["objectives"])},
-          "standing", m.get("metrics", {}).get("standing"))
+    print("  ", m["status"], {k: round(v, 4) for k, v in zip(front["objectives"], m["objectives"])},
+          "standing", m.get("metrics", {}).get("standing"),
+          "lifts", [round(m["genes"][i], 3) for i, n in enumerate(front["gene_names"]) if n.endswith(".lift")])
 PY

@@ -402,6 +402,52 @@ fn group_view_draws_every_robot_at_its_place_with_its_exported_joints() {
     std::fs::remove_dir_all(&out).unwrap();
 }
 
+/// The tilt of a root pose (x, y, z, qx, qy, qz, qw) from upright [rad].
+fn tilt(root: &[f64]) -> f64 {
+    let (x, y) = (root[3], root[4]);
+    // The body z axis's world z component is 1 − 2(qx² + qy²).
+    (1.0 - 2.0 * (x * x + y * y)).clamp(-1.0, 1.0).acos()
+}
+
+/// The paper's unstable robot as users see it (docs/groups.md): in the view
+/// of trio_unstable.toml robot 2 lies fallen at 4 s and the others stand;
+/// with the feet lifted less (trio_unstable_lift2.toml) all three stand.
+/// The stills are the docs'.
+#[test]
+fn the_unstable_robot_falls_in_the_view_and_stands_when_it_lifts_its_feet_less() {
+    for (file, still, falls) in [
+        ("trio_unstable.toml", "trio_unstable.png", true),
+        ("trio_unstable_lift2.toml", "trio_unstable_lift2.png", false),
+    ] {
+        let group = repo_root().join("models/motions").join(file);
+        let viewer = Viewer::start_with(&group, &[]);
+        let b = browser(still, false);
+        let tab = open(&b, &viewer.url);
+        wait_for(&tab, 180, "the group simulated", |s| {
+            s["robot_drawn"] == true
+                && s["group"].as_array().is_some_and(|g| g.len() == 3)
+                && !s["simulated"].is_null()
+        });
+        js(&tab, "window.hoapViewer.setMode('simulated')");
+        js(&tab, "window.hoapViewer.selectRobot(2)");
+        let s = js(&tab, "window.hoapViewer.seek(4.0)");
+        let tilts: Vec<f64> = (0..3)
+            .map(|k| tilt(&floats(&s["group"][k]["root"])))
+            .collect();
+        eprintln!("{file}: tilts at 4 s {tilts:?}");
+        for (k, &t) in tilts.iter().enumerate() {
+            if falls && k == 2 {
+                assert!(t > 0.8, "{file}: robot 2 has fallen, tilt {t}");
+            } else {
+                assert!(t < 0.3, "{file}: robot {k} stands, tilt {t}");
+            }
+        }
+        std::thread::sleep(Duration::from_millis(300));
+        screenshot(&tab, still);
+        viewer.stop();
+    }
+}
+
 #[test]
 fn a_group_dance_runs_front_member_plays_as_the_whole_group() {
     let dir = scratch_dir("view-group-run");

@@ -51,6 +51,16 @@ pub(crate) fn compare(
     write_report(dirs, out, &options).map_err(|e| Failure::Input(anyhow::anyhow!(e)))
 }
 
+/// A measure's value to 4 decimals; "none" for the infinity of a threshold
+/// that no evaluation of a run reached.
+fn value(v: f64) -> String {
+    if v.is_infinite() {
+        "none".into()
+    } else {
+        format!("{v:.4}")
+    }
+}
+
 /// The measures' medians per algorithm and the files written.
 pub(crate) fn print_human(written: &Written) {
     for r in written.reports() {
@@ -66,7 +76,10 @@ pub(crate) fn print_human(written: &Written) {
                 .algorithms
                 .iter()
                 .zip(&m.spread)
-                .map(|(a, s)| format!("{a} {:.4} [{:.4}, {:.4}]", s.median, s.q1, s.q3))
+                .map(|(a, s)| {
+                    let [m, q1, q3] = [s.median, s.q1, s.q3].map(value);
+                    format!("{a} {m} [{q1}, {q3}]")
+                })
                 .collect();
             println!("{:50} {}", m.label, medians.join("   "));
         }
