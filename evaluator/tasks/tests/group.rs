@@ -360,7 +360,8 @@ fn a_robots_bad_differences_name_the_line_and_the_field() {
 
 /// The paper's observation (§3.8), as scripts/paper_trio.sh found it: with
 /// 5 cm foot lifts the robot whose ankle rolls are 0.05 rad off falls and
-/// the other two stand; with 2 cm lifts (the manual fix) all three stand.
+/// the other two stand; with 2 cm lifts (the manual fix) and with the GA's
+/// dance all three stand.
 #[test]
 fn the_papers_unstable_robot_falls_when_it_lifts_its_feet_high_and_stands_when_low() {
     let robots = |group: &Group| {
@@ -381,6 +382,9 @@ fn the_papers_unstable_robot_falls_when_it_lifts_its_feet_high_and_stands_when_l
     eprintln!("5 cm lifts: robot 2 falls at {at:.2} s");
     let low = run("trio_unstable_lift2.toml");
     assert_eq!(low.standing, 3, "{:?}", low.robots);
+    // The GA's fix (a front member of scripts/paper_trio.sh's run): all stand.
+    let ga = run("trio_unstable_ga.toml");
+    assert_eq!(ga.standing, 3, "{:?}", ga.robots);
     // Without its calibration error, robot 2 stands through the high lifts:
     // the fall is the offset's, not the draw's.
     let text = std::fs::read_to_string(motions().join("trio_unstable.toml")).unwrap();

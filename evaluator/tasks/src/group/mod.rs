@@ -128,7 +128,7 @@ impl RobotChanges {
             let items: Vec<String> = pairs.iter().map(|(n, x)| format!("{n} = {x:?}")).collect();
             format!("{{ {} }}", items.join(", "))
         };
-        let mut out = String::from("[robot.differs]\n");
+        let mut out = String::from("\n[robot.differs]\n");
         if !self.zero_offsets_rad.is_empty() {
             out += &format!("zero_offsets_rad = {}\n", table(&self.zero_offsets_rad));
         }
