@@ -227,11 +227,7 @@ fn bad_group_input_exits_2_naming_the_field() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("a group file"));
     assert!(!dir.join("view.html").exists());
-    for flags in [
-        vec!["--robots", "3"],
-        vec!["--trace", "/tmp/unused-group-trace"],
-        vec!["--task", "sit"],
-    ] {
+    for flags in [vec!["--robots", "3"], vec!["--task", "sit"]] {
         let out = run(bin().arg("evaluate").arg(&good).args(&flags));
         assert_eq!(out.status.code(), Some(2), "{flags:?}");
         assert!(
@@ -239,6 +235,65 @@ fn bad_group_input_exits_2_naming_the_field() {
             "{flags:?}"
         );
     }
+    // A group's trace: every robot's files on one clock, the group and its
+    // motion beside them, and a trace.toml that names the group.
+    let trace = dir.join("trace");
+    let out = run(bin().arg("evaluate").arg(&good).arg("--trace").arg(&trace));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let meta = std::fs::read_to_string(trace.join("trace.toml")).unwrap();
+    assert!(meta.contains("group = \"group.toml\""), "{meta}");
+    let copied = std::fs::read_to_string(trace.join("group.toml")).unwrap();
+    assert_eq!(
+        copied.matches("motion = \"motion0.toml\"").count(),
+        3,
+        "{copied}"
+    );
+    let rows = |k: usize, file: &str| {
+        std::fs::read_to_string(trace.join(format!("robot{k}/{file}")))
+            .unwrap()
+            .lines()
+            .count()
+    };
+    for file in ["joints.csv", "root.csv", "zmp.csv", "com.csv"] {
+        assert!(rows(0, file) > 1000, "{file}");
+        assert_eq!(rows(1, file), rows(0, file), "{file}");
+        assert_eq!(rows(2, file), rows(0, file), "{file}");
+    }
+    // Robot 2 stands 0.55 m to the left: its recorded root is in the world.
+    let root = std::fs::read_to_string(trace.join("robot2/root.csv")).unwrap();
+    let y: f64 = root
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .nth(2)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((y - 0.55).abs() < 0.05, "robot 2's root at y = {y}");
+    let out = run(bin()
+        .arg("view")
+        .arg(&trace)
+        .arg("--html")
+        .arg(dir.join("trace.html")));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // A trace.toml whose group is not a file name is refused.
+    std::fs::write(trace.join("trace.toml"), "task = \"dance\"\ngroup = 3\n").unwrap();
+    let out = run(bin()
+        .arg("view")
+        .arg(&trace)
+        .arg("--html")
+        .arg(dir.join("bad.html")));
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("group must be a file name"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

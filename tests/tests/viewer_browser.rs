@@ -402,6 +402,65 @@ fn group_view_draws_every_robot_at_its_place_with_its_exported_joints() {
     std::fs::remove_dir_all(&out).unwrap();
 }
 
+/// A group's trace as users see it: `evaluate trio_unstable.toml --trace
+/// DIR` then `view DIR` draws every robot from its recorded simulation:
+/// each robot's root and joints at 3 times equal its DIR/robotK/ files, and
+/// robot 2 has fallen by 4 s.
+#[test]
+fn group_trace_view_plays_every_robots_recorded_simulation() {
+    let group = repo_root().join("models/motions/trio_unstable.toml");
+    let trace = scratch_dir("group-trace");
+    let o = output(
+        hoap_evo()
+            .arg("evaluate")
+            .arg(&group)
+            .arg("--trace")
+            .arg(&trace),
+    );
+    assert!(o.status.success(), "evaluate --trace: {}", describe(&o));
+    let viewer = Viewer::start(&trace);
+    let b = browser("group-trace", false);
+    let tab = open(&b, &viewer.url);
+    wait_for(&tab, 180, "the group trace drawn", |s| {
+        s["robot_drawn"] == true && s["group"].as_array().is_some_and(|g| g.len() == 3)
+    });
+    js(&tab, "window.hoapViewer.setMode('simulated')");
+    for k in 0..3 {
+        let dir = trace.join(format!("robot{k}"));
+        let (root, joints) = (
+            read_csv(&dir.join("root.csv")),
+            read_csv(&dir.join("joints.csv")),
+        );
+        js(&tab, &format!("window.hoapViewer.selectRobot({k})"));
+        for t in [0.5, 2.0, 4.0] {
+            let s = js(&tab, &format!("window.hoapViewer.seek({t})"));
+            for (what, drawn) in [
+                ("the selected robot", &s["simulated"]),
+                ("its group entry", &s["group"][k]),
+            ] {
+                assert_pose_close(
+                    &format!("robot {k} ({what}) root at {t} s"),
+                    &floats(&drawn["root"]),
+                    &root.at(t)[1..],
+                );
+                assert_close(
+                    &format!("robot {k} ({what}) q at {t} s"),
+                    &floats(&drawn["q"]),
+                    &joints.at(t)[1..],
+                );
+            }
+        }
+    }
+    let s = js(&tab, "window.hoapViewer.seek(4.0)");
+    assert!(
+        tilt(&floats(&s["group"][2]["root"])) > 0.8,
+        "robot 2 has fallen: {}",
+        brief(&s)
+    );
+    viewer.stop();
+    std::fs::remove_dir_all(&trace).unwrap();
+}
+
 /// The tilt of a root pose (x, y, z, qx, qy, qz, qw) from upright [rad].
 fn tilt(root: &[f64]) -> f64 {
     let (x, y) = (root[3], root[4]);

@@ -383,14 +383,18 @@ pub(crate) const TRACE_MOTION_FILE: &str = "motion.toml";
 /// margin) and com.csv (time, measured and planned centre of mass, chest
 /// speed).
 fn write_trace(dir: &Path, report: &MotionReport) -> anyhow::Result<()> {
+    write_trace_rows(dir, &report.trace, report.trajectory.as_ref())
+}
+
+/// [`write_trace`]'s files of `rows`, the planned columns from `trajectory`
+/// (in the rows' frame).
+pub(crate) fn write_trace_rows(
+    dir: &Path,
+    rows: &[TraceRow],
+    trajectory: Option<&Trajectory>,
+) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let rows = &report.trace;
-    let planned = |i: usize| {
-        report
-            .trajectory
-            .as_ref()
-            .and_then(|t: &Trajectory| t.frames.get(i + 1))
-    };
+    let planned = |i: usize| trajectory.and_then(|t: &Trajectory| t.frames.get(i + 1));
     let mut joints = String::from("time");
     for n in JOINT_NAMES {
         write!(joints, ",{n}")?;

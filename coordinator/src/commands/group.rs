@@ -1,6 +1,7 @@
 //! Group files (`hoap_tasks::group`) on the command line:
-//! `hoap-evo evaluate GROUP.toml [--servo P] [--limits L]` plays the robots
-//! together on the plain floor and reports each robot and the group;
+//! `hoap-evo evaluate GROUP.toml [--servo P] [--limits L] [--trace DIR]`
+//! plays the robots together on the plain floor and reports each robot and
+//! the group (with `--trace`, every robot's recorded simulation);
 //! `hoap-evo export GROUP.toml --out DIR` writes one controller trajectory
 //! per robot (DIR/robotK/, the files of a motion's export) on the group's
 //! time base, with DIR/group.json naming them.
@@ -102,8 +103,8 @@ pub(crate) fn evaluate(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure>
             "--robots plays one motion on a population; a group's robots are its own ([differ] draws them)".into(),
         );
     }
-    if args.trace.is_some() {
-        return refuse("--trace records one robot's motion file, not a group".into());
+    if let Some(dir) = &args.trace {
+        super::writable_dir(dir, "--trace")?;
     }
     if args.ball.is_some() || args.task == MotionTask::Sit {
         return refuse("a group is played on the plain floor (no ball, no box)".into());
@@ -149,6 +150,9 @@ pub(crate) fn evaluate(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure>
             let run = group::play(&g.settings(&robots), &plan)
                 .map_err(|e| anyhow!("{what}: cannot build the scene: {e}"))
                 .internal()?;
+            if let Some(dir) = &args.trace {
+                write_group_trace(dir, &g, &plan, &run, servo).internal()?;
+            }
             report.standing = run.standing;
             report.sync_error_s = run.sync_error_s;
             report.due_spread_s = Some(run.due_spread_s);
@@ -185,6 +189,65 @@ pub(crate) fn evaluate(args: &EvaluateArgs, ctx: Context) -> Result<(), Failure>
         Ok(())
     }
 }
+
+/// A group's trace (`evaluate GROUP.toml --trace DIR`): DIR/robotK/ holds
+/// robot K's files of a motion's trace (in the world frame, its plan
+/// carried there by its place), DIR/group.toml the group with its motions
+/// beside it (DIR/motionJ.toml, one per distinct motion file), and
+/// DIR/trace.toml says so (`group = "group.toml"`), so that `view DIR`
+/// plays every robot's recorded simulation.
+fn write_group_trace(
+    dir: &Path,
+    g: &Group,
+    plan: &group::GroupPlan,
+    run: &group::GroupRun,
+    servo: hoap_sim::ServoProfile,
+) -> anyhow::Result<()> {
+    use anyhow::Context as _;
+    let write = |name: &str, text: String| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))
+    };
+    let mut copy = g.clone();
+    let mut files: Vec<String> = Vec::new();
+    for m in &mut copy.members {
+        let j = match files.iter().position(|f| *f == m.motion_file) {
+            Some(j) => j,
+            None => {
+                files.push(m.motion_file.clone());
+                write(
+                    &format!("motion{}.toml", files.len() - 1),
+                    m.motion.to_toml_string(),
+                )?;
+                files.len() - 1
+            }
+        };
+        m.motion_file = format!("motion{j}.toml");
+    }
+    write(GROUP_TRACE_FILE, copy.to_toml_string())?;
+    for (k, ((m, traj), rows)) in g
+        .members
+        .iter()
+        .zip(&plan.trajectories)
+        .zip(&run.traces)
+        .enumerate()
+    {
+        let placed = super::view::placed(traj, &m.placement);
+        super::evaluate::write_trace_rows(&dir.join(format!("robot{k}")), rows, Some(&placed))?;
+    }
+    write(
+        super::evaluate::TRACE_FILE,
+        format!(
+            "# What `hoap-evo evaluate --trace` simulated; `hoap-evo view {}` shows it.\n\
+             task = \"dance\"\ngroup = \"{GROUP_TRACE_FILE}\"\nservo = \"{}\"\n",
+            dir.display(),
+            servo.name()
+        ),
+    )
+}
+
+/// The group file of a group's trace directory.
+pub(crate) const GROUP_TRACE_FILE: &str = "group.toml";
 
 fn refused(report: &mut GroupReport, e: GroupInfeasible) {
     report.status = "lethal";

@@ -565,8 +565,48 @@ fn read_trace(dir: &Path) -> anyhow::Result<MotionData> {
             ));
         }
     };
+    if let Some(file) = meta.get("group") {
+        let Some(file) = file.as_str() else {
+            return Err(anyhow!(
+                "{}: group must be a file name",
+                meta_path.display()
+            ));
+        };
+        return read_group_trace(dir, file);
+    }
     let motion = Motion::load(dir.join(TRACE_MOTION_FILE))?;
     let plan = hoap_pipeline::plan(&Robot::hoap1(), &motion, &PipelineSettings::default()).ok();
+    let sim = read_simulated(dir, &scene)?;
+    let title = format!("{} (trace)", dir.display());
+    let mut scene_data = scene_props(&scene, plan.as_ref().map(|p| &p.trajectory), &[]);
+    if let (Some(b), Some(Some(first))) = (scene_data.ball.as_mut(), sim.ball.first()) {
+        b.centre = *first;
+    } else if let Props::Ball(b) = scene.props
+        && let Some(Some(first)) = sim.ball.first()
+    {
+        scene_data.ball = Some(Ball {
+            centre: *first,
+            radius_m: b.radius_m,
+        });
+    }
+    Ok(MotionData {
+        title,
+        task: task.into(),
+        source_toml: Some(motion.to_toml_string()),
+        keyframes: motion.keyframes.iter().map(|k| k.time_s).collect(),
+        scene: scene_data,
+        infeasible: None,
+        planned: plan.as_ref().map(|p| planned(&p.trajectory)),
+        simulated: Some(sim),
+        metrics: Vec::new(),
+        beside: None,
+        group: Vec::new(),
+    })
+}
+
+/// The recorded simulation of one robot's trace files in `dir` (joints.csv,
+/// root.csv, zmp.csv, com.csv and ball.csv if any), stepped as `scene`.
+fn read_simulated(dir: &Path, scene: &SceneParams) -> anyhow::Result<Simulated> {
     let joints = Csv::read(&dir.join("joints.csv"))?;
     let root = Csv::read(&dir.join("root.csv"))?;
     let zmp = Csv::read(&dir.join("zmp.csv"))?;
@@ -619,31 +659,25 @@ fn read_trace(dir: &Path) -> anyhow::Result<MotionData> {
             _ => None,
         });
     }
+    Ok(sim)
+}
+
+/// A group's trace (`evaluate GROUP.toml --trace DIR`): the group file
+/// `file` in `dir`, planned again, with robot K's recorded simulation from
+/// `dir/robotK/`.
+fn read_group_trace(dir: &Path, file: &str) -> anyhow::Result<MotionData> {
+    let group = hoap_tasks::group::Group::load(dir.join(file))?;
+    let scene = SceneParams::plain();
     let title = format!("{} (trace)", dir.display());
-    let mut scene_data = scene_props(&scene, plan.as_ref().map(|p| &p.trajectory), &[]);
-    if let (Some(b), Some(Some(first))) = (scene_data.ball.as_mut(), sim.ball.first()) {
-        b.centre = *first;
-    } else if let Props::Ball(b) = scene.props
-        && let Some(Some(first)) = sim.ball.first()
-    {
-        scene_data.ball = Some(Ball {
-            centre: *first,
-            radius_m: b.radius_m,
-        });
-    }
-    Ok(MotionData {
-        title,
-        task: task.into(),
-        source_toml: Some(motion.to_toml_string()),
-        keyframes: motion.keyframes.iter().map(|k| k.time_s).collect(),
-        scene: scene_data,
-        infeasible: None,
-        planned: plan.as_ref().map(|p| planned(&p.trajectory)),
-        simulated: Some(sim),
-        metrics: Vec::new(),
-        beside: None,
-        group: Vec::new(),
-    })
+    let plan = group
+        .plan(None)
+        .map_err(|e| anyhow!("{}: {:?}: {}", dir.join(file).display(), e.reason, e.detail))?;
+    let simulated = (0..group.members.len())
+        .map(|k| read_simulated(&dir.join(format!("robot{k}")), &scene))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let mut data = group_view(&group, &plan, simulated, &title);
+    data.scene = scene_props(&scene, plan.trajectories.first(), &[]);
+    Ok(data)
 }
 
 // ---- a group ----
@@ -676,37 +710,27 @@ fn group_data(
     };
     let run = hoap_tasks::group::play(&group.settings(robots), &plan)
         .map_err(|e| format!("{title}: cannot build the scene: {e}"))?;
-    for (k, ((m, traj), r)) in group
-        .members
+    let sims = run
+        .robots
         .iter()
-        .zip(&plan.trajectories)
-        .zip(&run.robots)
-        .enumerate()
-    {
-        let status = match r.fell_at_s {
-            Some(at_s) => Status::Fell { at_s },
-            None => Status::Ok,
-        };
-        let e = Evaluation {
-            status,
-            ..Evaluation::ok(Vec::new())
-        };
-        let mut label = format!("robot {k}: {}", m.motion_file);
-        if m.mirror {
-            label.push_str(", mirrored");
-        }
-        if m.offset_s > 0.0 {
-            label.push_str(&format!(", from {:.2} s", m.offset_s));
-        }
-        data.group.push(GroupRobot {
-            label,
-            planned: planned(&placed(traj, &m.placement)),
-            simulated: simulated(&run.traces[k], &scene, &e),
-        });
-    }
+        .zip(&run.traces)
+        .map(|(r, trace)| {
+            let status = match r.fell_at_s {
+                Some(at_s) => Status::Fell { at_s },
+                None => Status::Ok,
+            };
+            let e = Evaluation {
+                status,
+                ..Evaluation::ok(Vec::new())
+            };
+            simulated(trace, &scene, &e)
+        })
+        .collect();
+    let mut data = MotionData {
+        infeasible: None,
+        ..group_view(group, &plan, sims, title)
+    };
     data.scene = scene_props(&scene, plan.trajectories.first(), &run.traces[0]);
-    data.planned = Some(data.group[0].planned.clone());
-    data.simulated = Some(data.group[0].simulated.clone());
     let metric = |name: &str, value: Option<f64>, unit: &str| Metric {
         name: name.into(),
         value,
@@ -721,8 +745,55 @@ fn group_data(
     Ok(data)
 }
 
+/// The view of a planned group whose robots' simulations are `simulated`
+/// (in member order): every robot labelled, its plan carried into the world
+/// by its place; robot 0 is the motion shown first.
+fn group_view(
+    group: &hoap_tasks::group::Group,
+    plan: &hoap_tasks::group::GroupPlan,
+    simulated: Vec<Simulated>,
+    title: &str,
+) -> MotionData {
+    let mut data = MotionData {
+        title: title.to_string(),
+        task: "dance".into(),
+        source_toml: None,
+        keyframes: group.members[0]
+            .motion
+            .keyframes
+            .iter()
+            .map(|k| k.time_s)
+            .collect(),
+        scene: Scene::default(),
+        ..MotionData::default()
+    };
+    for (k, ((m, traj), sim)) in group
+        .members
+        .iter()
+        .zip(&plan.trajectories)
+        .zip(simulated)
+        .enumerate()
+    {
+        let mut label = format!("robot {k}: {}", m.motion_file);
+        if m.mirror {
+            label.push_str(", mirrored");
+        }
+        if m.offset_s > 0.0 {
+            label.push_str(&format!(", from {:.2} s", m.offset_s));
+        }
+        data.group.push(GroupRobot {
+            label,
+            planned: planned(&placed(traj, &m.placement)),
+            simulated: sim,
+        });
+    }
+    data.planned = data.group.first().map(|g| g.planned.clone());
+    data.simulated = data.group.first().map(|g| g.simulated.clone());
+    data
+}
+
 /// A trajectory in the robot's own frame carried into the world by its place.
-fn placed(t: &Trajectory, place: &hoap_sim::Placement) -> Trajectory {
+pub(crate) fn placed(t: &Trajectory, place: &hoap_sim::Placement) -> Trajectory {
     let to = place.isometry();
     let point2 = |p: [f64; 2]| {
         let w = to * nalgebra::Point3::new(p[0], p[1], 0.0);
