@@ -14,7 +14,7 @@
 //! Infeasible individuals (lethal, fallen, failed) get a [`Violation`]; see
 //! `dominance.rs` for how it orders them.
 
-use hoap_evaluation::{Evaluation, Status};
+use hoap_evaluation::{Evaluation, LethalReason, Status};
 use hoap_tasks::{Fitness, Headline, ObjectiveSpec, TaskDescription};
 use serde::{Deserialize, Serialize};
 
@@ -121,6 +121,10 @@ impl Problem {
     }
 }
 
+/// The depth at which two robots' meeting boxes count as one limit over
+/// (see [`Violation`]) [m].
+pub(crate) const COLLISION_DEPTH_SCALE_M: f64 = 0.01;
+
 /// How bad an infeasible individual is, as a class and an amount within it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum ViolationClass {
@@ -142,6 +146,9 @@ pub enum ViolationClass {
 /// value over the limit as a share of the limit, in (-1, 0): just over
 /// is least violation, and any such motion, which passed every other check
 /// of the pipeline, less than one lethal for another reason (amount 0).
+/// Robots of a group that would touch (`RobotsCollide`, whose limit is 0)
+/// are graded the same way by how deep their boxes meet, the excess being
+/// the depth over 1 cm (`COLLISION_DEPTH_SCALE_M`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Violation {
     pub class: ViolationClass,
@@ -174,7 +181,12 @@ impl Violation {
     /// detail where that has a value over a limit.
     pub fn of_evaluation(e: &Evaluation) -> Self {
         let mut v = Violation::of(&e.status);
-        if let (Status::Lethal(_), Some(d)) = (e.status, e.lethal) {
+        if let (Status::Lethal(LethalReason::RobotsCollide), Some(d)) = (e.status, e.lethal) {
+            let excess = d.value / COLLISION_DEPTH_SCALE_M;
+            if excess.is_finite() && excess > 0.0 {
+                v.amount = -1.0 / (1.0 + excess);
+            }
+        } else if let (Status::Lethal(_), Some(d)) = (e.status, e.lethal) {
             let excess = d.value / d.limit - 1.0;
             if d.limit > 0.0 && excess.is_finite() && excess > 0.0 {
                 v.amount = -1.0 / (1.0 + excess);
@@ -279,5 +291,33 @@ mod tests {
         assert!(over(4.6).amount > -1.0 && over(20.6).amount < 0.0);
         let fell = Violation::of(&Status::Fell { at_s: 0.5 });
         assert_eq!(fell.compare(&over(4.6)), Less);
+    }
+
+    #[test]
+    fn robots_that_would_touch_are_graded_by_how_deep_they_meet() {
+        use hoap_evaluation::{LethalDetail, LethalReason};
+        let meet = |depth_m: f64| {
+            let e = Evaluation {
+                lethal: Some(LethalDetail {
+                    joint: None,
+                    at_s: Some(0.6),
+                    value: depth_m,
+                    limit: 0.0,
+                    robots: Some([0, 1]),
+                }),
+                ..Evaluation::rejected(Status::Lethal(LethalReason::RobotsCollide), 2)
+            };
+            Violation::of_evaluation(&e)
+        };
+        let other = Violation::of_evaluation(&Evaluation::rejected(
+            Status::Lethal(LethalReason::IkUnreachable),
+            2,
+        ));
+        use std::cmp::Ordering::Less;
+        assert_eq!(meet(0.001).compare(&meet(0.03)), Less, "shallower is less");
+        assert_eq!(meet(0.03).compare(&other), Less);
+        assert_eq!(meet(0.03).class, ViolationClass::Lethal);
+        // One scale deep is half-way: -1 / (1 + 1).
+        assert_eq!(meet(COLLISION_DEPTH_SCALE_M).amount, -0.5);
     }
 }
