@@ -179,7 +179,7 @@ impl UnionFront {
             .flat_map(|r| nondominated(r, upto))
             .map(|raw| first.description.costs(&raw))
             .collect();
-        let front = nondominated_costs(&costs);
+        let front = once(nondominated_indices(&costs).map(|i| costs[i].clone()));
         let k = first.description.objectives.len();
         let low: Vec<f64> = (0..k)
             .map(|i| front.iter().map(|c| c[i]).fold(f64::INFINITY, f64::min))
@@ -226,41 +226,35 @@ impl UnionFront {
     }
 }
 
-/// The costs no other of `costs` dominates, each once.
-fn nondominated_costs(costs: &[Vec<f64>]) -> Vec<Vec<f64>> {
+/// Which of `costs` (all minimised) no other dominates, in their order.
+fn nondominated_indices(costs: &[Vec<f64>]) -> impl Iterator<Item = usize> + '_ {
     let dominates = |a: &[f64], b: &[f64]| {
         a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
     };
-    let mut front: Vec<Vec<f64>> = Vec::new();
-    for c in costs {
-        if costs.iter().any(|d| dominates(d, c)) || front.contains(c) {
-            continue;
+    (0..costs.len()).filter(move |&i| !costs.iter().any(|d| dominates(d, &costs[i])))
+}
+
+/// `points` with each value once, in their order.
+fn once(points: impl Iterator<Item = Vec<f64>>) -> Vec<Vec<f64>> {
+    let mut out: Vec<Vec<f64>> = Vec::new();
+    for p in points {
+        if !out.contains(&p) {
+            out.push(p);
         }
-        front.push(c.clone());
     }
-    front
+    out
 }
 
 /// The non-dominated objective vectors among the feasible first `upto`
 /// evaluations (duplicates once), sorted by the first objective.
 pub fn nondominated(run: &ComparedRun, upto: usize) -> Vec<Vec<f64>> {
-    let points: Vec<(Vec<f64>, Vec<f64>)> = run
-        .rows
+    let rows: Vec<&crate::figures::EvaluationRow> =
+        run.rows.iter().take(upto).filter(|r| feasible(r)).collect();
+    let costs: Vec<Vec<f64>> = rows
         .iter()
-        .take(upto)
-        .filter(|r| feasible(r))
-        .map(|r| (run.description.costs(&r.objectives), r.objectives.clone()))
+        .map(|r| run.description.costs(&r.objectives))
         .collect();
-    let dominates = |a: &[f64], b: &[f64]| {
-        a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
-    };
-    let mut front: Vec<Vec<f64>> = Vec::new();
-    for (cost, raw) in &points {
-        if points.iter().any(|(c, _)| dominates(c, cost)) || front.contains(raw) {
-            continue;
-        }
-        front.push(raw.clone());
-    }
+    let mut front = once(nondominated_indices(&costs).map(|i| rows[i].objectives.clone()));
     front.sort_by(|a, b| a[0].total_cmp(&b[0]));
     front
 }
