@@ -354,11 +354,7 @@ fn write_trace_source(
     ball: Option<BallProfile>,
     motion: &Motion,
 ) -> anyhow::Result<()> {
-    let mut meta = format!(
-        "# What `hoap-evo evaluate --trace` simulated; `hoap-evo view {}` shows it.\ntask = \"{task}\"\nmotion = \"motion.toml\"\nservo = \"{}\"\n",
-        dir.display(),
-        servo.name()
-    );
+    let mut meta = trace_meta(dir, task, ("motion", TRACE_MOTION_FILE), servo);
     if let Some(ball) = ball {
         writeln!(meta, "ball = \"{}\"", ball.name())?;
     }
@@ -370,6 +366,21 @@ fn write_trace_source(
         std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
     }
     Ok(())
+}
+
+/// The text of a trace directory's trace.toml: what `dir` holds (`task`,
+/// the key and file of its motion or group, and the servos).
+pub(crate) fn trace_meta(
+    dir: &Path,
+    task: &str,
+    (key, file): (&str, &str),
+    servo: ServoProfile,
+) -> String {
+    format!(
+        "# What `hoap-evo evaluate --trace` simulated; `hoap-evo view {}` shows it.\ntask = \"{task}\"\n{key} = \"{file}\"\nservo = \"{}\"\n",
+        dir.display(),
+        servo.name()
+    )
 }
 
 /// The file that marks a trace directory.

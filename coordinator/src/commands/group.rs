@@ -237,12 +237,7 @@ fn write_group_trace(
     }
     write(
         super::evaluate::TRACE_FILE,
-        format!(
-            "# What `hoap-evo evaluate --trace` simulated; `hoap-evo view {}` shows it.\n\
-             task = \"dance\"\ngroup = \"{GROUP_TRACE_FILE}\"\nservo = \"{}\"\n",
-            dir.display(),
-            servo.name()
-        ),
+        super::evaluate::trace_meta(dir, "dance", ("group", GROUP_TRACE_FILE), servo),
     )
 }
 

@@ -692,20 +692,13 @@ fn group_data(
     title: &str,
 ) -> Result<MotionData, String> {
     let scene = SceneParams::plain();
-    let first = &group.members[0].motion;
-    let mut data = MotionData {
-        title: title.to_string(),
-        task: "dance".into(),
-        source_toml: None,
-        keyframes: first.keyframes.iter().map(|k| k.time_s).collect(),
-        scene: Scene::default(),
-        ..MotionData::default()
-    };
     let plan = match group.plan(limits) {
         Ok(p) => p,
         Err(e) => {
-            data.infeasible = Some(format!("{:?} at {:.3} s: {}", e.reason, e.time_s, e.detail));
-            return Ok(data);
+            return Ok(MotionData {
+                infeasible: Some(format!("{:?} at {:.3} s: {}", e.reason, e.time_s, e.detail)),
+                ..group_header(group, title)
+            });
         }
     };
     let run = hoap_tasks::group::play(&group.settings(robots), &plan)
@@ -726,10 +719,7 @@ fn group_data(
             simulated(trace, &scene, &e)
         })
         .collect();
-    let mut data = MotionData {
-        infeasible: None,
-        ..group_view(group, &plan, sims, title)
-    };
+    let mut data = group_view(group, &plan, sims, title);
     data.scene = scene_props(&scene, plan.trajectories.first(), &run.traces[0]);
     let metric = |name: &str, value: Option<f64>, unit: &str| Metric {
         name: name.into(),
@@ -745,16 +735,9 @@ fn group_data(
     Ok(data)
 }
 
-/// The view of a planned group whose robots' simulations are `simulated`
-/// (in member order): every robot labelled, its plan carried into the world
-/// by its place; robot 0 is the motion shown first.
-fn group_view(
-    group: &hoap_tasks::group::Group,
-    plan: &hoap_tasks::group::GroupPlan,
-    simulated: Vec<Simulated>,
-    title: &str,
-) -> MotionData {
-    let mut data = MotionData {
+/// A group's view before any robot is in it: its title, and robot 0's keyframes.
+fn group_header(group: &hoap_tasks::group::Group, title: &str) -> MotionData {
+    MotionData {
         title: title.to_string(),
         task: "dance".into(),
         source_toml: None,
@@ -766,7 +749,19 @@ fn group_view(
             .collect(),
         scene: Scene::default(),
         ..MotionData::default()
-    };
+    }
+}
+
+/// The view of a planned group whose robots' simulations are `simulated`
+/// (in member order): every robot labelled, its plan carried into the world
+/// by its place; robot 0 is the motion shown first.
+fn group_view(
+    group: &hoap_tasks::group::Group,
+    plan: &hoap_tasks::group::GroupPlan,
+    simulated: Vec<Simulated>,
+    title: &str,
+) -> MotionData {
+    let mut data = group_header(group, title);
     for (k, ((m, traj), sim)) in group
         .members
         .iter()
