@@ -14,26 +14,11 @@ use std::process::Command;
 
 mod common;
 
+use common::Stream;
 use hoap_coordinator::compare::{compare, igd_plus, load_runs};
 use hoap_indicators::hypervolume_of_costs;
 use hoap_tasks::{TaskDescription, TaskKind, TaskSpec, TaskTables};
 use serde_json::{Value, json};
-
-/// A fixed stream of numbers in [0, 1) (xorshift64*), so the data never changes.
-struct Stream(u64);
-
-impl Stream {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn index(&mut self, n: usize) -> usize {
-        ((self.next() * n as f64) as usize).min(n - 1)
-    }
-}
 
 const TASKS: [TaskKind; 6] = [
     TaskKind::Zdt1,

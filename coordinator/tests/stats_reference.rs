@@ -11,35 +11,11 @@ use std::process::Command;
 
 mod common;
 
+use common::Stream;
 use hoap_coordinator::compare::{
     chi_square_sf, f_sf, friedman, holm, holm_against_control, nemenyi_q, normal_sf, rank_sum,
 };
 use serde_json::{Value, json};
-
-/// A fixed stream of numbers in [0, 1) (xorshift64*), so the data never changes.
-struct Stream(u64);
-
-impl Stream {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// `n` values `shift + scale * u`, rounded to `decimals` (ties when few).
-    fn sample(&mut self, n: usize, shift: f64, scale: f64, decimals: Option<i32>) -> Vec<f64> {
-        (0..n)
-            .map(|_| {
-                let v = shift + scale * self.next();
-                match decimals {
-                    Some(d) => (v * 10f64.powi(d)).round() / 10f64.powi(d),
-                    None => v,
-                }
-            })
-            .collect()
-    }
-}
 
 /// Two-sample cases: exact (small, no ties), asymptotic (large, or ties).
 fn rank_sum_cases(s: &mut Stream) -> Vec<(Vec<f64>, Vec<f64>)> {

@@ -1,7 +1,8 @@
 //! What the command-line tests share: a fresh temporary directory, the
 //! `hoap-evo` binary run with arguments, its JSON answer, and its refusal;
 //! where the `hoap-evaluator` binary is; the repository's root, and a
-//! reference script run on this project's values.
+//! reference script run on this project's values, and a fixed stream of
+//! test data.
 #![allow(dead_code)] // each test file uses its own part
 
 use std::path::{Path, PathBuf};
@@ -99,4 +100,39 @@ pub(crate) fn check_with_script(
         dir.display()
     );
     stdout
+}
+
+/// A fixed stream of numbers in [0, 1) (xorshift64*), so the data never changes.
+pub(crate) struct Stream(pub(crate) u64);
+
+impl Stream {
+    pub(crate) fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// `n` values `shift + scale * u`, rounded to `decimals` (ties when few).
+    pub(crate) fn sample(
+        &mut self,
+        n: usize,
+        shift: f64,
+        scale: f64,
+        decimals: Option<i32>,
+    ) -> Vec<f64> {
+        (0..n)
+            .map(|_| {
+                let v = shift + scale * self.next();
+                match decimals {
+                    Some(d) => (v * 10f64.powi(d)).round() / 10f64.powi(d),
+                    None => v,
+                }
+            })
+            .collect()
+    }
+
+    pub(crate) fn index(&mut self, n: usize) -> usize {
+        ((self.next() * n as f64) as usize).min(n - 1)
+    }
 }
